@@ -1,0 +1,1 @@
+# HLS kernels (see README.md). Filled in by the HLS kernels work.

@@ -1,0 +1,1 @@
+# RTL (see README.md). Filled in by the RTL work.
