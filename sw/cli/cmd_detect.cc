@@ -1,0 +1,124 @@
+// kpaccel detect IMAGE --out FILE.yml: one frame through a backend, written as the detect YAML.
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "golden/constants.h"
+#include "sw/cli/args.h"
+#include "sw/cli/commands.h"
+#include "sw/driver/backend.h"
+#include "sw/io/detection_yaml.h"
+#include "sw/io/image.h"
+
+namespace kpa::cli {
+namespace {
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+CommandSpec DetectSpec() {
+  const Params defaults;
+  const std::string backends = Join(driver::BackendNames());
+  CommandSpec spec;
+  spec.name = "detect";
+  spec.positional = "IMAGE";
+  spec.min_positional = spec.max_positional = 1;
+  spec.description =
+      "Detects ORB keypoints (FAST-9 on a 1.2 pyramid, 31-pixel border, best N by score with\n"
+      "ties kept, intensity-centroid angle in B bins) and their 256-bit rotated BRIEF\n"
+      "descriptors in IMAGE (any format OpenCV reads; colour is converted to grey), and writes\n"
+      "them as OpenCV FileStorage YAML: nodes keypoints (cv::KeyPoint: pt in image pixels,\n"
+      "octave = level, angle = bin * 360 / B degrees, response = FAST score), descriptors\n"
+      "(N x 32 bytes, row i for keypoint i), angle_bins, width, height and the parameters.\n"
+      "Keypoints are ordered by level, then y, then x: equal results give equal files.\n"
+      "Frames from " +
+      std::to_string(kMinWidth) + "x" + std::to_string(kMinHeight) + " to " +
+      std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) + " pixels.";
+  spec.flags = {
+      {"levels", "n",
+       "pyramid levels, 1.." + std::to_string(kMaxLevels) + " (default " +
+           std::to_string(defaults.levels) + ")"},
+      {"features", "N",
+       "keypoints wanted over all levels, 1.." + std::to_string(kMaxFeatures) + " (default " +
+           std::to_string(defaults.features) + ")"},
+      {"threshold", "t",
+       "FAST threshold in grey levels, " + std::to_string(kMinThreshold) + ".." +
+           std::to_string(kMaxThreshold) + " (default " + std::to_string(defaults.threshold) + ")"},
+      {"bins", "B", "angle bins, 32 or 64 (default " + std::to_string(defaults.bins) + ")"},
+      {"backend", "NAME", "what computes it: " + backends + " (default golden)"},
+      {"out", "FILE.yml", "the YAML file to write (required; .yml or .yaml)"},
+  };
+  spec.footer =
+      "The output is written to a temporary file next to FILE.yml and renamed: on any error\n"
+      "FILE.yml is left as it was. Exit status: 0 written, 1 IMAGE or FILE.yml failed,\n"
+      "2 a wrong command line.\n"
+      "example: kpaccel detect graf1.png --features 1000 --out graf1.yml";
+  return spec;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int RunDetect(const std::vector<std::string>& raw) {
+  const CommandSpec spec = DetectSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  const std::string image_path = args.positional()[0];
+  Params params;
+  params.levels = args.Int("levels", params.levels);
+  params.features = args.Int("features", params.features);
+  params.threshold = args.Int("threshold", params.threshold);
+  params.bins = args.Int("bins", params.bins);
+  const std::string bad = params.Check();
+  if (!bad.empty()) throw UsageError(bad);
+
+  if (!args.Has("out")) throw UsageError("--out FILE.yml is required");
+  const std::string out = args.String("out", "");
+  if (!EndsWith(out, ".yml") && !EndsWith(out, ".yaml"))
+    throw UsageError("--out must name a .yml or .yaml file, got '" + out + "'");
+  std::unique_ptr<driver::Backend> backend;
+  try {
+    backend = driver::MakeBackend(args.String("backend", "golden"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const std::filesystem::path folder = std::filesystem::path(out).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
+
+  const cv::Mat grey = io::ReadGreyImage(image_path);
+  const std::string size_error = CheckFrameSize(grey.cols, grey.rows);
+  if (!size_error.empty()) throw std::invalid_argument(image_path + ": " + size_error);
+
+  const driver::Detection d = backend->Detect(grey, params);
+  io::WriteDetection(out, d);
+
+  std::vector<int> per_level(params.levels, 0);
+  for (const golden::Keypoint& k : d.keypoints) ++per_level[k.level];
+  std::printf("%s: %dx%d, backend %s, %d levels, threshold %d, %d bins\n", image_path.c_str(),
+              d.width, d.height, backend->Name().c_str(), params.levels, params.threshold,
+              params.bins);
+  for (int k = 0; k < params.levels; ++k)
+    std::printf("  level %d  %4dx%-4d  %5d keypoints\n", k, LevelExtent(d.width, k),
+                LevelExtent(d.height, k), per_level[k]);
+  std::printf("  total %zu keypoints (%d wanted)", d.keypoints.size(), params.features);
+  if (d.dropped > 0 || d.flags != 0)
+    std::printf(", device dropped %lld, flags 0x%x", static_cast<long long>(d.dropped),
+                static_cast<unsigned>(d.flags));
+  std::printf("\nwrote %s\n", out.c_str());
+  return 0;
+}
+
+}  // namespace kpa::cli

@@ -1,0 +1,15 @@
+// The kpaccel commands, one file a command (cmd_<name>.cc), listed in main.cc's command table.
+// A command returns its exit code, prints --help from its CommandSpec, and reports errors by
+// throwing: UsageError (exit 2) for what the user typed, any other std::exception (exit 1)
+// for inputs and outputs that fail. main prints the one-line message.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace kpa::cli {
+
+int RunDetect(const std::vector<std::string>& args);
+int RunDemo(const std::vector<std::string>& args);
+
+}  // namespace kpa::cli

@@ -1,0 +1,4 @@
+# kpa_driver: the Backend interface and its registry (backend.cc). Backends that live in other
+# folders link into it here.
+add_library(kpa_driver backend.cc)
+target_link_libraries(kpa_driver PUBLIC kpa_golden kpa_root PRIVATE kpa_warnings)

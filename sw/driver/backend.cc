@@ -1,0 +1,57 @@
+// The backend registry and the golden backend.
+#include "sw/driver/backend.h"
+
+#include <functional>
+#include <stdexcept>
+#include <utility>
+
+namespace kpa::driver {
+namespace {
+
+// The golden model (OpenCV) behind the Backend interface.
+class GoldenBackend : public Backend {
+ public:
+  std::string Name() const override { return "golden"; }
+  Detection Detect(const cv::Mat& grey, const Params& params) override {
+    golden::Result r = golden::Run(grey, params);
+    Detection d;
+    d.width = r.width;
+    d.height = r.height;
+    d.params = r.params;
+    d.keypoints = std::move(r.kept);
+    d.descriptors = r.descriptors;
+    return d;
+  }
+};
+
+struct Entry {
+  const char* name;
+  std::function<std::unique_ptr<Backend>()> make;
+};
+
+// Every backend, in the order --help lists them. Adding one is one line here.
+const std::vector<Entry>& Registry() {
+  static const std::vector<Entry> backends = {
+      {"golden", [] { return std::make_unique<GoldenBackend>(); }},
+  };
+  return backends;
+}
+
+}  // namespace
+
+std::vector<std::string> BackendNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : Registry()) names.push_back(e.name);
+  return names;
+}
+
+std::unique_ptr<Backend> MakeBackend(const std::string& name) {
+  std::string available;
+  for (const Entry& e : Registry()) {
+    if (name == e.name) return e.make();
+    available += (available.empty() ? "" : ", ") + std::string(e.name);
+  }
+  throw std::invalid_argument("unknown backend '" + name + "'; available: " + available);
+}
+
+}  // namespace kpa::driver

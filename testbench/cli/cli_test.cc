@@ -1,0 +1,285 @@
+// The kpaccel binary as a user runs it: help on every command, the detect file, and every
+// bad-input path (message, exit status, no output file and no temporary file left behind).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "golden/golden.h"
+#include "sw/io/detection_yaml.h"
+#include "testbench/common/testutil.h"
+
+namespace kpa {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int Lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("kpaccel-cli-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `kpaccel args...` in the test's folder.
+  Outcome Run(const std::vector<std::string>& args) {
+    std::string cmd = "cd " + Quote(dir_.string()) + " && " + Quote(KPACCEL_BINARY);
+    for (const std::string& a : args) cmd += " " + Quote(a);
+    cmd += " >stdout.txt 2>stderr.txt";
+    const int raw = std::system(cmd.c_str());
+    Outcome o;
+    o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    o.out = Slurp(dir_ / "stdout.txt");
+    o.err = Slurp(dir_ / "stderr.txt");
+    fs::remove(dir_ / "stdout.txt");
+    fs::remove(dir_ / "stderr.txt");
+    return o;
+  }
+
+  // Files in the test folder (after Run removed its captures).
+  std::vector<std::string> Files() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  // A bad detect: the status, one line on stderr containing `message`, nothing on stdout, and
+  // no file in the folder apart from `keep`.
+  void ExpectRejected(const std::vector<std::string>& args, int status, const std::string& message,
+                      const std::vector<std::string>& keep = {}) {
+    std::string joined;
+    for (const std::string& a : args) joined += a + " ";
+    SCOPED_TRACE("kpaccel " + joined);
+    const Outcome o = Run(args);
+    EXPECT_EQ(o.status, status);
+    EXPECT_EQ(Lines(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(message), std::string::npos) << "stderr: " << o.err;
+    EXPECT_EQ(o.err.rfind("kpaccel", 0), 0u) << o.err;
+    EXPECT_TRUE(o.out.empty()) << o.out;
+    std::vector<std::string> want = keep;
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(Files(), want) << "output or temporary file left behind";
+  }
+
+  std::string Graf1() const { return std::string(KPA_SAMPLE_DATA) + "/graf1.png"; }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpOnEveryCommand) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--help"}, {"help"}, {"-h"}}) {
+    const Outcome o = Run(args);
+    EXPECT_EQ(o.status, 0);
+    EXPECT_NE(o.out.find("usage: kpaccel COMMAND"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("detect"), std::string::npos);
+    EXPECT_NE(o.out.find("demo"), std::string::npos);
+    EXPECT_TRUE(o.err.empty());
+  }
+  for (const std::string command : {"detect", "demo"}) {
+    for (const auto& args : std::vector<std::vector<std::string>>{
+             {command, "--help"}, {"help", command}, {command, "-h"}}) {
+      const Outcome o = Run(args);
+      EXPECT_EQ(o.status, 0) << command;
+      EXPECT_NE(o.out.find("usage: kpaccel " + command), std::string::npos) << o.out;
+      EXPECT_NE(o.out.find("--help"), std::string::npos);
+      EXPECT_TRUE(o.err.empty()) << o.err;
+    }
+  }
+  const Outcome d = Run({"detect", "--help"});
+  for (const char* flag : {"--levels", "--features", "--threshold", "--bins", "--backend", "--out"})
+    EXPECT_NE(d.out.find(flag), std::string::npos) << flag;
+  EXPECT_NE(d.out.find("golden"), std::string::npos) << "lists the backends";
+  const Outcome none = Run({});
+  EXPECT_EQ(none.status, 2) << "no command is a wrong command line";
+  EXPECT_NE(none.out.find("usage: kpaccel"), std::string::npos);
+}
+
+TEST_F(Cli, UnknownCommand) {
+  const Outcome o = Run({"detecc"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(Lines(o.err), 1);
+  EXPECT_NE(o.err.find("unknown command 'detecc'"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("detect"), std::string::npos) << "names the commands";
+  EXPECT_EQ(Run({"help", "nope"}).status, 2);
+}
+
+TEST_F(Cli, DetectWritesTheGoldenResult) {
+  const Outcome o = Run({"detect", Graf1(), "--features", "700", "--levels", "6", "--threshold",
+                         "18", "--bins", "32", "--out", "graf1.yml"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_TRUE(o.err.empty()) << o.err;
+  EXPECT_NE(o.out.find("level 5"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("wrote graf1.yml"), std::string::npos) << o.out;
+  ASSERT_EQ(Files(), std::vector<std::string>{"graf1.yml"});
+
+  Params p;
+  p.features = 700;
+  p.levels = 6;
+  p.threshold = 18;
+  p.bins = 32;
+  const golden::Result want = golden::Run(testutil::SampleGrey("graf1.png"), p);
+  const driver::Detection got = io::ReadDetection((dir_ / "graf1.yml").string());
+  EXPECT_EQ(got.width, 800);
+  EXPECT_EQ(got.height, 640);
+  EXPECT_EQ(got.params.features, 700);
+  EXPECT_EQ(got.params.levels, 6);
+  EXPECT_EQ(got.params.threshold, 18);
+  EXPECT_EQ(got.params.bins, 32);
+  ASSERT_EQ(got.keypoints.size(), want.kept.size());
+  for (size_t i = 0; i < want.kept.size(); ++i) {
+    golden::Keypoint w = want.kept[i];
+    w.m10 = w.m01 = 0;  // not in the file
+    ASSERT_EQ(got.keypoints[i], w) << "keypoint " << i;
+  }
+  EXPECT_EQ(cv::norm(got.descriptors, want.descriptors, cv::NORM_HAMMING), 0.0);
+
+  // The raw nodes, as any OpenCV program reads them.
+  cv::FileStorage fs((dir_ / "graf1.yml").string(), cv::FileStorage::READ);
+  std::vector<cv::KeyPoint> kps;
+  cv::read(fs["keypoints"], kps);
+  ASSERT_EQ(kps.size(), want.kept.size());
+  for (size_t i = 0; i < kps.size(); ++i) {
+    const cv::KeyPoint w = golden::ToCvKeyPoint(want.kept[i], 32);
+    ASSERT_EQ(kps[i].pt, w.pt);
+    ASSERT_EQ(kps[i].octave, want.kept[i].level);
+    ASSERT_EQ(kps[i].angle, want.kept[i].bin * 11.25f);
+    ASSERT_EQ(kps[i].response, float(want.kept[i].score));
+  }
+  EXPECT_EQ(int(fs["angle_bins"]), 32);
+  EXPECT_EQ(int(fs["width"]), 800);
+  EXPECT_EQ(int(fs["height"]), 640);
+
+  // The same run again gives the same bytes; so does --out=FILE with the defaults' spelling.
+  ASSERT_EQ(Run({"detect", Graf1(), "--features=700", "--levels=6", "--threshold=18", "--bins=32",
+                 "--backend=golden", "--out=again.yml"})
+                .status,
+            0);
+  EXPECT_EQ(Slurp(dir_ / "graf1.yml"), Slurp(dir_ / "again.yml"));
+}
+
+TEST_F(Cli, DetectRejectsBadFiles) {
+  ExpectRejected({"detect", "missing.png", "--out", "o.yml"}, 1, "missing.png: no such file");
+  fs::create_directory(dir_ / "folder.png");
+  ExpectRejected({"detect", "folder.png", "--out", "o.yml"}, 1, "is a folder", {"folder.png"});
+  fs::remove(dir_ / "folder.png");
+  std::ofstream(dir_ / "text.png") << "this is not an image\n";
+  ExpectRejected({"detect", "text.png", "--out", "o.yml"}, 1, "not an image OpenCV can decode",
+                 {"text.png"});
+  fs::remove(dir_ / "text.png");
+  std::ofstream(dir_ / "empty.png").close();
+  ExpectRejected({"detect", "empty.png", "--out", "o.yml"}, 1, "is empty (0 bytes)", {"empty.png"});
+  fs::remove(dir_ / "empty.png");
+  // A PNG that decodes, but to a frame the accelerator does not take.
+  cv::imwrite((dir_ / "tiny.png").string(), cv::Mat(20, 30, CV_8U, cv::Scalar(9)));
+  ExpectRejected({"detect", "tiny.png", "--out", "o.yml"}, 1,
+                 "tiny.png: frame must be 32x32 to 1920x1080, got 30x20", {"tiny.png"});
+  fs::remove(dir_ / "tiny.png");
+  if (::geteuid() != 0) {
+    std::ofstream(dir_ / "locked.png") << "x";
+    fs::permissions(dir_ / "locked.png", fs::perms::none);
+    ExpectRejected({"detect", "locked.png", "--out", "o.yml"}, 1, "cannot be read", {"locked.png"});
+    fs::permissions(dir_ / "locked.png", fs::perms::owner_all);
+  } else {
+    std::cout << "[ note     ] running as root: unreadable-file case not exercised (root reads "
+                 "every file)\n";
+  }
+  ExpectRejected({"detect", Graf1(), "--out", "no/such/folder/o.yml"}, 1,
+                 "folder 'no/such/folder' does not exist");
+}
+
+TEST_F(Cli, DetectRejectsBadParameters) {
+  const std::string img = Graf1();
+  ExpectRejected({"detect", img, "--levels", "0", "--out", "o.yml"}, 2,
+                 "levels must be 1..8, got 0");
+  ExpectRejected({"detect", img, "--levels", "9", "--out", "o.yml"}, 2,
+                 "levels must be 1..8, got 9");
+  ExpectRejected({"detect", img, "--threshold", "0", "--out", "o.yml"}, 2,
+                 "threshold must be 1..255, got 0");
+  ExpectRejected({"detect", img, "--threshold", "256", "--out", "o.yml"}, 2,
+                 "threshold must be 1..255, got 256");
+  ExpectRejected({"detect", img, "--features", "0", "--out", "o.yml"}, 2,
+                 "features must be 1..65535, got 0");
+  ExpectRejected({"detect", img, "--features", "65536", "--out", "o.yml"}, 2,
+                 "features must be 1..65535, got 65536");
+  ExpectRejected({"detect", img, "--bins", "48", "--out", "o.yml"}, 2,
+                 "bins must be 32 or 64, got 48");
+  ExpectRejected({"detect", img, "--levels", "abc", "--out", "o.yml"}, 2,
+                 "--levels must be an integer, got 'abc'");
+  ExpectRejected({"detect", img, "--features", "5x", "--out", "o.yml"}, 2,
+                 "--features must be an integer, got '5x'");
+  ExpectRejected({"detect", img, "--features", "99999999999", "--out", "o.yml"}, 2,
+                 "--features must be an integer");
+  ExpectRejected({"detect", img, "--levels"}, 2, "--levels needs a value");
+  ExpectRejected({"detect", img, "--frobnicate", "1", "--out", "o.yml"}, 2,
+                 "unknown option '--frobnicate'");
+  ExpectRejected({"detect", img, "-x", "--out", "o.yml"}, 2, "unknown option '-x'");
+  ExpectRejected({"detect", img, "--levels", "3", "--levels", "4", "--out", "o.yml"}, 2,
+                 "--levels is given twice");
+  ExpectRejected({"detect", img}, 2, "--out FILE.yml is required");
+  ExpectRejected({"detect", img, "--out", "o.txt"}, 2, "--out must name a .yml or .yaml file");
+  ExpectRejected({"detect", "--out", "o.yml"}, 2, "missing IMAGE");
+  ExpectRejected({"detect", img, img, "--out", "o.yml"}, 2, "unexpected argument");
+  ExpectRejected({"detect", img, "--backend", "fpga", "--out", "o.yml"}, 2,
+                 "unknown backend 'fpga'; available: golden");
+}
+
+TEST_F(Cli, FailedDetectLeavesAnExistingOutputAsItWas) {
+  std::ofstream(dir_ / "o.yml") << "previous\n";
+  ExpectRejected({"detect", "missing.png", "--out", "o.yml"}, 1, "no such file", {"o.yml"});
+  EXPECT_EQ(Slurp(dir_ / "o.yml"), "previous\n");
+}
+
+TEST_F(Cli, DemoWritesIntoItsFolder) {
+  const Outcome o = Run({"demo"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("level 7"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("kpaccel-demo/graf1.yml"), std::string::npos) << o.out;
+  const driver::Detection d = io::ReadDetection((dir_ / "kpaccel-demo" / "graf1.yml").string());
+  EXPECT_EQ(d.keypoints.size(),
+            golden::Run(testutil::SampleGrey("graf1.png"), Params{}).kept.size());
+  EXPECT_EQ(Run({"demo", "--out", "elsewhere"}).status, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "graf1.yml"));
+  const Outcome bad = Run({"demo", "--image", "missing.png", "--out", "x"});
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("missing.png: no such file"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x" / "missing.yml"));
+}
+
+}  // namespace
+}  // namespace kpa
