@@ -331,9 +331,10 @@ TEST(GoldenParts, DescriptorsAreThePatternTestsAtTheBinAngle) {
 }
 
 // Whole-image GaussianBlur takes OpenCV's Q8 fixed-point path, a submatrix its float path.
-// The descriptor test above shows ORB samples the latter; this counts where they differ.
+// The descriptor test above shows ORB samples the latter; this counts where the two blurs
+// differ, and how many descriptors would change if the Q8 blur were sampled instead.
 TEST(GoldenParts, BlurOfASubmatrixIsNotTheWholeImageBlur) {
-  int64_t pixels = 0, differ = 0;
+  int64_t pixels = 0, differ = 0, rows = 0, rows_differ = 0, bits_differ = 0;
   double worst = 0;
   for (const auto& [name, frame] : Frames()) {
     cv::Mat whole;
@@ -343,12 +344,45 @@ TEST(GoldenParts, BlurOfASubmatrixIsNotTheWholeImageBlur) {
     pixels += frame.total();
     differ += cv::countNonZero(whole != sub);
     worst = std::max(worst, cv::norm(whole, sub, cv::NORM_INF));
+    const Result r = golden::Run(frame, MakeParams(800, 1, 15, 64));
+    for (size_t i = 0; i < r.kept.size(); ++i) {
+      const double bits = cv::norm(r.descriptors.row(int(i)), BriefFromTable(whole, r.kept[i], 64),
+                                   cv::NORM_HAMMING);
+      ++rows;
+      rows_differ += bits > 0;
+      bits_differ += int64_t(bits);
+    }
   }
   std::cout << "[ figures  ] float (submatrix) vs Q8 (whole image) 7x7 blur: " << differ << " of "
-            << pixels << " pixels differ, by at most " << worst << "\n";
+            << pixels << " pixels differ, by at most " << worst << "; sampling the Q8 blur would "
+            << "change " << rows_differ << " of " << rows << " level-0 descriptors (" << bits_differ
+            << " bits)\n";
   RecordProperty("blur_pixels_differing", int(differ));
+  RecordProperty("descriptors_differing_with_q8_blur", int(rows_differ));
   EXPECT_GT(differ, 0) << "if the two paths agree, hls may use either";
   EXPECT_LE(worst, 1.0);
+}
+
+// ORB computes a = (float)cos(angle) with a float angle; whether that is cosf or the double cos
+// rounded to float differs in the last bit at two 64-bin angles, but never in the rotated,
+// rounded pattern points, so the per-bin pattern tables are the same either way.
+TEST(GoldenParts, RotatedPatternDoesNotDependOnCosfOrDoubleCos) {
+  int angles_differing = 0;
+  for (int bins : {32, 64}) {
+    for (int bin = 0; bin < bins; ++bin) {
+      const float angle = BinAngleDegrees(bin, bins) * float(CV_PI / 180.f);
+      const float af = std::cos(angle), bf = std::sin(angle);
+      const float ad = float(std::cos(double(angle))), bd = float(std::sin(double(angle)));
+      angles_differing += (af != ad || bf != bd);
+      for (int i = 0; i < kPatternPoints; ++i) {
+        const float px = kOrbPattern31[i][0], py = kOrbPattern31[i][1];
+        ASSERT_EQ(cvRound(px * af - py * bf), cvRound(px * ad - py * bd)) << bins << " " << bin;
+        ASSERT_EQ(cvRound(px * bf + py * af), cvRound(px * bd + py * ad)) << bins << " " << bin;
+      }
+    }
+  }
+  std::cout << "[ figures  ] cosf/sinf vs rounded double cos/sin: " << angles_differing
+            << " of 96 bin angles differ in a last bit, no rotated pattern point does\n";
 }
 
 TEST(GoldenParts, BadInputThrowsWithAMessage) {
