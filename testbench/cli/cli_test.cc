@@ -221,6 +221,14 @@ TEST_F(Cli, DetectRejectsBadFiles) {
   }
   ExpectRejected({"detect", Graf1(), "--out", "no/such/folder/o.yml"}, 1,
                  "folder 'no/such/folder' does not exist");
+  // The write itself fails (the name is taken by a folder): the temporary file is removed.
+  fs::create_directory(dir_ / "taken.yml");
+  ExpectRejected({"detect", Graf1(), "--out", "taken.yml"}, 1, "taken.yml: cannot write",
+                 {"taken.yml"});
+  fs::remove(dir_ / "taken.yml");
+  // Larger than the accelerator's largest frame.
+  cv::imwrite((dir_ / "huge.png").string(), cv::Mat(1081, 1920, CV_8U, cv::Scalar(9)));
+  ExpectRejected({"detect", "huge.png", "--out", "o.yml"}, 1, "got 1920x1081", {"huge.png"});
 }
 
 TEST_F(Cli, DetectRejectsBadParameters) {
