@@ -1,0 +1,4 @@
+# Two-view metric depth pipeline and its outputs (CSV, PLY, PNG, JSON).
+add_library(kpa_depth depth.cc output.cc)
+target_link_libraries(kpa_depth PUBLIC kpa_match kpa_geometry kpa_calib kpa_root
+                      PRIVATE kpa_warnings)

@@ -1,0 +1,434 @@
+#include "sw/depth/depth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "sw/geometry/ransac.h"
+
+namespace kpa::depth {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, size_t(p * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+std::string Fmt(double v, int prec = 3) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+Eigen::Matrix3d ToEigen(const cv::Matx33d& m) {
+  Eigen::Matrix3d e;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) e(r, c) = m(r, c);
+  return e;
+}
+
+// The rotation R minimizing sum |b2 - R b1|^2 over unit bearing vectors (Kabsch / Horn's
+// orthogonal Procrustes solution by SVD).
+Eigen::Matrix3d FitRotation(const std::vector<Eigen::Vector3d>& b1,
+                            const std::vector<Eigen::Vector3d>& b2) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < b1.size(); ++i) M += b2[i] * b1[i].transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+}  // namespace
+
+const char* StatusName(Status s) {
+  switch (s) {
+    case Status::kOk:
+      return "ok";
+    case Status::kLowParallax:
+      return "low_parallax";
+    case Status::kZeroBaseline:
+      return "zero_baseline";
+    case Status::kNoParallax:
+      return "no_parallax";
+    case Status::kPureRotation:
+      return "pure_rotation";
+    case Status::kTooFewMatches:
+      return "too_few_matches";
+    case Status::kPlanarDegenerate:
+      return "planar_degenerate";
+    case Status::kSizeMismatch:
+      return "size_mismatch";
+    case Status::kBadCalibration:
+      return "bad_calibration";
+    case Status::kBadInput:
+      return "bad_input";
+  }
+  return "unknown";
+}
+
+int ExitCode(Status s) {
+  switch (s) {
+    case Status::kOk:
+      return 0;
+    case Status::kLowParallax:
+      return 4;
+    case Status::kSizeMismatch:
+    case Status::kBadCalibration:
+    case Status::kBadInput:
+      return 1;
+    default:
+      return 3;
+  }
+}
+
+std::string ToString(Method m) {
+  switch (m) {
+    case Method::kEssential:
+      return "essential";
+    case Method::kFundamental:
+      return "fundamental";
+    case Method::kKnownPose:
+      return "known_pose";
+  }
+  return "unknown";
+}
+
+std::string Options::Check() const {
+  std::string e = match.Check();
+  if (e.empty()) e = subpixel.Check();
+  if (!e.empty()) return e;
+  if (!(ransac_threshold > 0)) return "RANSAC threshold must be > 0 pixels";
+  if (!(ransac_confidence > 0 && ransac_confidence < 1))
+    return "RANSAC confidence must be in (0, 1)";
+  if (ransac_max_iterations < 1) return "RANSAC iterations must be >= 1";
+  if (!(baseline >= 0) || !std::isfinite(baseline))
+    return "baseline must be >= 0 metres, got " + Fmt(baseline);
+  if (!(max_reprojection > 0)) return "maximum reprojection error must be > 0 pixels";
+  if (!(min_parallax_deg >= 0) || !(min_median_parallax_deg >= 0))
+    return "parallax bounds must be >= 0 degrees";
+  if (min_matches < 8) return "minimum matches must be >= 8";
+  if (method == Method::kKnownPose && (!known_pose.R.allFinite() || !known_pose.t.allFinite() ||
+                                       std::abs(known_pose.R.determinant() - 1) > 1e-6))
+    return "known pose must have a rotation matrix R (det 1) and a finite t";
+  return {};
+}
+
+Features FeaturesFromKeypoints(const std::vector<golden::Keypoint>& keypoints,
+                               const cv::Mat& descriptors) {
+  Features f;
+  f.points.reserve(keypoints.size());
+  for (const golden::Keypoint& k : keypoints) {
+    const float s = LevelScale(k.level);
+    f.points.emplace_back(float(k.x) * s, float(k.y) * s);
+  }
+  f.descriptors = descriptors;
+  return f;
+}
+
+Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const Features& f1,
+                     const Features& f2, const calib::Camera& camera, const Options& options) {
+  const std::string err = options.Check();
+  if (!err.empty()) throw std::invalid_argument(err);
+  Result res;
+  res.method = options.method;
+  res.triangulation = options.triangulation;
+  res.counts.keypoints1 = int(f1.points.size());
+  res.counts.keypoints2 = int(f2.points.size());
+  auto fail = [&](Status s, const std::string& msg) {
+    res.status = s;
+    res.message = msg;
+    res.points.clear();
+    res.counts.points = 0;
+    return res;
+  };
+
+  // Input checks.
+  if (img1.empty() || img2.empty() || img1.type() != CV_8UC1 || img2.type() != CV_8UC1)
+    return fail(Status::kBadInput, "frames must be non-empty 8-bit grey images");
+  if (img1.size() != img2.size())
+    return fail(Status::kSizeMismatch,
+                "frames differ in size: " + std::to_string(img1.cols) + "x" +
+                    std::to_string(img1.rows) + " and " + std::to_string(img2.cols) + "x" +
+                    std::to_string(img2.rows) + "; both must come from one camera");
+  const std::string cerr = camera.Check();
+  if (!cerr.empty()) return fail(Status::kBadCalibration, "calibration: " + cerr);
+  if (camera.width != img1.cols || camera.height != img1.rows)
+    return fail(Status::kBadCalibration,
+                "calibration is for " + std::to_string(camera.width) + "x" +
+                    std::to_string(camera.height) + " images, the frames are " +
+                    std::to_string(img1.cols) + "x" + std::to_string(img1.rows));
+  double baseline = options.baseline;
+  if (options.method == Method::kKnownPose && baseline == 0) baseline = options.known_pose.t.norm();
+  if (!(baseline > 0))
+    return fail(Status::kZeroBaseline,
+                options.method == Method::kKnownPose
+                    ? "the known pose has no translation: no metric depth; give --baseline"
+                    : "baseline is 0 m: no metric depth; give --baseline METERS (> 0), the "
+                      "distance the camera moved between the frames");
+  const Eigen::Matrix3d K = ToEigen(camera.K);
+
+  // Matching.
+  auto t0 = Clock::now();
+  const std::vector<match::Match> matches =
+      match::MatchDescriptors(f1.descriptors, f2.descriptors, options.match, &res.match_report);
+  auto t1 = Clock::now();
+  res.ms.emplace_back("match", Ms(t0, t1));
+  res.counts.matches = int(matches.size());
+  if (res.counts.matches < options.min_matches)
+    return fail(Status::kTooFewMatches, std::to_string(res.counts.matches) + " matches, at least " +
+                                            std::to_string(options.min_matches) +
+                                            " are needed: frames too different or too little "
+                                            "texture");
+
+  // Sub-pixel refinement (in the measured, distorted images).
+  std::vector<cv::Point2f> p1(matches.size()), p2(matches.size());
+  for (size_t i = 0; i < matches.size(); ++i) {
+    p1[i] = f1.points[matches[i].query];
+    p2[i] = f2.points[matches[i].train];
+  }
+  std::vector<bool> keep;
+  match::RefineMatches(img1, img2, p1, &p2, &keep, options.subpixel, &res.subpixel_report);
+  std::vector<cv::Point2f> q1, q2;
+  std::vector<int> mi;
+  for (size_t i = 0; i < matches.size(); ++i)
+    if (keep[i]) {
+      q1.push_back(p1[i]);
+      q2.push_back(p2[i]);
+      mi.push_back(int(i));
+    }
+  auto t2 = Clock::now();
+  res.ms.emplace_back("subpixel", Ms(t1, t2));
+  res.counts.refined = int(q1.size());
+  if (res.counts.refined < options.min_matches)
+    return fail(Status::kTooFewMatches,
+                std::to_string(res.counts.refined) + " matches survived sub-pixel refinement, " +
+                    "at least " + std::to_string(options.min_matches) + " are needed");
+
+  // Undistortion to ideal pixels of K.
+  const std::vector<cv::Point2d> u1 = calib::UndistortPoints(q1, camera);
+  const std::vector<cv::Point2d> u2 = calib::UndistortPoints(q2, camera);
+  const int n = int(u1.size());
+  std::vector<Eigen::Vector2d> x1(n), x2(n);
+  std::vector<double> disp(n);
+  for (int i = 0; i < n; ++i) {
+    x1[i] = {u1[i].x, u1[i].y};
+    x2[i] = {u2[i].x, u2[i].y};
+    disp[i] = (x2[i] - x1[i]).norm();
+  }
+  res.median_disparity = Percentile(disp, 0.5);
+  auto t3 = Clock::now();
+  res.ms.emplace_back("undistort", Ms(t2, t3));
+  if (res.median_disparity < options.min_motion)
+    return fail(Status::kNoParallax, "the frames show no motion (median match displacement " +
+                                         Fmt(res.median_disparity) +
+                                         " px): the camera did not move between them");
+
+  // Relative pose.
+  geometry::RansacOptions ro;
+  ro.threshold = options.ransac_threshold;
+  ro.confidence = options.ransac_confidence;
+  ro.max_iterations = options.ransac_max_iterations;
+  ro.min_iterations = std::min(20, ro.max_iterations);
+  ro.seed = options.seed;
+  geometry::EpipolarModel model;
+  std::vector<bool> inl;
+  geometry::RansacReport rr;
+  if (options.method == Method::kKnownPose) {
+    geometry::RelativePose kp = options.known_pose;
+    kp.t.normalize();
+    model.E = geometry::EssentialFromPose(kp);
+    model.F = geometry::FundamentalFromEssential(model.E, K);
+    inl.assign(n, false);
+    for (int i = 0; i < n; ++i)
+      inl[i] = std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])) < ro.threshold;
+  } else if (options.method == Method::kEssential) {
+    geometry::EssentialEstimator est(x1, x2, K);
+    geometry::Ransac(est, ro, &model, &inl, &rr);
+  } else {
+    geometry::FundamentalEstimator est(x1, x2, K);
+    geometry::Ransac(est, ro, &model, &inl, &rr);
+  }
+  int inliers = int(std::count(inl.begin(), inl.end(), true));
+  if (inliers < options.min_matches)
+    return fail(Status::kTooFewMatches, std::to_string(inliers) + " of " + std::to_string(n) +
+                                            " matches agree with one relative pose, at least " +
+                                            std::to_string(options.min_matches) + " are needed");
+
+  // Pure rotation: a rotation alone explains the inliers as well as the epipolar model does
+  // (90th percentile of the rotation-only transfer error within max(bound, 3x that of the
+  // epipolar model's Sampson distance)).
+  if (options.method != Method::kKnownPose) {
+    std::vector<Eigen::Vector3d> b1, b2;
+    std::vector<double> se;
+    const Eigen::Matrix3d Ki = K.inverse();
+    for (int i = 0; i < n; ++i)
+      if (inl[i]) {
+        b1.push_back((Ki * x1[i].homogeneous()).normalized());
+        b2.push_back((Ki * x2[i].homogeneous()).normalized());
+        se.push_back(std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])));
+      }
+    const Eigen::Matrix3d Rr = FitRotation(b1, b2);
+    const Eigen::Matrix3d H = K * Rr * Ki;
+    std::vector<double> re;
+    for (int i = 0; i < n; ++i)
+      if (inl[i]) re.push_back(((H * x1[i].homogeneous()).hnormalized() - x2[i]).norm());
+    const double p90r = Percentile(re, 0.9), p90e = Percentile(se, 0.9);
+    if (p90r < std::max(options.pure_rotation, 3 * p90e)) {
+      res.rotation_deg = geometry::RotationAngleDeg(Rr);
+      if (res.rotation_deg < 0.05)
+        return fail(Status::kNoParallax, "the frames show no parallax (a rotation of " +
+                                             Fmt(res.rotation_deg) + " deg explains them to " +
+                                             Fmt(p90r) + " px): the camera did not move");
+      return fail(Status::kPureRotation,
+                  "the camera only rotated (" + Fmt(res.rotation_deg, 2) +
+                      " deg; a rotation explains the matches to " + Fmt(p90r) +
+                      " px): depth needs the camera to translate between the frames");
+    }
+  }
+  if (options.method == Method::kFundamental) {
+    std::vector<Eigen::Vector2d> h1, h2;
+    for (int i = 0; i < n; ++i)
+      if (inl[i]) {
+        h1.push_back(x1[i]);
+        h2.push_back(x2[i]);
+      }
+    geometry::HomographyEstimator hest(h1, h2);
+    Eigen::Matrix3d H;
+    std::vector<bool> hin;
+    geometry::RansacReport hr;
+    geometry::Ransac(hest, ro, &H, &hin, &hr);
+    const int hcount = int(std::count(hin.begin(), hin.end(), true));
+    if (hr.success && hcount > options.planar_ratio * inliers)
+      return fail(Status::kPlanarDegenerate,
+                  "one homography explains " + std::to_string(hcount) + " of the " +
+                      std::to_string(inliers) +
+                      " inliers: the scene is (near-)planar and the 8-point fundamental "
+                      "matrix is not determined; use --method essential");
+  }
+  auto t4 = Clock::now();
+  res.ms.emplace_back("pose", Ms(t3, t4));
+
+  // Cheirality, refinement.
+  geometry::RelativePose pose;
+  if (options.method == Method::kKnownPose) {
+    pose = options.known_pose;
+    pose.t.normalize();
+  } else {
+    pose = geometry::ChoosePose(model.E, x1, x2, inl, K, &res.counts.in_front);
+    if (options.refine_pose) {
+      // Rounds of refinement, each followed by a new inlier set at 3 robust standard
+      // deviations of the current residuals (1.4826 MAD, never above the RANSAC threshold):
+      // pairs that straddle a depth edge or repeat texture are off by a few tenths of a pixel,
+      // which is inside the RANSAC threshold but would tilt the rotation.
+      for (int round = 0; round < 3; ++round) {
+        pose = geometry::RefinePose(pose, x1, x2, inl, K);
+        const Eigen::Matrix3d F =
+            geometry::FundamentalFromEssential(geometry::EssentialFromPose(pose), K);
+        std::vector<double> r(n), ri;
+        for (int i = 0; i < n; ++i) {
+          r[i] = std::abs(geometry::SampsonDistance(F, x1[i], x2[i]));
+          if (inl[i]) ri.push_back(r[i]);
+        }
+        const double sigma = 1.4826 * Percentile(ri, 0.5);
+        const double bound = std::min(ro.threshold, std::max(3 * sigma, 1e-3));
+        for (int i = 0; i < n; ++i) inl[i] = r[i] < bound;
+      }
+      pose = geometry::RefinePose(pose, x1, x2, inl, K);
+      inliers = int(std::count(inl.begin(), inl.end(), true));
+    }
+  }
+  res.counts.pose_inliers = inliers;
+  auto t5 = Clock::now();
+  res.ms.emplace_back("refine", Ms(t4, t5));
+
+  // Metric scale, triangulation, filters.
+  res.scale = baseline;
+  pose.t *= baseline;
+  res.pose = pose;
+  res.rotation_deg = geometry::RotationAngleDeg(pose.R);
+  const geometry::Projection P = geometry::MakeProjections(K, pose);
+  const Eigen::Matrix3d F =
+      geometry::FundamentalFromEssential(geometry::EssentialFromPose(pose), K);
+  const Eigen::Vector3d c2 = -pose.R.transpose() * pose.t;  // camera-2 centre in frame 1
+  int front = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!inl[i]) continue;
+    const Eigen::Vector3d X = options.triangulation == geometry::Triangulation::kOptimal
+                                  ? geometry::TriangulateOptimal(P, F, x1[i], x2[i])
+                                  : geometry::TriangulateLinear(P, x1[i], x2[i]);
+    const double z2 = (pose.R * X + pose.t).z();
+    if (!X.allFinite() || !(X.z() > 0) || !(z2 > 0)) {
+      ++res.counts.dropped_behind;
+      continue;
+    }
+    ++front;
+    double e1, e2;
+    geometry::ReprojectionErrors(P, X, x1[i], x2[i], &e1, &e2);
+    const double e = std::max(e1, e2);
+    if (!(e <= options.max_reprojection)) {
+      ++res.counts.dropped_reprojection;
+      continue;
+    }
+    const Eigen::Vector3d r1 = X.normalized(), r2 = (X - c2).normalized();
+    const double par = std::acos(std::min(1.0, std::max(-1.0, r1.dot(r2)))) * 180.0 / M_PI;
+    if (par < options.min_parallax_deg) {
+      ++res.counts.dropped_parallax;
+      continue;
+    }
+    Point p;
+    p.query = matches[mi[i]].query;
+    p.train = matches[mi[i]].train;
+    p.x1 = cv::Point2d(q1[i].x, q1[i].y);
+    p.x2 = cv::Point2d(q2[i].x, q2[i].y);
+    p.X = X;
+    p.reprojection = e;
+    p.parallax_deg = par;
+    res.points.push_back(p);
+  }
+  if (options.method == Method::kKnownPose) res.counts.in_front = front;
+  res.counts.points = int(res.points.size());
+  auto t6 = Clock::now();
+  res.ms.emplace_back("triangulate", Ms(t5, t6));
+  if (res.counts.points < options.min_matches)
+    return fail(Status::kTooFewMatches,
+                std::to_string(res.counts.points) + " points survived triangulation (" +
+                    std::to_string(res.counts.dropped_behind) + " behind a camera, " +
+                    std::to_string(res.counts.dropped_reprojection) + " reprojection, " +
+                    std::to_string(res.counts.dropped_parallax) + " parallax), at least " +
+                    std::to_string(options.min_matches) + " are needed");
+  std::vector<double> z, par;
+  for (const Point& p : res.points) {
+    z.push_back(p.X.z());
+    par.push_back(p.parallax_deg);
+  }
+  res.median_depth = Percentile(z, 0.5);
+  res.median_parallax_deg = Percentile(par, 0.5);
+  if (res.median_parallax_deg < options.min_median_parallax_deg) {
+    res.status = Status::kLowParallax;
+    res.message = "median parallax " + Fmt(res.median_parallax_deg) + " deg is below " +
+                  Fmt(options.min_median_parallax_deg) +
+                  " deg: depths are uncertain; use frames further apart";
+  } else {
+    res.status = Status::kOk;
+    res.message =
+        std::to_string(res.counts.points) + " points, median depth " + Fmt(res.median_depth) + " m";
+  }
+  return res;
+}
+
+}  // namespace kpa::depth

@@ -1,0 +1,6 @@
+# Depth pipeline tests, the accuracy table generator.
+add_library(kpa_thesis_scene STATIC thesis_scene.cc)
+target_link_libraries(kpa_thesis_scene PUBLIC kpa_depth kpa_scene ${OpenCV_LIBS}
+                      PRIVATE kpa_warnings)
+add_executable(depth_table depth_table.cc)
+target_link_libraries(depth_table PRIVATE kpa_thesis_scene kpa_warnings)
