@@ -160,6 +160,11 @@ TEST(GoldenOrb, RandomScenesAndOddSizesMatchOrbDetect) {
   // Pure noise: many candidates, heavy ties at the selection cut-off.
   CheckAgainstOrb(testutil::RandomNoise(640, 480, 7), {2000, 8, 40, 64}, "noise 640x480", &figures);
   CheckAgainstOrb(testutil::RandomNoise(641, 479, 8), {300, 4, 60, 32}, "noise 641x479", &figures);
+  // Parameter extremes: one level, threshold 1 and 255, more features than candidates.
+  CheckAgainstOrb(testutil::RandomScene(320, 240, 9), {65535, 1, 1, 64}, "scene 320x240", &figures);
+  CheckAgainstOrb(testutil::RandomScene(400, 300, 10), {1, 8, 5, 32}, "scene 400x300", &figures);
+  CheckAgainstOrb(testutil::RandomNoise(400, 300, 11), {500, 8, 255, 64}, "noise 400x300",
+                  &figures);
   figures.Report("random frames");
   EXPECT_GT(figures.bins64.keypoints, 1000);
   EXPECT_GT(figures.bins32.keypoints, 1000);
