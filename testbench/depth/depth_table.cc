@@ -1,16 +1,20 @@
 // Prints the depth accuracy table of docs/depth.md: median relative depth error of the box's
 // points per (distance, baseline) for this project's pipeline and an OpenCV-only pipeline.
-//   depth_table [features]
+//   depth_table [features] [backend]   (defaults: 2000, golden; backend "orb" = cv::ORB)
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "testbench/depth/thesis_scene.h"
 
 using namespace kpa;
 
 int main(int argc, char** argv) {
-  const int features = argc > 1 ? std::atoi(argv[1]) : 2000;
-  const testbench::Detector detect = testbench::OrbDetector(features);
+  const int features = argc > 1 ? std::atoi(argv[1]) : testbench::kTableFeatures;
+  const std::string backend = argc > 2 ? argv[2] : "golden";
+  const testbench::Detector detect = backend == "orb"
+                                         ? testbench::OrbDetector(features)
+                                         : testbench::BackendDetector(backend, features);
   depth::Options opt;
   depth::Options lin = opt;
   lin.triangulation = geometry::Triangulation::kLinear;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
+
+#include "sw/driver/backend.h"
 
 namespace kpa::testbench {
 
@@ -58,6 +61,16 @@ Detector OrbDetector(int features) {
     orb->detectAndCompute(img, cv::noArray(), kp, f.descriptors);
     for (const cv::KeyPoint& k : kp) f.points.push_back(k.pt);
     return f;
+  };
+}
+
+Detector BackendDetector(const std::string& backend, int features) {
+  std::shared_ptr<driver::Backend> b(driver::MakeBackend(backend).release());
+  return [b, features](const cv::Mat& img) {
+    Params p;
+    p.features = features;
+    const driver::Detection d = b->Detect(img, p);
+    return depth::FeaturesFromKeypoints(d.keypoints, d.descriptors);
   };
 }
 

@@ -41,6 +41,10 @@ using Detector = std::function<depth::Features(const cv::Mat&)>;
 // cv::ORB configured as the golden model's contract (FAST score, 8 levels, scale 1.2,
 // patch 31, FAST threshold 20) with `features` features.
 Detector OrbDetector(int features);
+// A driver backend ("golden", "csim", ...) with the contract's defaults and `features`.
+Detector BackendDetector(const std::string& backend, int features);
+// The number of features the table is made with.
+constexpr int kTableFeatures = 2000;
 
 struct CellError {
   bool has_result = false;  // the pipeline returned points
