@@ -1,1 +1,43 @@
-# RTL (see README.md). Filled in by the RTL work.
+# RTL detection front end (docs/rtl.md): the SystemVerilog sources, their lint test, and the
+# Verilator model of kpa_detect that the harnesses in testbench/rtl link.
+find_package(verilator 5 REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
+
+set(KPA_RTL_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_waivers.vlt
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_ram.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_spill.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_fifo.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_video_in.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_resize_dda.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_downscale.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_fast_score.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_fast.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_select.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_detect.sv
+  CACHE INTERNAL "SystemVerilog sources of the detection front end, leaves first")
+
+# Candidate memory depth per level of the simulated model: deep enough that no test image
+# overflows it (the overflow path is tested through the run-time capacity port).
+set(KPA_RTL_CAND_DEPTH 16384 CACHE INTERNAL "CandDepth of the Verilator model")
+
+# The model: a static library of Verilator's C++ (no project warnings on generated code).
+add_library(kpa_rtl_detect STATIC)
+verilate(kpa_rtl_detect
+  SOURCES ${KPA_RTL_SOURCES}
+  TOP_MODULE kpa_detect
+  PREFIX Vkpa_detect
+  TRACE
+  VERILATOR_ARGS --assert -Wall -GCandDepth=${KPA_RTL_CAND_DEPTH} --x-assign unique
+                 --x-initial unique
+  OPT_FAST -O2)
+target_compile_definitions(kpa_rtl_detect PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
+# Verilator's headers are not held to the project's warning flags.
+get_target_property(_kpa_rtl_inc kpa_rtl_detect INCLUDE_DIRECTORIES)
+set_target_properties(kpa_rtl_detect PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
+                      "${_kpa_rtl_inc}")
+
+# Lint: every module as its own top, then the whole front end, under -Wall.
+add_test(NAME rtl_lint
+  COMMAND ${CMAKE_COMMAND} -DVERILATOR=${VERILATOR_BIN} "-DSOURCES=${KPA_RTL_SOURCES}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/lint.cmake)
+set_tests_properties(rtl_lint PROPERTIES LABELS rtl)

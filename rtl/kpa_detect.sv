@@ -1,0 +1,436 @@
+// kpa_detect: the detection front end of the accelerator.
+//
+// AXI4-Stream video in (8-bit pixels, tuser = start of frame, tlast = end of line) ->
+// kpa_video_in (frame checks) -> pyramid: level 0 is the frame, level k is kpa_downscale of
+// level k-1's stream -> per level kpa_fast (FAST-9 score, 3x3 NMS, border drop) ->
+// per level kpa_select (candidate memory, score histogram, cut-off) -> at the end of the
+// frame, the kept candidates leave on the output stream, level by level in raster order
+// (the canonical order), one 64-bit record a beat, tlast on the last one:
+//   [10:0] x, [26:16] y (level coordinates), [39:32] score, [42:40] level, other bits 0.
+//
+// Run-time inputs (driven by the register file, hls/kpa_types.h Regs): level sizes
+// (kpa::LevelExtent, level 0 = the frame), levels, FAST threshold, features per level
+// (kpa::SplitFeatures) and the candidate memory capacity. The pyramid taps are computed from
+// the level sizes (kpa_resize_dda); after a size change the next frame waits ~22 cycles.
+//
+// Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
+// pixel: a flush of FlushCycles, the 257-cycle histogram scan, then one cycle per stored
+// candidate of the enabled levels plus one per level while the records leave (longer only
+// when the output is back-pressured). The next start of frame waits (tready low) until then.
+// A malformed frame (short or long line, early start of frame) sets a sticky error bit, is
+// aborted and cleared (flush and scan, no output), and the block takes the next frame.
+module kpa_detect #(
+  parameter int unsigned MaxWidth  = 1920,
+  parameter int unsigned MaxHeight = 1080,
+  parameter int unsigned MaxLevels = 8,
+  parameter int unsigned CandDepth = 4096,   // candidate memory entries per level
+  parameter int unsigned OutDepth  = 4,      // output FIFO entries
+  localparam int unsigned CoordWidth = 11,
+  localparam int unsigned CountWidth = $clog2(CandDepth + 1),
+  localparam int unsigned IdxWidth   = $clog2(CandDepth),
+  localparam int unsigned RecWidth   = 2 * CoordWidth + 8,
+  localparam int unsigned UsageWidth = $clog2(OutDepth + 1)
+) (
+  input  logic                             clk_i,
+  input  logic                             rst_ni,
+  // Video in.
+  input  logic                             s_axis_tvalid_i,
+  output logic                             s_axis_tready_o,
+  input  logic [7:0]                       s_axis_tdata_i,
+  input  logic                             s_axis_tuser_i,
+  input  logic                             s_axis_tlast_i,
+  // Kept candidates out.
+  output logic                             m_axis_tvalid_o,
+  input  logic                             m_axis_tready_i,
+  output logic [63:0]                      m_axis_tdata_o,
+  output logic                             m_axis_tlast_o,
+  // Run-time parameters (held stable while busy).
+  input  logic [3:0]                       levels_i,        // 1..MaxLevels
+  input  logic [7:0]                       threshold_i,     // FAST threshold, 1..255
+  input  logic [MaxLevels*CoordWidth-1:0]  level_width_i,   // level k at [11*k +: 11]
+  input  logic [MaxLevels*CoordWidth-1:0]  level_height_i,
+  input  logic [MaxLevels*16-1:0]          features_i,      // n_k at [16*k +: 16]
+  input  logic [CountWidth-1:0]            capacity_i,      // candidates stored per level
+  input  logic                             err_clear_i,
+  // Status.
+  output logic                             idle_o,
+  output logic                             done_o,          // one pulse a completed frame
+  output logic [3:0]                       err_o,           // sticky: {level, sof, long, short}
+  output logic [31:0]                      drop_count_o,    // beats outside any frame
+  output logic [MaxLevels-1:0]             overflow_o,      // candidate memory was full
+  output logic [31:0]                      cand_dropped_o,  // candidates lost to a full memory
+  output logic [MaxLevels*CountWidth-1:0]  cand_count_o,
+  output logic [31:0]                      kept_count_o,    // records of the last frame
+  output logic [UsageWidth-1:0]            out_fifo_max_o,  // largest output FIFO occupancy
+  // Observation of the level streams and candidates (verification; no effect on function).
+  output logic [MaxLevels-1:0]             lvl_valid_o,
+  output logic [MaxLevels*8-1:0]           lvl_pix_o,
+  output logic [MaxLevels-1:0]             cand_valid_o,
+  output logic [MaxLevels*RecWidth-1:0]    cand_data_o      // {score, y, x}
+);
+
+  localparam int unsigned FlushCycles = 40;  // > video_in + 7 downscalers + kpa_fast latency
+
+  // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).
+  function automatic int unsigned level_max(int unsigned extent, int unsigned k);
+    longint unsigned num, den;
+    num = longint'(extent);
+    den = 1;
+    for (int unsigned i = 0; i < k; i++) begin
+      num = num * 5;
+      den = den * 6;
+    end
+    return int'(num / den) + 2;
+  endfunction
+
+  // ------------------------------------------------------------------------------------------
+  // Input spill register and frame checks.
+  // ------------------------------------------------------------------------------------------
+  logic       sp_valid, sp_ready, sp_sof, sp_eol;
+  logic [7:0] sp_pix;
+
+  kpa_spill #(.Width(10)) u_in_spill (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (s_axis_tvalid_i),
+    .in_ready_o (s_axis_tready_o),
+    .in_data_i  ({s_axis_tuser_i, s_axis_tlast_i, s_axis_tdata_i}),
+    .out_valid_o(sp_valid),
+    .out_ready_i(sp_ready),
+    .out_data_o ({sp_sof, sp_eol, sp_pix})
+  );
+
+  typedef enum logic [2:0] {
+    StIdle,
+    StRun,
+    StFlush,
+    StScan,
+    StEmit,
+    StDone
+  } state_e;
+
+  state_e state_q, state_d;
+
+  logic       v_start, v_pix_valid, v_last, v_abort, v_short, v_long, v_sof, v_drop;
+  logic       v_in_frame;
+  logic [7:0] v_pix;
+
+  kpa_video_in u_video_in (
+    .clk_i,
+    .rst_ni,
+    .width_i    (level_width_i[0 +: CoordWidth]),
+    .height_i   (level_height_i[0 +: CoordWidth]),
+    .enable_i   ((state_q == StIdle) && taps_ready),
+    .in_valid_i (sp_valid),
+    .in_ready_o (sp_ready),
+    .in_pix_i   (sp_pix),
+    .in_sof_i   (sp_sof),
+    .in_eol_i   (sp_eol),
+    .start_o    (v_start),
+    .pix_valid_o(v_pix_valid),
+    .pix_o      (v_pix),
+    .last_o     (v_last),
+    .abort_o    (v_abort),
+    .err_short_o(v_short),
+    .err_long_o (v_long),
+    .err_sof_o  (v_sof),
+    .drop_o     (v_drop),
+    .in_frame_o (v_in_frame)
+  );
+
+  // ------------------------------------------------------------------------------------------
+  // Pyramid, FAST and selection, one slice a level.
+  // ------------------------------------------------------------------------------------------
+  logic [MaxLevels-1:0]          lvl_valid;
+  logic [7:0]                    lvl_pix [MaxLevels];
+  logic [MaxLevels-1:0]          lvl_on;
+  logic [MaxLevels-1:0]          lvl_ready;
+  logic                          taps_ready;
+  logic [MaxLevels-1:0]          fast_complete, fast_overrun;
+  logic [MaxLevels-1:0]          cand_valid;
+  logic [CoordWidth-1:0]         cand_x [MaxLevels];
+  logic [CoordWidth-1:0]         cand_y [MaxLevels];
+  logic [7:0]                    cand_score [MaxLevels];
+  logic                          scan_pulse;
+  logic [MaxLevels-1:0]          scan_busy;
+  logic [CountWidth-1:0]         sel_count [MaxLevels];
+  logic [31:0]                   sel_dropped [MaxLevels];
+  logic [7:0]                    sel_cutoff [MaxLevels];
+  logic [MaxLevels-1:0]          sel_keep_none;
+  logic [CountWidth-1:0]         sel_kept [MaxLevels];
+  logic [MaxLevels-1:0]          sel_rd_en;
+  logic [CountWidth-1:0]         em_idx_q;  // may reach CandDepth when a memory is full
+  logic [RecWidth-1:0]           sel_rd_data [MaxLevels];
+
+  assign lvl_valid[0] = v_pix_valid;
+  assign lvl_pix[0]   = v_pix;
+
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_level
+    localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
+
+    assign lvl_on[k] = (4'(k) < levels_i);
+
+    if (k > 0) begin : g_down
+      kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
+        .clk_i,
+        .rst_ni,
+        .src_width_i (level_width_i[CoordWidth*(k-1) +: CoordWidth]),
+        .src_height_i(level_height_i[CoordWidth*(k-1) +: CoordWidth]),
+        .dst_width_i (level_width_i[CoordWidth*k +: CoordWidth]),
+        .dst_height_i(level_height_i[CoordWidth*k +: CoordWidth]),
+        .ready_o     (lvl_ready[k]),
+        .start_i     (v_start && lvl_on[k]),
+        .in_valid_i  (lvl_valid[k-1] && lvl_on[k]),
+        .in_pix_i    (lvl_pix[k-1]),
+        .out_valid_o (lvl_valid[k]),
+        .out_pix_o   (lvl_pix[k])
+      );
+    end else begin : g_frame
+      assign lvl_ready[k] = 1'b1;
+    end
+
+    kpa_fast #(.MaxWidth(LvlWidth)) u_fast (
+      .clk_i,
+      .rst_ni,
+      .width_i     (level_width_i[CoordWidth*k +: CoordWidth]),
+      .height_i    (level_height_i[CoordWidth*k +: CoordWidth]),
+      .threshold_i,
+      .start_i     (v_start),
+      .in_valid_i  (lvl_valid[k] && lvl_on[k]),
+      .in_pix_i    (lvl_pix[k]),
+      .cand_valid_o(cand_valid[k]),
+      .cand_x_o    (cand_x[k]),
+      .cand_y_o    (cand_y[k]),
+      .cand_score_o(cand_score[k]),
+      .complete_o  (fast_complete[k]),
+      .overrun_o   (fast_overrun[k])
+    );
+
+    kpa_select #(.CandDepth(CandDepth)) u_select (
+      .clk_i,
+      .rst_ni,
+      .capacity_i,
+      .features_i  (features_i[16*k +: 16]),
+      .start_i     (v_start),
+      .cand_valid_i(cand_valid[k]),
+      .cand_x_i    (cand_x[k]),
+      .cand_y_i    (cand_y[k]),
+      .cand_score_i(cand_score[k]),
+      .scan_i      (scan_pulse),
+      .scan_busy_o (scan_busy[k]),
+      .count_o     (sel_count[k]),
+      .overflow_o  (overflow_o[k]),
+      .dropped_o   (sel_dropped[k]),
+      .cutoff_o    (sel_cutoff[k]),
+      .keep_none_o (sel_keep_none[k]),
+      .kept_o      (sel_kept[k]),
+      .rd_en_i     (sel_rd_en[k]),
+      .rd_idx_i    (em_idx_q[IdxWidth-1:0]),
+      .rd_data_o   (sel_rd_data[k])
+    );
+
+    assign lvl_valid_o[k]                      = lvl_valid[k] && lvl_on[k];
+    assign lvl_pix_o[8*k +: 8]                 = lvl_pix[k];
+    assign cand_valid_o[k]                     = cand_valid[k];
+    assign cand_data_o[RecWidth*k +: RecWidth] = {cand_score[k], cand_y[k], cand_x[k]};
+    assign cand_count_o[CountWidth*k +: CountWidth] = sel_count[k];
+  end
+
+  assign taps_ready = &(lvl_ready | ~lvl_on);
+
+  always_comb begin
+    cand_dropped_o = '0;
+    for (int k = 0; k < MaxLevels; k++) cand_dropped_o = cand_dropped_o + sel_dropped[k];
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Frame sequencing.
+  // ------------------------------------------------------------------------------------------
+  logic [5:0]  flush_q;
+  logic        good_q;       // the frame in flight was well formed
+  logic        scan_wait_q;  // scan requested, busy not yet seen
+  logic        em_done;
+  logic        levels_ok;
+
+  // Every enabled level received exactly its programmed size (pyramid tables and sizes agree).
+  assign levels_ok = &((fast_complete & ~fast_overrun) | ~lvl_on);
+
+  always_comb begin
+    state_d    = state_q;
+    scan_pulse = 1'b0;
+    unique case (state_q)
+      StIdle:  if (v_start) state_d = StRun;
+      StRun:   if (v_last || v_abort) state_d = StFlush;
+      StFlush: if (flush_q == 6'(FlushCycles)) begin
+        state_d    = StScan;
+        scan_pulse = 1'b1;
+      end
+      StScan:  if (!scan_wait_q && scan_busy == '0) state_d = good_q ? StEmit : StIdle;
+      StEmit:  if (em_done) state_d = StDone;
+      StDone:  state_d = StIdle;
+      default: state_d = StIdle;
+    endcase
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      state_q     <= StIdle;
+      flush_q     <= '0;
+      good_q      <= 1'b0;
+      scan_wait_q <= 1'b0;
+    end else begin
+      state_q     <= state_d;
+      scan_wait_q <= scan_pulse;
+      if (state_q != StFlush) flush_q <= '0;
+      else flush_q <= flush_q + 1'b1;
+      if (v_start) good_q <= 1'b1;
+      if (v_abort) good_q <= 1'b0;
+      if (state_q == StFlush && state_d == StScan && !levels_ok) good_q <= 1'b0;
+    end
+  end
+
+  // Sticky errors.
+  logic [3:0]  err_q;
+  logic [31:0] drop_count_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      err_q        <= '0;
+      drop_count_q <= '0;
+    end else begin
+      if (err_clear_i) begin
+        err_q        <= '0;
+        drop_count_q <= '0;
+      end
+      if (v_short) err_q[0] <= 1'b1;
+      if (v_long) err_q[1] <= 1'b1;
+      if (v_sof) err_q[2] <= 1'b1;
+      if (state_q == StFlush && state_d == StScan && good_q && !levels_ok) err_q[3] <= 1'b1;
+      if (v_drop) drop_count_q <= drop_count_q + 1'b1;
+    end
+  end
+
+  assign err_o        = err_q;
+  assign drop_count_o = drop_count_q;
+  assign idle_o       = (state_q == StIdle);
+  assign done_o       = (state_q == StDone);
+
+  // ------------------------------------------------------------------------------------------
+  // Emitter: reads each enabled level's candidate memory in order and pushes the kept records
+  // into the output FIFO, with credit so that the FIFO never overflows.
+  // ------------------------------------------------------------------------------------------
+  logic [2:0]            em_lvl_q;
+  logic                  em_end_q;      // all levels read
+  logic                  em_issue;
+  logic                  rd_valid_q;
+  logic [2:0]            rd_lvl_q;
+  logic [UsageWidth-1:0] fifo_usage;
+  logic [31:0]           total_kept_q, total_kept;
+  logic [31:0]           pushed_q;
+  logic                  push, push_ready;
+  logic [RecWidth-1:0]   rd_rec;
+  logic [63:0]           push_data;
+  logic                  fifo_max_en;
+  logic [UsageWidth-1:0] fifo_max_q;
+
+  always_comb begin
+    total_kept = '0;
+    for (int k = 0; k < MaxLevels; k++) begin
+      if (lvl_on[k]) total_kept = total_kept + 32'(sel_kept[k]);
+    end
+  end
+
+  assign em_issue = (state_q == StEmit) && !em_end_q &&
+                    (em_idx_q < sel_count[em_lvl_q]) &&
+                    (32'(fifo_usage) + 32'(rd_valid_q) < 32'(OutDepth));
+
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_rd
+    assign sel_rd_en[k] = em_issue && (em_lvl_q == 3'(k));
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      em_lvl_q     <= '0;
+      em_idx_q     <= '0;
+      em_end_q     <= 1'b0;
+      rd_valid_q   <= 1'b0;
+      rd_lvl_q     <= '0;
+      total_kept_q <= '0;
+      pushed_q     <= '0;
+    end else begin
+      rd_valid_q <= em_issue;
+      rd_lvl_q   <= em_lvl_q;
+      if (state_q == StScan) begin
+        em_lvl_q <= '0;
+        em_idx_q <= '0;
+        em_end_q <= 1'b0;
+        pushed_q <= '0;
+        total_kept_q <= total_kept;
+      end else if (state_q == StEmit) begin
+        if (em_issue) begin
+          em_idx_q <= em_idx_q + 1'b1;
+        end else if (!em_end_q && em_idx_q >= sel_count[em_lvl_q]) begin
+          em_idx_q <= '0;
+          if ({1'b0, em_lvl_q} == levels_i - 1'b1) em_end_q <= 1'b1;
+          else em_lvl_q <= em_lvl_q + 1'b1;
+        end
+        if (push) pushed_q <= pushed_q + 1'b1;
+      end
+    end
+  end
+
+  assign rd_rec    = sel_rd_data[rd_lvl_q];
+  assign push      = rd_valid_q && !sel_keep_none[rd_lvl_q] &&
+                     (rd_rec[2*CoordWidth +: 8] >= sel_cutoff[rd_lvl_q]);
+  assign push_data = {21'd0, rd_lvl_q, rd_rec[2*CoordWidth +: 8],
+                      5'd0, rd_rec[CoordWidth +: CoordWidth],
+                      5'd0, rd_rec[0 +: CoordWidth]};
+  assign em_done   = em_end_q && !rd_valid_q && (fifo_usage == '0);
+
+  kpa_fifo #(.Width(65), .Depth(OutDepth)) u_out_fifo (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (push),
+    .in_ready_o (push_ready),
+    .in_data_i  ({pushed_q + 1 == total_kept_q, push_data}),
+    .out_valid_o(m_axis_tvalid_o),
+    .out_ready_i(m_axis_tready_i),
+    .out_data_o ({m_axis_tlast_o, m_axis_tdata_o}),
+    .usage_o    (fifo_usage)
+  );
+
+  assign fifo_max_en = (fifo_usage > fifo_max_q);
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) fifo_max_q <= '0;
+    else if (fifo_max_en) fifo_max_q <= fifo_usage;
+  end
+  assign out_fifo_max_o = fifo_max_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) kept_count_o <= '0;
+    else if (state_q == StDone) kept_count_o <= pushed_q;
+  end
+
+`ifndef SYNTHESIS
+  // Credit keeps the FIFO from ever being written while full.
+  a_no_push_full: assert property (@(posedge clk_i) disable iff (!rst_ni) push |-> push_ready);
+  // The records that leave are exactly the kept count of the scan.
+  a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      state_q == StDone |-> pushed_q == total_kept_q);
+  // One start of frame per frame: no start while a frame is being processed.
+  a_one_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      v_start |-> state_q == StIdle);
+  a_pix_in_run: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      v_pix_valid |-> state_q == StRun || state_q == StFlush);
+  a_frame_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      v_start |-> 32'(level_width_i[0 +: CoordWidth]) <= 32'(MaxWidth) &&
+                  32'(level_height_i[0 +: CoordWidth]) <= 32'(MaxHeight));
+  a_levels: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      v_start |-> levels_i >= 4'd1 && 32'(levels_i) <= 32'(MaxLevels));
+  a_out_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      m_axis_tvalid_o && !m_axis_tready_i |=> $stable({m_axis_tdata_o, m_axis_tlast_o}));
+  a_in_frame_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      v_in_frame |-> state_q == StRun || state_q == StIdle);
+`endif
+
+endmodule

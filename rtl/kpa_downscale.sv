@@ -1,0 +1,181 @@
+// kpa_downscale: one streaming step of the pyramid, cv::resize(INTER_LINEAR_EXACT) bit for bit.
+//
+// Source pixels arrive in raster order, at most one a cycle, with no back-pressure. The taps
+// come from two kpa_resize_dda (columns, rows), computed from the source and destination
+// sizes alone. Horizontal pass: when the column that completes destination column d arrives,
+// the Q8 value prev * (256 - w) + pix * w leaves (prev = the column before; exact in 16 bits).
+// Vertical pass: the horizontal row is kept in a line buffer; on the source row that completes
+// destination row d, output pixel (lb * (256 - w) + h * w + 2^15) >> 16 leaves, lb being the
+// previous source row's value. Each source column or row completes at most one destination
+// column or row (S/D > 1), so the output rate never exceeds the input rate.
+//
+// Latency 2 cycles, throughput one pixel a cycle. ready_o is low for about 20 cycles after
+// the sizes change (tap set-up).
+module kpa_downscale #(
+  parameter int unsigned MaxDstWidth = 1600,
+  localparam int unsigned CoordWidth = 11,
+  localparam int unsigned DstColWidth = $clog2(MaxDstWidth)
+) (
+  input  logic                  clk_i,
+  input  logic                  rst_ni,
+  input  logic [CoordWidth-1:0] src_width_i,
+  input  logic [CoordWidth-1:0] src_height_i,
+  input  logic [CoordWidth-1:0] dst_width_i,
+  input  logic [CoordWidth-1:0] dst_height_i,
+  output logic                  ready_o,
+  // Frame start: resets the position counters before the first source pixel.
+  input  logic                  start_i,
+  input  logic                  in_valid_i,
+  input  logic [7:0]            in_pix_i,
+  output logic                  out_valid_o,
+  output logic [7:0]            out_pix_o
+);
+
+  // ------------------------------------------------------------------------------------------
+  // Source position and taps.
+  // ------------------------------------------------------------------------------------------
+  logic [CoordWidth-1:0]  col_q, row_q;
+  logic [DstColWidth-1:0] hidx_q;       // index of the next horizontal output in the row
+  logic [7:0]             prev_q;
+  logic                   last_col, last_row;
+  logic                   hemit, vemit_row;
+  logic [CoordWidth-1:0]  htrig, vtrig;
+  logic [8:0]             hw, vw;
+  logic                   hready, vready;
+
+  assign last_col  = (col_q == src_width_i - 1'b1);
+  assign last_row  = (row_q == src_height_i - 1'b1);
+  assign hemit     = in_valid_i && (col_q == htrig);
+  assign vemit_row = (row_q == vtrig);
+  assign ready_o   = hready && vready;
+
+  kpa_resize_dda u_hdda (
+    .clk_i,
+    .rst_ni,
+    .src_i    (src_width_i),
+    .dst_i    (dst_width_i),
+    .ready_o  (hready),
+    .restart_i(start_i || (in_valid_i && last_col)),
+    .advance_i(hemit && !start_i),
+    .trigger_o(htrig),
+    .weight_o (hw)
+  );
+
+  kpa_resize_dda u_vdda (
+    .clk_i,
+    .rst_ni,
+    .src_i    (src_height_i),
+    .dst_i    (dst_height_i),
+    .ready_o  (vready),
+    .restart_i(start_i || (in_valid_i && last_col && last_row)),
+    .advance_i(in_valid_i && last_col && vemit_row && !start_i),
+    .trigger_o(vtrig),
+    .weight_o (vw)
+  );
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      col_q  <= '0;
+      row_q  <= '0;
+      hidx_q <= '0;
+    end else if (start_i) begin
+      col_q  <= '0;
+      row_q  <= '0;
+      hidx_q <= '0;
+    end else if (in_valid_i) begin
+      if (last_col) begin
+        col_q  <= '0;
+        hidx_q <= '0;
+        row_q  <= last_row ? '0 : row_q + 1'b1;
+      end else begin
+        col_q  <= col_q + 1'b1;
+        hidx_q <= hidx_q + DstColWidth'(hemit);
+      end
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (in_valid_i) prev_q <= in_pix_i;
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Horizontal pass (Q8, exact in 16 bits).
+  // ------------------------------------------------------------------------------------------
+  logic [15:0] hval, hw_b, hw_a;  // weights of the current and the previous column
+  assign hw_b = {7'd0, hw};
+  assign hw_a = 16'd256 - hw_b;
+  assign hval = {8'd0, prev_q} * hw_a + {8'd0, in_pix_i} * hw_b;
+
+  logic                   h_valid_q;
+  logic [15:0]            h_q;
+  logic [DstColWidth-1:0] h_idx_q;
+  logic                   h_vemit_q;
+  logic [8:0]             h_vw_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) h_valid_q <= 1'b0;
+    else h_valid_q <= hemit && !start_i;
+  end
+
+  always_ff @(posedge clk_i) begin
+    h_q       <= hval;
+    h_idx_q   <= hidx_q;
+    h_vemit_q <= vemit_row;
+    h_vw_q    <= vw;
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Vertical pass: line buffer of the previous source row's horizontal values.
+  // ------------------------------------------------------------------------------------------
+  logic [15:0] lb_rdata;
+
+  kpa_ram #(.Width(16), .Depth(MaxDstWidth)) u_line (
+    .clk_i,
+    .we_i   (h_valid_q),
+    .waddr_i(h_idx_q),
+    .wdata_i(h_q),
+    .re_i   (hemit),
+    .raddr_i(hidx_q),
+    .rdata_o(lb_rdata)
+  );
+
+  logic [24:0] vval, vw_b, vw_a;  // weights of the current and the previous row
+  assign vw_b = {16'd0, h_vw_q};
+  assign vw_a = 25'd256 - vw_b;
+  assign vval = {9'd0, lb_rdata} * vw_a + {9'd0, h_q} * vw_b + 25'd32768;
+
+  logic       out_valid_q;
+  logic [7:0] out_pix_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) out_valid_q <= 1'b0;
+    else out_valid_q <= h_valid_q && h_vemit_q;
+  end
+
+  always_ff @(posedge clk_i) begin
+    out_pix_q <= vval[23:16];
+  end
+
+  logic unused_vval;  // the low 16 bits are the rounded-away fraction
+  assign unused_vval = ^vval[15:0];
+
+  assign out_valid_o = out_valid_q;
+  assign out_pix_o   = out_pix_q;
+
+`ifndef SYNTHESIS
+  // Pixels only once the taps are set up for the programmed sizes.
+  a_ready: assert property (@(posedge clk_i) disable iff (!rst_ni) in_valid_i |-> ready_o);
+  // The rounded vertical value never exceeds 255 (weights sum to 256).
+  a_vrange: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      h_valid_q && h_vemit_q |-> vval[24] == 1'b0);
+  // Every destination column of a row is completed by the row's last source column.
+  a_row_taps: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i && last_col && !start_i |->
+          32'(hidx_q) + 32'(hemit) == 32'(dst_width_i));
+  a_hidx: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      hemit |-> 32'(hidx_q) < 32'(MaxDstWidth));
+  a_dst_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i |-> 32'(dst_width_i) <= 32'(MaxDstWidth));
+`endif
+
+endmodule

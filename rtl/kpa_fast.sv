@@ -1,0 +1,261 @@
+// kpa_fast: FAST-9 score, 3x3 non-maximum suppression and the ORB border drop on one level.
+//
+// The level's pixels arrive in raster order, at most one a cycle, with no back-pressure. A
+// 7-line window (six line buffers in one 48-bit RAM plus a 7x7 register window) feeds
+// kpa_fast_score for the window centre. Scores form a second raster, T(x, y) = score of pixel
+// (x-3, y-3) (0 outside the FAST margin of 3 pixels, and for non-corners), which goes through a
+// 3-line window (two score line buffers in one 16-bit RAM). A candidate is the centre of that
+// window when its score is strictly greater than its eight neighbours' (cv::FAST's rule) and it
+// lies at least 31 pixels from every level border (KeyPointsFilter::runByImageBorder with 31).
+//
+// Candidates leave in raster order, at most one every two cycles (two horizontal neighbours
+// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 11 cycles.
+// The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
+// flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
+module kpa_fast #(
+  parameter int unsigned MaxWidth = 1920,
+  localparam int unsigned CoordWidth = 11
+) (
+  input  logic                  clk_i,
+  input  logic                  rst_ni,
+  input  logic [CoordWidth-1:0] width_i,
+  input  logic [CoordWidth-1:0] height_i,
+  input  logic [7:0]            threshold_i,
+  input  logic                  start_i,
+  input  logic                  in_valid_i,
+  input  logic [7:0]            in_pix_i,
+  output logic                  cand_valid_o,
+  output logic [CoordWidth-1:0] cand_x_o,
+  output logic [CoordWidth-1:0] cand_y_o,
+  output logic [7:0]            cand_score_o,
+  output logic                  complete_o,
+  output logic                  overrun_o   // a pixel arrived after the level was complete
+);
+
+  localparam int unsigned AddrWidth = $clog2(MaxWidth);
+  localparam int unsigned EdgeThreshold = 31;  // ORB edgeThreshold
+  localparam int unsigned NmsDelay = 4;         // centre of the NMS window behind its newest T
+
+  // ------------------------------------------------------------------------------------------
+  // Position of the arriving pixel.
+  // ------------------------------------------------------------------------------------------
+  logic [CoordWidth-1:0] x_q, y_q;
+  logic                  done;   // all width*height pixels have arrived
+  logic                  overrun_q;
+
+  assign done       = (y_q == height_i);
+  assign complete_o = done;
+  assign overrun_o  = overrun_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      x_q       <= '0;
+      y_q       <= '0;
+      overrun_q <= 1'b0;
+    end else if (start_i) begin
+      x_q       <= '0;
+      y_q       <= '0;
+      overrun_q <= 1'b0;
+    end else if (in_valid_i) begin
+      if (done) begin
+        overrun_q <= 1'b1;
+      end else if (x_q == width_i - 1'b1) begin
+        x_q <= '0;
+        y_q <= y_q + 1'b1;
+      end else begin
+        x_q <= x_q + 1'b1;
+      end
+    end
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Stage A -> B: six pixel line buffers, read at the arriving column.
+  // ------------------------------------------------------------------------------------------
+  logic                  a_valid_q;
+  logic [7:0]            a_pix_q;
+  logic [CoordWidth-1:0] a_x_q, a_y_q;
+  logic [47:0]           col_rdata;  // rows y-6 (bits 7:0) .. y-1 (bits 47:40) of column x
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) a_valid_q <= 1'b0;
+    else a_valid_q <= in_valid_i && !done && !start_i;
+  end
+
+  always_ff @(posedge clk_i) begin
+    a_pix_q <= in_pix_i;
+    a_x_q   <= x_q;
+    a_y_q   <= y_q;
+  end
+
+  kpa_ram #(.Width(48), .Depth(MaxWidth)) u_pix_lines (
+    .clk_i,
+    .we_i   (a_valid_q),
+    .waddr_i(a_x_q[AddrWidth-1:0]),
+    .wdata_i({a_pix_q, col_rdata[47:8]}),
+    .re_i   (in_valid_i),
+    .raddr_i(x_q[AddrWidth-1:0]),
+    .rdata_o(col_rdata)
+  );
+
+  // ------------------------------------------------------------------------------------------
+  // Stage B: 7x7 window; win_q[c][r] is pixel (x-6+c, y-6+r) of the newest pixel (x, y).
+  // ------------------------------------------------------------------------------------------
+  logic [7:0]            win_q [7][7];
+  logic                  b_valid_q;
+  logic [CoordWidth-1:0] b_x_q, b_y_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) b_valid_q <= 1'b0;
+    else b_valid_q <= a_valid_q;
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (a_valid_q) begin
+      for (int c = 0; c < 6; c++) win_q[c] <= win_q[c+1];
+      for (int r = 0; r < 6; r++) win_q[6][r] <= col_rdata[8*r +: 8];
+      win_q[6][6] <= a_pix_q;
+    end
+    b_x_q <= a_x_q;
+    b_y_q <= a_y_q;
+  end
+
+  // Bresenham circle of radius 3 in cv::FAST's order, as (dx, dy) from the centre (3, 3).
+  logic [16*8-1:0] circle;
+  assign circle = {win_q[2][6], win_q[1][5], win_q[0][4], win_q[0][3],
+                   win_q[0][2], win_q[1][1], win_q[2][0], win_q[3][0],
+                   win_q[4][0], win_q[5][1], win_q[6][2], win_q[6][3],
+                   win_q[6][4], win_q[5][5], win_q[4][6], win_q[3][6]};
+
+  // The centre (x-3, y-3) is inside the FAST margin [3, W-4] x [3, H-4] exactly when x >= 6
+  // and y >= 6 (x <= W-1 and y <= H-1 always hold).
+  logic b_mask;
+  assign b_mask = (b_x_q >= CoordWidth'(6)) && (b_y_q >= CoordWidth'(6));
+
+  logic                  t_valid;
+  logic [7:0]            t_score;
+  logic [CoordWidth-1:0] t_x, t_y;
+
+  kpa_fast_score #(.TagWidth(2 * CoordWidth)) u_score (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (b_valid_q),
+    .in_centre_i(win_q[3][3]),
+    .in_circle_i(circle),
+    .in_mask_i  (b_mask),
+    .in_tag_i   ({b_y_q, b_x_q}),
+    .threshold_i,
+    .out_valid_o(t_valid),
+    .out_score_o(t_score),
+    .out_tag_o  ({t_y, t_x})
+  );
+
+  // ------------------------------------------------------------------------------------------
+  // Score raster T: two score line buffers, read at the arriving column.
+  // ------------------------------------------------------------------------------------------
+  logic                  u_valid_q;
+  logic [7:0]            u_score_q;
+  logic [CoordWidth-1:0] u_x_q, u_y_q;
+  logic [15:0]           tcol_rdata;  // T rows y-2 (bits 7:0) and y-1 (bits 15:8)
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) u_valid_q <= 1'b0;
+    else u_valid_q <= t_valid;
+  end
+
+  always_ff @(posedge clk_i) begin
+    u_score_q <= t_score;
+    u_x_q     <= t_x;
+    u_y_q     <= t_y;
+  end
+
+  kpa_ram #(.Width(16), .Depth(MaxWidth)) u_score_lines (
+    .clk_i,
+    .we_i   (u_valid_q),
+    .waddr_i(u_x_q[AddrWidth-1:0]),
+    .wdata_i({u_score_q, tcol_rdata[15:8]}),
+    .re_i   (t_valid),
+    .raddr_i(t_x[AddrWidth-1:0]),
+    .rdata_o(tcol_rdata)
+  );
+
+  // 3x3 window of T; nw_q[c][r] is T(x-2+c, y-2+r) of the newest T at (x, y).
+  logic [7:0]            nw_q [3][3];
+  logic                  n_valid_q;
+  logic [CoordWidth-1:0] n_x_q, n_y_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) n_valid_q <= 1'b0;
+    else n_valid_q <= u_valid_q;
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (u_valid_q) begin
+      for (int c = 0; c < 2; c++) nw_q[c] <= nw_q[c+1];
+      nw_q[2][0] <= tcol_rdata[7:0];
+      nw_q[2][1] <= tcol_rdata[15:8];
+      nw_q[2][2] <= u_score_q;
+    end
+    n_x_q <= u_x_q;
+    n_y_q <= u_y_q;
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Non-maximum suppression and border drop. The centre is pixel (x-4, y-4).
+  // ------------------------------------------------------------------------------------------
+  logic [7:0] centre;
+  logic       is_max;
+  logic       in_border;
+  assign centre = nw_q[1][1];
+
+  always_comb begin
+    is_max = 1'b1;
+    for (int c = 0; c < 3; c++) begin
+      for (int r = 0; r < 3; r++) begin
+        if (!(c == 1 && r == 1) && !(centre > nw_q[c][r])) is_max = 1'b0;
+      end
+    end
+  end
+
+  // 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32. Levels of 62 pixels or less keep nothing.
+  assign in_border = (n_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
+                     ({1'b0, n_x_q} + (CoordWidth + 1)'(EdgeThreshold + 1 - NmsDelay) <=
+                      {1'b0, width_i}) &&
+                     (n_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
+                     ({1'b0, n_y_q} + (CoordWidth + 1)'(EdgeThreshold + 1 - NmsDelay) <=
+                      {1'b0, height_i});
+
+  logic                  cand_valid_q;
+  logic [CoordWidth-1:0] cand_x_q, cand_y_q;
+  logic [7:0]            cand_score_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) cand_valid_q <= 1'b0;
+    else cand_valid_q <= n_valid_q && is_max && in_border;
+  end
+
+  always_ff @(posedge clk_i) begin
+    cand_x_q     <= n_x_q - CoordWidth'(NmsDelay);
+    cand_y_q     <= n_y_q - CoordWidth'(NmsDelay);
+    cand_score_q <= centre;
+  end
+
+  assign cand_valid_o = cand_valid_q;
+  assign cand_x_o     = cand_x_q;
+  assign cand_y_o     = cand_y_q;
+  assign cand_score_o = cand_score_q;
+
+`ifndef SYNTHESIS
+  // Line lengths and frame size as programmed: no level pixel after the level is complete.
+  a_no_overrun: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i && !start_i |-> !done);
+  // Two candidates are never on consecutive cycles (the histogram update relies on it).
+  a_cand_spacing: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      cand_valid_o |=> !cand_valid_o);
+  // Candidates are corners: non-zero score.
+  a_cand_score: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      cand_valid_o |-> cand_score_o != 8'd0);
+  a_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i |-> int'(width_i) <= int'(MaxWidth));
+`endif
+
+endmodule

@@ -1,0 +1,9 @@
+# Co-simulation of the RTL detection front end with Verilator (docs/rtl.md, "Verification").
+add_library(kpa_rtl_harness rtl_harness.cc rtl_check.cc)
+target_link_libraries(kpa_rtl_harness PUBLIC kpa_rtl_detect kpa_golden kpa_root
+                      PRIVATE kpa_warnings)
+
+add_executable(rtl_detect_test rtl_detect_test.cc)
+target_link_libraries(rtl_detect_test PRIVATE kpa_rtl_harness kpa_golden kpa_testutil
+                      GTest::gtest kpa_warnings)
+gtest_discover_tests(rtl_detect_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 600)
