@@ -2,6 +2,9 @@
 // A command returns its exit code, prints --help from its CommandSpec, and reports errors by
 // throwing: UsageError (exit 2) for what the user typed, any other std::exception (exit 1)
 // for inputs and outputs that fail. main prints the one-line message.
+//
+// Adding a command: write cmd_<name>.cc defining Run<Name> (sw/cli/CMakeLists.txt picks it up),
+// declare it below, and add its row {name, summary, Run<Name>} to kCommands in main.cc.
 #pragma once
 
 #include <string>
