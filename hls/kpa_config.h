@@ -1,0 +1,51 @@
+// Sizes and variants of the accelerator as synthesized (the config layer of the HLS kernels).
+//
+// Everything that fixes an array size or a loop bound is here, derived from the shared
+// contract constants (golden/constants.h). Run-time values (frame size, levels, threshold,
+// features wanted, capacities) arrive in kpa::hls::Regs (kpa_types.h).
+#pragma once
+
+#include <cstdint>
+
+#include "golden/constants.h"
+
+namespace kpa::hls {
+
+// Frame limits (compile time). 1920 needs 11 bits: every x, y and width below is a u11.
+constexpr int kMaxWidth = kpa::kMaxWidth;
+constexpr int kMaxHeight = kpa::kMaxHeight;
+constexpr int kMaxLevels = kpa::kMaxLevels;
+constexpr int kCoordBits = 11;
+
+// FAST-9/16 on a 7x7 window: 6 stored lines plus the incoming one.
+constexpr int kFastWindow = 2 * kpa::kFastRadius + 1;  // 7
+// NMS needs the scores of 3 lines: 2 stored plus the line being scored.
+constexpr int kNmsLines = 3;
+// The border drop of the contract.
+constexpr int kBorder = kpa::kEdgeThreshold;  // 31
+
+// Score histogram of the select stage: one bin per 8-bit FAST score.
+constexpr int kScoreBins = 256;
+
+// Orientation patch: rows -15..15 of the radius-15 circle, 31x31 bounding box.
+constexpr int kHalfPatch = kpa::kHalfPatch;
+constexpr int kPatchSide = 2 * kHalfPatch + 1;  // 31
+
+// Descriptor window on the blurred level image: the rotated pattern reaches at most
+// kPatternRadius pixels from the keypoint (the table generator checks this bound).
+constexpr int kPatternRadius = 18;
+constexpr int kBriefSide = 2 * kPatternRadius + 1;  // 37
+
+// Gaussian 7x7, Q8 separable kernel.
+constexpr int kBlurTaps = kpa::kBlurSize;  // 7
+constexpr int kBlurRadius = kpa::kBlurRadius;
+
+// Depth of the line streams between the units of the C-sim model: one line of the widest
+// level plus slack. The C-sim schedules the units one line at a time (see docs/hls.md); the
+// hardware moves one pixel a clock through the same units and needs only skid registers.
+constexpr int kLineStreamDepth = kMaxWidth + 2;
+
+// Output record: 6 64-bit words (48 bytes), see kpa_types.h.
+constexpr int kRecordWords = 6;
+
+}  // namespace kpa::hls

@@ -1,0 +1,52 @@
+// Line-buffer and window helpers shared by the kernels.
+//
+// LineRing keeps the last Rows lines of a level image (u8 pixels); a line is addressed by
+// its image row, stored at row % Rows. In hardware it is Rows-1 block-RAM line buffers plus
+// the incoming line; the units read a column of Rows pixels per clock from it.
+#pragma once
+
+#include <cstdint>
+
+#include "hls/kpa_config.h"
+
+namespace kpa::hls {
+
+// BORDER_REFLECT_101 index into [0, n): -1 -> 1, n -> n-2. Valid for |overhang| < n.
+inline int Reflect101(int i, int n) {
+  if (i < 0) return -i;
+  if (i >= n) return 2 * n - 2 - i;
+  return i;
+}
+
+template <typename T, int Rows, int MaxWidth>
+struct LineRing {
+  T line[Rows][MaxWidth];
+
+  T* Row(int row) { return line[row % Rows]; }
+  const T* Row(int row) const { return line[row % Rows]; }
+  T At(int row, int x) const { return line[row % Rows][x]; }
+};
+
+// A Side x Side window: win[r][c], r and c from 0; the centre is win[Side/2][Side/2].
+template <typename T, int Side>
+struct Window {
+  T win[Side][Side];
+};
+
+// Copies the Side x Side window centred on (x, y) out of a ring; the rows y-Side/2..y+Side/2
+// must be in the ring and the columns inside the line.
+template <typename T, int Side, int Rows, int MaxWidth>
+inline void LoadWindow(const LineRing<T, Rows, MaxWidth>& ring, int x, int y, Window<T, Side>* w) {
+  constexpr int kHalf = Side / 2;
+load_rows:
+  for (int r = 0; r < Side; ++r) {
+#pragma HLS UNROLL
+  load_cols:
+    for (int c = 0; c < Side; ++c) {
+#pragma HLS UNROLL
+      w->win[r][c] = ring.At(y - kHalf + r, x - kHalf + c);
+    }
+  }
+}
+
+}  // namespace kpa::hls

@@ -1,0 +1,19 @@
+# C-simulation testbenches of the HLS kernels: per stage against the OpenCV calls, whole
+# kernels against the golden model, and the synthesizable-subset check (docs/hls.md).
+add_library(kpa_hls_run hls_run.cc)
+target_link_libraries(kpa_hls_run PUBLIC kpa_hls kpa_root ${OpenCV_LIBS} PRIVATE kpa_warnings)
+
+foreach(name hls_stage_test hls_kernel_test)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE kpa_hls kpa_hls_run kpa_golden kpa_testutil
+                        GTest::gtest_main kpa_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hls TIMEOUT 300)
+endforeach()
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME check_hls_subset
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-hls-subset
+                 ${PROJECT_SOURCE_DIR}/hls)
+add_test(NAME check_hls_subset_self_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-hls-subset --self-test)
+set_tests_properties(check_hls_subset check_hls_subset_self_test PROPERTIES LABELS hls)

@@ -1,0 +1,237 @@
+// The whole accelerator top (kpa_accel) against the golden model, compared as exact sets and
+// exact bytes: every keypoint (level, x, y, score, m10, m01, bin), every descriptor byte, in
+// canonical order, and the per-level candidate counts. A failure names the image, the
+// parameters and the first differing keypoint or byte. Also: output-buffer overflow (exactly
+// as many records as fit, every one exact, the exact number dropped), candidate-memory
+// overflow, a malformed stream and refused registers.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "golden/golden.h"
+#include "testbench/common/testutil.h"
+#include "testbench/hls/hls_run.h"
+
+namespace kpa::hls {
+namespace {
+
+Params MakeParams(int threshold, int levels, int features, int bins) {
+  Params p;
+  p.threshold = threshold;
+  p.levels = levels;
+  p.features = features;
+  p.bins = bins;
+  return p;
+}
+
+std::string Describe(const std::string& image, const Params& p) {
+  std::ostringstream s;
+  s << image << " (threshold " << p.threshold << ", levels " << p.levels << ", features "
+    << p.features << ", bins " << p.bins << ")";
+  return s.str();
+}
+
+std::string Show(const Record& r) {
+  std::ostringstream s;
+  s << "level " << r.level << " (" << r.x << ", " << r.y << ") score " << r.score << " m10 "
+    << r.m10 << " m01 " << r.m01 << " bin " << r.bin;
+  return s.str();
+}
+
+std::string Show(const golden::Keypoint& k) {
+  std::ostringstream s;
+  s << "level " << k.level << " (" << k.x << ", " << k.y << ") score " << k.score << " m10 "
+    << k.m10 << " m01 " << k.m01 << " bin " << k.bin;
+  return s.str();
+}
+
+bool SameKeypoint(const Record& r, const golden::Keypoint& k) {
+  return r.level == k.level && r.x == k.x && r.y == k.y && r.score == k.score && r.m10 == k.m10 &&
+         r.m01 == k.m01 && r.bin == k.bin;
+}
+
+// "" when record r equals golden keypoint i with its descriptor row, else the difference.
+std::string RecordDiff(const Record& r, const golden::Result& g, size_t i) {
+  const golden::Keypoint& k = g.kept[i];
+  if (!SameKeypoint(r, k))
+    return "keypoint " + std::to_string(i) + ": kernel " + Show(r) + ", golden " + Show(k);
+  for (int b = 0; b < kpa::kDescriptorBytes; ++b) {
+    const int want = g.descriptors.at<uint8_t>(int(i), b);
+    if (r.desc[b] != want)
+      return "keypoint " + std::to_string(i) + " (" + Show(k) + ") descriptor byte " +
+             std::to_string(b) + ": kernel " + std::to_string(r.desc[b]) + ", golden " +
+             std::to_string(want);
+  }
+  return "";
+}
+
+// Runs both and compares everything; returns the number of keypoints compared.
+size_t ExpectSame(const std::string& image, const cv::Mat& grey, const Params& p) {
+  const std::string what = Describe(image, p);
+  const golden::Result g = golden::Run(grey, p);
+  const test::RunOutput k = test::RunKernel(grey, p);
+  EXPECT_EQ(k.status.flags, 0u) << what;
+  EXPECT_EQ(k.status.out_dropped, 0u) << what;
+  for (int l = 0; l < p.levels; ++l)
+    EXPECT_EQ(k.status.cand_count[l], g.candidates[l].size()) << what << " level " << l;
+  const size_t n = std::min(k.records.size(), g.kept.size());
+  for (size_t i = 0; i < n; ++i) {
+    const std::string diff = RecordDiff(k.records[i], g, i);
+    if (!diff.empty()) {
+      ADD_FAILURE() << what << ": first difference at " << diff;
+      return n;
+    }
+  }
+  if (k.records.size() != g.kept.size()) {
+    ADD_FAILURE() << what << ": kernel wrote " << k.records.size() << " records, golden kept "
+                  << g.kept.size() << "; first unmatched: "
+                  << (k.records.size() > n ? Show(k.records[n]) : Show(g.kept[n]));
+  }
+  return n;
+}
+
+cv::Mat Checkerboard(int w, int h, int square) {
+  cv::Mat m(h, w, CV_8UC1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) m.at<uint8_t>(y, x) = ((x / square + y / square) % 2) ? 230 : 25;
+  return m;
+}
+
+TEST(KernelVsGolden, EverySampleImageAtDefaults) {
+  const std::vector<testutil::SampleImage> images = testutil::SampleImages(100, 100);
+  ASSERT_GE(images.size(), 20u);
+  const Params p = MakeParams(20, 8, 500, 64);
+  size_t keypoints = 0;
+  for (const testutil::SampleImage& s : images)
+    keypoints += ExpectSame(s.name, testutil::FitToAccelerator(s.grey), p);
+  EXPECT_GT(keypoints, 10000u);
+  RecordProperty("sample_images", int(images.size()));
+}
+
+TEST(KernelVsGolden, ParameterMatrixOnA641x479Scene) {
+  const cv::Mat scene = testutil::RandomScene(641, 479, 101);
+  for (int t : {5, 20, 60})
+    for (int levels : {1, 4, 8})
+      for (int features : {100, 500, 2000})
+        for (int bins : {64, 32})
+          ExpectSame("scene 641x479", scene, MakeParams(t, levels, features, bins));
+}
+
+TEST(KernelVsGolden, OddAndSmallSizes) {
+  const cv::Mat scene = testutil::RandomScene(97, 131, 102);
+  for (int t : {5, 20, 60})
+    for (int levels : {1, 4, 8})
+      for (int bins : {64, 32}) ExpectSame("scene 97x131", scene, MakeParams(t, levels, 500, bins));
+  ExpectSame("scene 32x32", testutil::RandomScene(32, 32, 103), MakeParams(5, 8, 500, 64));
+  ExpectSame("noise 641x479", testutil::RandomNoise(641, 479, 104), MakeParams(20, 8, 2000, 64));
+  for (int t : {5, 60})
+    ExpectSame("noise 320x240", testutil::RandomNoise(320, 240, 105), MakeParams(t, 4, 500, 32));
+}
+
+TEST(KernelVsGolden, FullHd) {
+  const cv::Mat scene = testutil::RandomScene(1920, 1080, 106);
+  ExpectSame("scene 1920x1080", scene, MakeParams(20, 8, 2000, 64));
+  ExpectSame("scene 1920x1080", scene, MakeParams(5, 4, 500, 32));
+  ExpectSame("noise 1920x1080", testutil::RandomNoise(1920, 1080, 107),
+             MakeParams(60, 8, 2000, 64));
+}
+
+TEST(KernelVsGolden, UniformAndCheckerboardFrames) {
+  for (int value : {0, 255}) {
+    const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(value));
+    const std::string name = value ? "all-white 640x480" : "all-black 640x480";
+    EXPECT_EQ(ExpectSame(name, flat, MakeParams(5, 8, 500, 64)), 0u) << name;
+    const test::RunOutput k = test::RunKernel(flat, MakeParams(5, 8, 500, 64));
+    EXPECT_EQ(k.status.out_count, 0u) << name;
+  }
+  // Many equal scores: the tie-inclusive cut-off keeps more than n_k.
+  const cv::Mat board = Checkerboard(640, 480, 24);
+  for (int bins : {64, 32})
+    for (int features : {100, 2000})
+      ExpectSame("checkerboard 640x480", board, MakeParams(20, 8, features, bins));
+}
+
+// A frame with more kept keypoints than the output buffer holds.
+TEST(KernelOverflow, OutputBufferWritesWhatFitsAndCountsTheRest) {
+  const cv::Mat img = testutil::SampleGrey("graf1.png");
+  const Params p = MakeParams(20, 8, 1000, 64);
+  const golden::Result g = golden::Run(img, p);
+  ASSERT_GT(g.kept.size(), 100u);
+  for (int64_t capacity : {int64_t(0), int64_t(1), int64_t(g.kept.size() / 3),
+                           int64_t(g.kept.size() - 1), int64_t(g.kept.size())}) {
+    test::RunOptions o;
+    o.out_capacity = capacity;
+    const test::RunOutput k = test::RunKernel(img, p, o);
+    const uint32_t dropped = uint32_t(g.kept.size() - size_t(capacity));
+    EXPECT_EQ(k.status.out_count, uint32_t(capacity)) << "capacity " << capacity;
+    EXPECT_EQ(k.status.out_dropped, dropped) << "capacity " << capacity;
+    EXPECT_EQ((k.status.flags & kFlagOutOverflow) != 0, dropped != 0) << "capacity " << capacity;
+    EXPECT_EQ(k.status.flags & ~kFlagOutOverflow, 0u);
+    ASSERT_EQ(k.records.size(), size_t(capacity));
+    for (size_t i = 0; i < k.records.size(); ++i)
+      ASSERT_EQ(RecordDiff(k.records[i], g, i), "") << "capacity " << capacity;
+  }
+}
+
+TEST(KernelOverflow, CandidateMemoryFlagsCountsAndKeepsRecordsExact) {
+  const cv::Mat img = testutil::SampleGrey("graf1.png");
+  const Params p = MakeParams(20, 4, 1000, 64);
+  const golden::Result g = golden::Run(img, p);
+  test::RunOptions o;
+  o.cand_capacity = 50;
+  const test::RunOutput k = test::RunKernel(img, p, o);
+  EXPECT_NE(k.status.flags & kFlagCandOverflow, 0u);
+  std::map<std::tuple<int, int, int>, size_t> golden_index;
+  for (size_t i = 0; i < g.kept.size(); ++i)
+    golden_index[{g.kept[i].level, g.kept[i].y, g.kept[i].x}] = i;
+  for (int l = 0; l < p.levels; ++l) {
+    const uint32_t count = uint32_t(g.candidates[l].size());
+    EXPECT_EQ(k.status.cand_count[l], count) << "level " << l;
+    EXPECT_EQ(k.status.cand_dropped[l], count > 50 ? count - 50 : 0u) << "level " << l;
+  }
+  ASSERT_GT(k.records.size(), 0u);
+  for (const Record& r : k.records) {
+    const auto it = golden_index.find({r.level, r.y, r.x});
+    ASSERT_NE(it, golden_index.end()) << "record not kept by golden: " << Show(r);
+    EXPECT_EQ(RecordDiff(r, g, it->second), "");
+  }
+}
+
+TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
+  const cv::Mat img = testutil::RandomScene(160, 120, 108);
+  test::RunOptions o;
+  o.drop_tlast = true;
+  const test::RunOutput k = test::RunKernel(img, MakeParams(20, 4, 500, 64), o);
+  EXPECT_NE(k.status.flags & kFlagBadStream, 0u);
+  EXPECT_EQ(k.status.stream_errors, 1u);
+}
+
+TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
+  const Regs good = test::MakeRegs(64, 48, MakeParams(20, 2, 100, 64));
+  std::vector<Regs> bad(6, good);
+  bad[0].levels = 0;
+  bad[1].levels = 9;
+  bad[2].bins = 16;
+  bad[3].threshold = 0;
+  bad[4].level_width[1] = 64;  // not smaller than level 0
+  bad[5].width = 1921;
+  for (size_t i = 0; i < bad.size(); ++i) {
+    FrameStream in("frame");
+    in.write(AxisPixel{});
+    Status st;
+    uint64_t out[kRecordWords] = {};
+    kpa_accel(in, bad[i], nullptr, nullptr, nullptr, out, &st);
+    EXPECT_EQ(st.flags, kFlagBadRegs) << "case " << i;
+    EXPECT_EQ(st.out_count, 0u) << "case " << i;
+    EXPECT_EQ(in.size(), 1) << "case " << i << ": the stream was read";
+  }
+}
+
+}  // namespace
+}  // namespace kpa::hls

@@ -1,0 +1,74 @@
+#include "testbench/hls/hls_run.h"
+
+#include <algorithm>
+
+namespace kpa::hls::test {
+
+Regs MakeRegs(int width, int height, const Params& params) {
+  Regs r;
+  r.width = uint16_t(width);
+  r.height = uint16_t(height);
+  r.levels = uint8_t(params.levels);
+  r.threshold = uint8_t(params.threshold);
+  r.bins = uint8_t(params.bins);
+  int per_level[kpa::kMaxLevels];
+  kpa::SplitFeatures(params.features, params.levels, per_level);
+  for (int k = 0; k < params.levels; ++k) {
+    r.level_width[k] = uint16_t(kpa::LevelExtent(width, k));
+    r.level_height[k] = uint16_t(kpa::LevelExtent(height, k));
+    r.level_features[k] = uint16_t(per_level[k]);
+  }
+  return r;
+}
+
+uint32_t CandidateBound(int w, int h) {
+  const int iw = std::max(0, w - 2 * kBorder), ih = std::max(0, h - 2 * kBorder);
+  return uint32_t((iw + 1) / 2) * uint32_t((ih + 1) / 2);
+}
+
+RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions& options) {
+  CV_Assert(grey.type() == CV_8UC1);
+  RunOutput out;
+  out.regs = MakeRegs(grey.cols, grey.rows, params);
+  Regs& r = out.regs;
+  uint64_t out_bound = 0;
+  for (int k = 0; k < params.levels; ++k)
+    out_bound += CandidateBound(r.level_width[k], r.level_height[k]);
+  r.cand_capacity = options.cand_capacity >= 0
+                        ? uint32_t(options.cand_capacity)
+                        : std::max<uint32_t>(1, CandidateBound(grey.cols, grey.rows));
+  r.out_capacity = options.out_capacity >= 0 ? uint32_t(options.out_capacity)
+                                             : uint32_t(std::max<uint64_t>(1, out_bound));
+
+  const uint32_t image_bytes = LevelImagesBytes(r);
+  std::vector<uint8_t> level_mem(image_bytes), blur_mem(image_bytes);
+  std::vector<uint32_t> cand_mem(size_t(r.cand_capacity) * params.levels + 1);
+  std::vector<uint64_t> out_mem(size_t(r.out_capacity) * kRecordWords + 1);
+
+  auto in = std::make_unique<FrameStream>("frame");
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x) {
+      AxisPixel p;
+      p.data = grey.at<uint8_t>(y, x);
+      p.user = (x == 0 && y == 0);
+      p.last = (x == grey.cols - 1) && !(options.drop_tlast && y == 1);
+      in->write(p);
+    }
+  kpa_accel(*in, r, level_mem.data(), blur_mem.data(), cand_mem.data(), out_mem.data(),
+            &out.status);
+
+  for (uint32_t i = 0; i < out.status.out_count && i < r.out_capacity; ++i)
+    out.records.push_back(UnpackRecord(&out_mem[size_t(i) * kRecordWords]));
+  if (!(out.status.flags & kFlagBadRegs)) {
+    for (int k = 0; k < params.levels; ++k) {
+      const uint32_t off = LevelOffset(r, k);
+      out.levels.push_back(
+          cv::Mat(r.level_height[k], r.level_width[k], CV_8UC1, level_mem.data() + off).clone());
+      out.blurred.push_back(
+          cv::Mat(r.level_height[k], r.level_width[k], CV_8UC1, blur_mem.data() + off).clone());
+    }
+  }
+  return out;
+}
+
+}  // namespace kpa::hls::test

@@ -1,0 +1,40 @@
+// Test harness of the HLS top: runs kpa_accel on a cv::Mat the way the driver would (registers
+// from kpa::LevelExtent and kpa::SplitFeatures, host buffers for the m_axi ports) and unpacks
+// what it wrote.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "golden/constants.h"
+#include "hls/kpa_top.h"
+#include "hls/kpa_types.h"
+
+namespace kpa::hls::test {
+
+// Registers for a width x height frame (driver-side computation of sizes and n_k).
+Regs MakeRegs(int width, int height, const Params& params);
+
+// The most NMS survivors a level can hold after the border drop: one per 2x2 block.
+uint32_t CandidateBound(int w, int h);
+
+struct RunOptions {
+  int64_t out_capacity = -1;   // records; -1: the sum of the levels' candidate bounds
+  int64_t cand_capacity = -1;  // per level; -1: the level-0 candidate bound
+  bool drop_tlast = false;     // send a malformed stream (no tlast on line 1)
+};
+
+struct RunOutput {
+  Regs regs;
+  Status status;
+  std::vector<Record> records;   // status.out_count of them, in the order written
+  std::vector<cv::Mat> levels;   // what the kernel wrote to level_mem, per level
+  std::vector<cv::Mat> blurred;  // what it wrote to blur_mem, per level
+};
+
+RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions& options = {});
+
+}  // namespace kpa::hls::test

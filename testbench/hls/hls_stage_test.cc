@@ -1,0 +1,348 @@
+// The HLS kernels stage by stage, each bit for bit against the OpenCV call it stands for:
+// downscale == cv::resize(INTER_LINEAR_EXACT), FAST + NMS == cv::FAST, blur ==
+// cv::GaussianBlur(7x7, 2, BORDER_REFLECT_101), moments == ORB's integer moments (ICAngles'
+// sum, written here), descriptors == cv::ORB::compute at the binned angles (via the golden
+// model, which calls it), the histogram cut-off == KeyPointsFilter::retainBest; plus the
+// bounded stream's loud failures.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "golden/golden.h"
+#include "hls/kpa_describe.h"
+#include "hls/kpa_level.h"
+#include "hls/kpa_pyramid.h"
+#include "hls/kpa_select.h"
+#include "hls/kpa_stream.h"
+#include "testbench/common/testutil.h"
+
+namespace kpa::hls {
+namespace {
+
+std::vector<std::pair<std::string, cv::Mat>> Frames() {
+  return {{"graf1.png", testutil::SampleGrey("graf1.png")},
+          {"box.png", testutil::SampleGrey("box.png")},
+          {"scene 641x479", testutil::RandomScene(641, 479, 21)},
+          {"scene 97x131", testutil::RandomScene(97, 131, 22)},
+          {"noise 320x240", testutil::RandomNoise(320, 240, 23)}};
+}
+
+// First differing pixel of two same-size 8-bit images, or "" when equal.
+std::string FirstDiff(const cv::Mat& a, const cv::Mat& b, int border = 0) {
+  if (a.size() != b.size()) return "size differs";
+  for (int y = border; y < a.rows - border; ++y)
+    for (int x = border; x < a.cols - border; ++x)
+      if (a.at<uint8_t>(y, x) != b.at<uint8_t>(y, x))
+        return "at (" + std::to_string(x) + ", " + std::to_string(y) +
+               "): " + std::to_string(a.at<uint8_t>(y, x)) + " vs " +
+               std::to_string(b.at<uint8_t>(y, x));
+  return "";
+}
+
+// OpenCV's INTER_LINEAR_EXACT tap computation in double arithmetic (softdouble is IEEE
+// double): scale = 1 / (D / S), f = scale * (d + 0.5) - 0.5, weight = cvRound(frac * 256).
+ResizeTap OpenCvTap(int src, int dst, int d) {
+  const double scale = 1.0 / (double(dst) / src);
+  const double f = scale * (double(d) + 0.5) - 0.5;
+  int s = int(std::floor(f));
+  if (s >= src - 1) return {src - 1, 0};
+  int q = int(std::nearbyint((f - s) * 256.0));
+  if (q == 256) {
+    ++s;
+    q = 0;
+  }
+  if (s >= src - 1) return {src - 1, 0};
+  return {s, q};
+}
+
+TEST(ResizeTap, MatchesOpenCvRuleOnEveryLevelChain) {
+  int64_t checked = 0;
+  for (int extent = kpa::kMinWidth; extent <= kpa::kMaxWidth; ++extent) {
+    for (int k = 1; k < kpa::kMaxLevels; ++k) {
+      const int src = kpa::LevelExtent(extent, k - 1), dst = kpa::LevelExtent(extent, k);
+      for (int d = 0; d < dst; ++d, ++checked) {
+        const ResizeTap a = ResizeTapOf(src, dst, d), b = OpenCvTap(src, dst, d);
+        ASSERT_TRUE(a.s == b.s && a.q == b.q)
+            << "extent " << extent << " level " << k << " (" << src << " -> " << dst << ") d " << d
+            << ": integer rule " << a.s << "/" << a.q << ", OpenCV " << b.s << "/" << b.q;
+      }
+    }
+  }
+  EXPECT_GT(checked, 6000000);
+}
+
+TEST(Downscale, EqualsResizeLinearExactOnEveryLevel) {
+  for (const auto& [name, frame] : Frames()) {
+    ASSERT_FALSE(frame.empty()) << name;
+    cv::Mat prev = frame;
+    for (int k = 1; k < kpa::kMaxLevels; ++k) {
+      const int w = kpa::LevelExtent(frame.cols, k), h = kpa::LevelExtent(frame.rows, k);
+      cv::Mat want;
+      cv::resize(prev, want, cv::Size(w, h), 0, 0, cv::INTER_LINEAR_EXACT);
+      auto down = std::make_unique<Downscaler>();
+      down->Configure(prev.cols, prev.rows, w, h);
+      cv::Mat got(h, w, CV_8UC1, cv::Scalar(0));
+      int rows_out = 0;
+      for (int y = 0; y < prev.rows; ++y) {
+        uint8_t line[kMaxWidth];
+        int row = -1;
+        if (down->PushLine(prev.ptr<uint8_t>(y), line, &row)) {
+          ASSERT_EQ(row, rows_out) << name << " level " << k;
+          std::copy(line, line + w, got.ptr<uint8_t>(row));
+          ++rows_out;
+        }
+      }
+      ASSERT_EQ(rows_out, h) << name << " level " << k;
+      const std::string diff = FirstDiff(got, want);
+      ASSERT_EQ(diff, "") << name << " level " << k << " " << w << "x" << h;
+      prev = want;
+    }
+  }
+}
+
+using Corner = std::tuple<int, int, int>;  // (x, y, score)
+
+void CollectCorner(void* ctx, int x, int y, int score) {
+  static_cast<std::set<Corner>*>(ctx)->insert({x, y, score});
+}
+
+uint32_t CandidateBoundFor(int w, int h) {
+  return uint32_t((std::max(0, w - 2 * kBorder) + 1) / 2) *
+         uint32_t((std::max(0, h - 2 * kBorder) + 1) / 2);
+}
+
+// Runs one level unit over an image; returns the NMS survivors (before the border drop) and
+// the blurred image it wrote.
+std::set<Corner> RunLevel(const cv::Mat& img, int threshold, cv::Mat* blurred,
+                          uint32_t* after_border = nullptr, bool blur = true) {
+  auto unit = std::make_unique<LevelUnit>();
+  cv::Mat image(img.size(), CV_8UC1, cv::Scalar(0));
+  blurred->create(img.size(), CV_8UC1);
+  std::vector<uint32_t> cand(CandidateBoundFor(img.cols, img.rows) + 1);
+  LevelPorts p;
+  p.image = image.data;
+  p.blurred = blur ? blurred->data : nullptr;
+  p.cand = cand.data();
+  p.capacity = uint32_t(cand.size());
+  unit->Configure(img.cols, img.rows, threshold, p);
+  std::set<Corner> corners;
+  unit->SetNmsSink(CollectCorner, &corners);
+  for (int y = 0; y < img.rows; ++y) unit->PushLine(img.ptr<uint8_t>(y));
+  unit->Finish();
+  EXPECT_EQ(FirstDiff(image, img), "") << "level image written to memory";
+  if (after_border) *after_border = unit->Count();
+  return corners;
+}
+
+TEST(FastNms, EqualsCvFast) {
+  for (const auto& [name, frame] : Frames()) {
+    for (int t : {5, 20, 60}) {
+      std::vector<cv::KeyPoint> kps;
+      cv::FAST(frame, kps, t, true);
+      std::set<Corner> want;
+      for (const cv::KeyPoint& k : kps)
+        want.insert({cvRound(k.pt.x), cvRound(k.pt.y), cvRound(k.response)});
+      cv::Mat blurred;
+      uint32_t inside = 0;
+      const std::set<Corner> got = RunLevel(frame, t, &blurred, &inside, false);
+      ASSERT_EQ(got.size(), want.size()) << name << " t " << t;
+      auto g = got.begin();
+      for (auto w = want.begin(); w != want.end(); ++w, ++g)
+        ASSERT_EQ(*g, *w) << name << " t " << t << ": first differing corner (x, y, score)";
+      // The border drop counts exactly the corners runByImageBorder keeps.
+      std::vector<cv::KeyPoint> border = kps;
+      cv::KeyPointsFilter::runByImageBorder(border, frame.size(), kBorder);
+      EXPECT_EQ(inside, border.size()) << name << " t " << t;
+      EXPECT_LE(inside, CandidateBoundFor(frame.cols, frame.rows)) << name;
+    }
+  }
+}
+
+// ORB's blur: GaussianBlur(7x7, 2, BORDER_REFLECT_101) in place on the level inside a
+// 32-pixel REFLECT_101 border of a larger buffer (a submatrix, so OpenCV's float path).
+cv::Mat OrbBlur(const cv::Mat& level) {
+  cv::Mat buffer;
+  cv::copyMakeBorder(level, buffer, 32, 32, 32, 32, cv::BORDER_REFLECT_101);
+  cv::Mat inner = buffer(cv::Rect(32, 32, level.cols, level.rows));
+  cv::GaussianBlur(inner, inner, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+  return inner.clone();
+}
+
+TEST(Blur, EqualsOrbsGaussianBlurOnTheInterior) {
+  for (const auto& [name, frame] : Frames()) {
+    cv::Mat got;
+    RunLevel(frame, 20, &got);
+    const cv::Mat want = OrbBlur(frame);
+    // The contract needs the interior; the unit reflects the border as ORB's buffer does, so
+    // the whole image is compared too.
+    EXPECT_EQ(FirstDiff(got, want, kBlurRadius), "") << name << " interior";
+    EXPECT_EQ(FirstDiff(got, want), "") << name << " whole image";
+    EXPECT_EQ(FirstDiff(got, golden::DescriptorImage(frame)), "") << name << " vs golden";
+  }
+}
+
+TEST(Blur, GeneratedTapsAreOpenCvsFloatKernel) {
+  const cv::Mat k = cv::getGaussianKernel(7, 2, CV_32F);
+  for (int i = 0; i < kBlurTaps; ++i) {
+    const float f = k.at<float>(i);
+    EXPECT_EQ(std::ldexp(double(kpa::tables::kBlurFloatGrid27[i]), -27), double(f)) << i;
+    uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    EXPECT_EQ(kpa::tables::kBlurFloatBits[i], bits) << i;
+  }
+}
+
+TEST(Blur, RoundToSingleIsFloatRounding) {
+  std::mt19937_64 rng(51);
+  for (int i = 0; i < 200000; ++i) {
+    const int bits = 1 + int(rng() % 62);
+    const uint64_t v = rng() >> (64 - bits);
+    // A value on the grid 2^-40, rounded by the hardware rule and by the FPU.
+    const double exact = std::ldexp(double(v >> 11), -29) + std::ldexp(double(v & 2047), -40);
+    if (bits > 53) continue;  // the double itself must hold v exactly
+    const float want = float(exact);
+    ASSERT_EQ(std::ldexp(double(RoundToSingle(v)), -40), double(want)) << v;
+  }
+}
+
+// ORB's moments (ICAngles): the centre row, then row pairs +-v over u_max[v], written here
+// from the description of the algorithm.
+void OrbMoments(const cv::Mat& img, int x, int y, int32_t* m10, int32_t* m01) {
+  int umax[kpa::kHalfPatch + 2];
+  kpa::PatchRowHalfWidths(umax);
+  int a = 0, b = 0;
+  for (int u = -kHalfPatch; u <= kHalfPatch; ++u) a += u * img.at<uint8_t>(y, x + u);
+  for (int v = 1; v <= kHalfPatch; ++v) {
+    int vsum = 0;
+    for (int u = -umax[v]; u <= umax[v]; ++u) {
+      const int p = img.at<uint8_t>(y + v, x + u), m = img.at<uint8_t>(y - v, x + u);
+      vsum += p - m;
+      a += u * (p + m);
+    }
+    b += v * vsum;
+  }
+  *m10 = a;
+  *m01 = b;
+}
+
+TEST(Moments, EqualOrbIntegerMoments) {
+  std::mt19937 rng(31);
+  for (const auto& [name, frame] : Frames()) {
+    std::uniform_int_distribution<int> xs(kBorder, frame.cols - kBorder - 1),
+        ys(kBorder, frame.rows - kBorder - 1);
+    for (int i = 0; i < 300; ++i) {
+      const int x = xs(rng), y = ys(rng);
+      uint8_t patch[kPatchSide][kPatchSide];
+      for (int r = 0; r < kPatchSide; ++r)
+        for (int c = 0; c < kPatchSide; ++c)
+          patch[r][c] = frame.at<uint8_t>(y - kHalfPatch + r, x - kHalfPatch + c);
+      const Moments m = PatchMoments(patch);
+      int32_t m10, m01;
+      OrbMoments(frame, x, y, &m10, &m01);
+      ASSERT_EQ(m.m10, m10) << name << " at (" << x << ", " << y << ")";
+      ASSERT_EQ(m.m01, m01) << name << " at (" << x << ", " << y << ")";
+    }
+  }
+}
+
+TEST(Describe, EqualsOrbComputeAtBinnedAngles) {
+  // The golden model's descriptors come from cv::ORB::compute with angle = bin * 360 / B.
+  for (const auto& [name, frame] : Frames()) {
+    for (int bins : {64, 32}) {
+      Params p;
+      p.bins = bins;
+      p.features = 300;
+      const golden::Result g = golden::Run(frame, p);
+      ASSERT_EQ(g.descriptors.rows, int(g.kept.size())) << name;
+      for (size_t i = 0; i < g.kept.size(); ++i) {
+        const golden::Keypoint& k = g.kept[i];
+        const cv::Mat& level = g.levels[k.level];
+        const cv::Mat blurred = OrbBlur(level);
+        Record rec;
+        DescribeKeypoint(level.data, blurred.data, level.cols, k.x, k.y, bins, &rec);
+        ASSERT_EQ(rec.m10, k.m10) << name << " keypoint " << i;
+        ASSERT_EQ(rec.m01, k.m01) << name << " keypoint " << i;
+        ASSERT_EQ(rec.bin, k.bin) << name << " bins " << bins << " keypoint " << i;
+        for (int b = 0; b < kpa::kDescriptorBytes; ++b)
+          ASSERT_EQ(int(rec.desc[b]), int(g.descriptors.at<uint8_t>(int(i), b)))
+              << name << " bins " << bins << " keypoint " << i << " (level " << k.level << ", "
+              << k.x << ", " << k.y << ", bin " << k.bin << ") byte " << b;
+      }
+    }
+  }
+}
+
+// Bin b of 32 is the float angle of bin 2b of 64, so hardware needs the 64-bin table only.
+TEST(Tables, ThirtyTwoBinPatternIsTheEvenBinsOfTheSixtyFourBinPattern) {
+  for (int b = 0; b < 32; ++b)
+    for (int i = 0; i < kpa::kPatternPoints; ++i)
+      for (int c = 0; c < 2; ++c)
+        ASSERT_EQ(kpa::tables::kRotatedPattern32[b][i][c],
+                  kpa::tables::kRotatedPattern64[2 * b][i][c])
+            << "bin " << b << " point " << i;
+}
+
+TEST(Select, CutoffKeepsWhatRetainBestKeeps) {
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = int(rng() % 600);
+    const int spread = 1 + int(rng() % 255);  // few distinct scores: many ties
+    std::vector<cv::KeyPoint> kps;
+    ScoreHistogram hist;
+    hist.Clear();
+    for (int i = 0; i < n; ++i) {
+      const int s = 1 + int(rng() % spread);
+      kps.emplace_back(cv::Point2f(float(i), 0.f), 7.f, -1.f, float(s));
+      hist.Add(s);
+    }
+    const int wanted = int(rng() % 700);
+    std::vector<cv::KeyPoint> kept = kps;
+    cv::KeyPointsFilter::retainBest(kept, wanted);
+    uint32_t count = 0;
+    const int cutoff = hist.Cutoff(uint32_t(wanted), &count);
+    size_t at_or_above = 0;
+    for (const cv::KeyPoint& k : kps) at_or_above += (k.response >= cutoff);
+    ASSERT_EQ(at_or_above, kept.size()) << "n " << n << " wanted " << wanted;
+    ASSERT_EQ(count, kept.size()) << "n " << n << " wanted " << wanted;
+    for (const cv::KeyPoint& k : kept) ASSERT_GE(k.response, cutoff);
+  }
+}
+
+TEST(StreamDeathTest, FailsLoudlyOnOverflowAndOnEmptyRead) {
+  auto overflow = [] {
+    Stream<int, 2> s("two");
+    s.write(1);
+    s.write(2);
+    s.write(3);
+  };
+  EXPECT_DEATH(overflow(), "write to a full stream \\(stream 'two'\\)");
+  auto underflow = [] {
+    Stream<int, 4> s("four");
+    s.write(1);
+    (void)s.read();
+    (void)s.read();
+  };
+  EXPECT_DEATH(underflow(), "read from an empty stream \\(stream 'four'\\)");
+  Stream<int, 3> s("fifo");
+  for (int round = 0; round < 5; ++round) {
+    s.write(round);
+    s.write(round + 10);
+    EXPECT_EQ(s.read(), round);
+    EXPECT_EQ(s.read(), round + 10);
+  }
+  EXPECT_TRUE(s.empty());
+}
+
+}  // namespace
+}  // namespace kpa::hls
