@@ -300,25 +300,36 @@ Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const Features& f
                       " px): depth needs the camera to translate between the frames");
     }
   }
-  if (options.method == Method::kFundamental) {
+  // Planar scene: one homography explains (nearly) all inliers to within the noise (3 robust
+  // standard deviations of the epipolar residuals, at least 0.1 px). The 8-point F is then not
+  // determined; an essential matrix is, but two relative poses (and two planes) explain the
+  // matches equally (MVG section 13.1 / Longuet-Higgins 1986), so either way the depth is not.
+  if (options.method != Method::kKnownPose) {
     std::vector<Eigen::Vector2d> h1, h2;
+    std::vector<double> se;
     for (int i = 0; i < n; ++i)
       if (inl[i]) {
         h1.push_back(x1[i]);
         h2.push_back(x2[i]);
+        se.push_back(std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])));
       }
     geometry::HomographyEstimator hest(h1, h2);
+    geometry::RansacOptions hro = ro;
+    hro.threshold = std::min(ro.threshold, std::max(0.1, 3 * 1.4826 * Percentile(se, 0.5)));
     Eigen::Matrix3d H;
     std::vector<bool> hin;
     geometry::RansacReport hr;
-    geometry::Ransac(hest, ro, &H, &hin, &hr);
+    geometry::Ransac(hest, hro, &H, &hin, &hr);
     const int hcount = int(std::count(hin.begin(), hin.end(), true));
     if (hr.success && hcount > options.planar_ratio * inliers)
       return fail(Status::kPlanarDegenerate,
                   "one homography explains " + std::to_string(hcount) + " of the " +
-                      std::to_string(inliers) +
-                      " inliers: the scene is (near-)planar and the 8-point fundamental "
-                      "matrix is not determined; use --method essential");
+                      std::to_string(inliers) + " inliers to " + Fmt(hro.threshold) +
+                      " px: the scene is (near-)planar, " +
+                      (options.method == Method::kFundamental
+                           ? std::string("the 8-point fundamental matrix is not determined")
+                           : std::string("two relative poses explain it equally")) +
+                      "; give the relative pose (--pose) or frames with depth variation");
   }
   auto t4 = Clock::now();
   res.ms.emplace_back("pose", Ms(t3, t4));

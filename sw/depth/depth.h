@@ -35,7 +35,8 @@ enum class Status {
   kNoParallax,        // the frames show no motion
   kPureRotation,      // the motion is a rotation: nothing to triangulate
   kTooFewMatches,     // too few matches (or surviving points) for the pose or the depth
-  kPlanarDegenerate,  // 8-point path on a (near-)planar scene: F is not determined
+  kPlanarDegenerate,  // (near-)planar scene: F not determined (8-point path), two poses
+                      // equally good (5-point path)
   kSizeMismatch,      // the two frames differ in size
   kBadCalibration,    // calibration unreadable, invalid or for another image size
   kBadInput,          // unreadable frame, invalid options
