@@ -47,6 +47,35 @@ inline uint32_t LevelImagesBytes(const Regs& regs) {
 // hardware sets kFlagBadRegs, consumes nothing and writes nothing.
 bool RegsValid(const Regs& regs);
 
+#ifndef __SYNTHESIS__
+// Driver-side register values for a width x height frame: level sizes by kpa::LevelExtent and
+// n_k by kpa::SplitFeatures (ORB's float rules, computed on the host); capacities left 0.
+inline Regs MakeRegs(int width, int height, const Params& params) {
+  Regs r;
+  r.width = uint16_t(width);
+  r.height = uint16_t(height);
+  r.levels = uint8_t(params.levels);
+  r.threshold = uint8_t(params.threshold);
+  r.bins = uint8_t(params.bins);
+  int per_level[kMaxLevels];
+  kpa::SplitFeatures(params.features, params.levels, per_level);
+  for (int k = 0; k < params.levels && k < kMaxLevels; ++k) {
+    r.level_width[k] = uint16_t(kpa::LevelExtent(width, k));
+    r.level_height[k] = uint16_t(kpa::LevelExtent(height, k));
+    r.level_features[k] = uint16_t(per_level[k]);
+  }
+  return r;
+}
+
+// The most candidates a w x h level can have after the border drop: NMS keeps at most one
+// pixel of every 2x2 block. A cand_capacity of CandidateBound(level 0) never overflows.
+inline uint32_t CandidateBound(int w, int h) {
+  const int iw = w - 2 * kBorder, ih = h - 2 * kBorder;
+  if (iw <= 0 || ih <= 0) return 0;
+  return uint32_t((iw + 1) / 2) * uint32_t((ih + 1) / 2);
+}
+#endif  // __SYNTHESIS__
+
 void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint8_t* blur_mem,
                uint32_t* cand_mem, uint64_t* out_mem, Status* status);
 

@@ -1,5 +1,6 @@
 // The backend registry and the golden backend.
 #include "sw/driver/backend.h"
+#include "sw/driver/csim_backend.h"
 
 #include <functional>
 #include <stdexcept>
@@ -33,6 +34,7 @@ struct Entry {
 const std::vector<Entry>& Registry() {
   static const std::vector<Entry> backends = {
       {"golden", [] { return std::make_unique<GoldenBackend>(); }},
+      {"csim", [] { return MakeCsimBackend(); }},
   };
   return backends;
 }

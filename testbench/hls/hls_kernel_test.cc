@@ -213,7 +213,7 @@ TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
 }
 
 TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
-  const Regs good = test::MakeRegs(64, 48, MakeParams(20, 2, 100, 64));
+  const Regs good = MakeRegs(64, 48, MakeParams(20, 2, 100, 64));
   std::vector<Regs> bad(6, good);
   bad[0].levels = 0;
   bad[1].levels = 9;

@@ -4,28 +4,6 @@
 
 namespace kpa::hls::test {
 
-Regs MakeRegs(int width, int height, const Params& params) {
-  Regs r;
-  r.width = uint16_t(width);
-  r.height = uint16_t(height);
-  r.levels = uint8_t(params.levels);
-  r.threshold = uint8_t(params.threshold);
-  r.bins = uint8_t(params.bins);
-  int per_level[kpa::kMaxLevels];
-  kpa::SplitFeatures(params.features, params.levels, per_level);
-  for (int k = 0; k < params.levels; ++k) {
-    r.level_width[k] = uint16_t(kpa::LevelExtent(width, k));
-    r.level_height[k] = uint16_t(kpa::LevelExtent(height, k));
-    r.level_features[k] = uint16_t(per_level[k]);
-  }
-  return r;
-}
-
-uint32_t CandidateBound(int w, int h) {
-  const int iw = std::max(0, w - 2 * kBorder), ih = std::max(0, h - 2 * kBorder);
-  return uint32_t((iw + 1) / 2) * uint32_t((ih + 1) / 2);
-}
-
 RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions& options) {
   CV_Assert(grey.type() == CV_8UC1);
   RunOutput out;
@@ -43,7 +21,8 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
   const uint32_t image_bytes = LevelImagesBytes(r);
   std::vector<uint8_t> level_mem(image_bytes), blur_mem(image_bytes);
   std::vector<uint32_t> cand_mem(size_t(r.cand_capacity) * params.levels + 1);
-  std::vector<uint64_t> out_mem(size_t(r.out_capacity) * kRecordWords + 1);
+  // Not zero-filled, as host memory would not be: only what the kernel writes is read.
+  std::unique_ptr<uint64_t[]> out_mem(new uint64_t[size_t(r.out_capacity) * kRecordWords + 1]);
 
   auto in = std::make_unique<FrameStream>("frame");
   for (int y = 0; y < grey.rows; ++y)
@@ -54,7 +33,7 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
       p.last = (x == grey.cols - 1) && !(options.drop_tlast && y == 1);
       in->write(p);
     }
-  kpa_accel(*in, r, level_mem.data(), blur_mem.data(), cand_mem.data(), out_mem.data(),
+  kpa_accel(*in, r, level_mem.data(), blur_mem.data(), cand_mem.data(), out_mem.get(),
             &out.status);
 
   for (uint32_t i = 0; i < out.status.out_count && i < r.out_capacity; ++i)

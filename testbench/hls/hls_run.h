@@ -15,15 +15,9 @@
 
 namespace kpa::hls::test {
 
-// Registers for a width x height frame (driver-side computation of sizes and n_k).
-Regs MakeRegs(int width, int height, const Params& params);
-
-// The most NMS survivors a level can hold after the border drop: one per 2x2 block.
-uint32_t CandidateBound(int w, int h);
-
 struct RunOptions {
-  int64_t out_capacity = -1;   // records; -1: the sum of the levels' candidate bounds
-  int64_t cand_capacity = -1;  // per level; -1: the level-0 candidate bound
+  int64_t out_capacity = -1;   // records; -1: the sum of the levels' CandidateBound
+  int64_t cand_capacity = -1;  // per level; -1: CandidateBound of level 0
   bool drop_tlast = false;     // send a malformed stream (no tlast on line 1)
 };
 

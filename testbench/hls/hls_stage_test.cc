@@ -25,6 +25,7 @@
 #include "hls/kpa_pyramid.h"
 #include "hls/kpa_select.h"
 #include "hls/kpa_stream.h"
+#include "hls/kpa_top.h"
 #include "testbench/common/testutil.h"
 
 namespace kpa::hls {
@@ -117,11 +118,6 @@ void CollectCorner(void* ctx, int x, int y, int score) {
   static_cast<std::set<Corner>*>(ctx)->insert({x, y, score});
 }
 
-uint32_t CandidateBoundFor(int w, int h) {
-  return uint32_t((std::max(0, w - 2 * kBorder) + 1) / 2) *
-         uint32_t((std::max(0, h - 2 * kBorder) + 1) / 2);
-}
-
 // Runs one level unit over an image; returns the NMS survivors (before the border drop) and
 // the blurred image it wrote.
 std::set<Corner> RunLevel(const cv::Mat& img, int threshold, cv::Mat* blurred,
@@ -129,7 +125,7 @@ std::set<Corner> RunLevel(const cv::Mat& img, int threshold, cv::Mat* blurred,
   auto unit = std::make_unique<LevelUnit>();
   cv::Mat image(img.size(), CV_8UC1, cv::Scalar(0));
   blurred->create(img.size(), CV_8UC1);
-  std::vector<uint32_t> cand(CandidateBoundFor(img.cols, img.rows) + 1);
+  std::vector<uint32_t> cand(CandidateBound(img.cols, img.rows) + 1);
   LevelPorts p;
   p.image = image.data;
   p.blurred = blur ? blurred->data : nullptr;
@@ -164,7 +160,7 @@ TEST(FastNms, EqualsCvFast) {
       std::vector<cv::KeyPoint> border = kps;
       cv::KeyPointsFilter::runByImageBorder(border, frame.size(), kBorder);
       EXPECT_EQ(inside, border.size()) << name << " t " << t;
-      EXPECT_LE(inside, CandidateBoundFor(frame.cols, frame.rows)) << name;
+      EXPECT_LE(inside, CandidateBound(frame.cols, frame.rows)) << name;
     }
   }
 }
