@@ -45,7 +45,8 @@ struct Result {
 };
 
 // Runs the contract on an 8-bit single-channel frame. Throws std::invalid_argument with a
-// message a user can act on when the frame or the parameters are outside what is allowed.
+// message a user can act on when the frame or the parameters are outside what is allowed, and
+// std::logic_error if cv::ORB::compute drops or reorders a kept keypoint (it never has).
 Result Run(const cv::Mat& grey, const Params& params);
 
 // The keypoint as cv::ORB writes it: pt in level-0 coordinates (x * layerScale), octave =
