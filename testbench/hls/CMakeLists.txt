@@ -17,3 +17,11 @@ add_test(NAME check_hls_subset
 add_test(NAME check_hls_subset_self_test
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-hls-subset --self-test)
 set_tests_properties(check_hls_subset check_hls_subset_self_test PROPERTIES LABELS hls)
+
+# The csim backend through the driver and the CLI.
+add_executable(csim_backend_test csim_backend_test.cc)
+target_link_libraries(csim_backend_test PRIVATE kpa_driver kpa_testutil GTest::gtest_main
+                      kpa_warnings)
+target_compile_definitions(csim_backend_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
+add_dependencies(csim_backend_test kpaccel)
+gtest_discover_tests(csim_backend_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hls)
