@@ -15,9 +15,10 @@
 // lies on a fixed grid finer than its float ulp, so fl() is "keep the 24 leading bits, round
 // half to even". Row values use the grid 2^-27 (f_i = F_i * 2^-27, F_i < 2^25 from the table
 // generator; r < 2^35); column products and sums the grid 2^-54 (< 2^62). Hardware: one
-// 8x25-bit product, a 36-bit adder and a leading-one detector + rounder per tap; the unit reads
-// the FAST unit's 7-line ring (no line buffer of its own). Borders are reflected (REFLECT_101);
-// only the interior matters to BRIEF, whose samples stay >= 12 px from a level border.
+// 8x25-bit product, a 36-bit adder and a leading-one detector + rounder per tap. The row pass
+// runs on each line as it arrives; the unit keeps 6 lines of row values (28 bits each) for the
+// column pass. Borders are reflected (REFLECT_101); only the interior matters to BRIEF, whose
+// samples stay >= 12 px from a level border.
 #pragma once
 
 #include <cstdint>
@@ -56,36 +57,34 @@ inline uint64_t RoundToSingle(uint64_t v) {
   return q << shift;
 }
 
-// Horizontal float pass at (x, row), value on the grid 2^-27.
-template <int Rows, int MaxWidth>
-inline uint64_t BlurRowAt(const LineRing<uint8_t, Rows, MaxWidth>& ring, int x, int row, int w) {
-#pragma HLS INLINE
-  uint64_t r = 0;  // u35, grid 2^-27
-blur_h:
-  for (int i = 0; i < kBlurTaps; ++i) {
+// Row pass of one line as it arrives: r[x] on the grid 2^-27 (u35; stored in hardware as a
+// float of 24 mantissa and 4 exponent bits, exact, since 2^-5 < r < 2^8 or r = 0).
+inline void BlurRowPass(const uint8_t* line, int w, uint64_t* out) {
+blur_row_pass:
+  for (int x = 0; x < kMaxWidth; ++x) {
+#pragma HLS PIPELINE II = 1
+    if (x < w) {
+      uint64_t r = 0;
+    blur_h:
+      for (int i = 0; i < kBlurTaps; ++i) {
 #pragma HLS UNROLL
-    const int col = Reflect101(x + i - kBlurRadius, w);
-    r = RoundToSingle(r + uint64_t(ring.At(row, col)) * kpa::tables::kBlurFloatGrid27[i]);
+        const int col = Reflect101(x + i - kBlurRadius, w);
+        r = RoundToSingle(r + uint64_t(line[col]) * kpa::tables::kBlurFloatGrid27[i]);
+      }
+      out[x] = r;
+    }
   }
-  return r;
 }
 
-// Blurred value at (x, y) of a w x h image held in `ring` (rows reflected into [0, h) must be
-// in the ring).
-template <int Rows, int MaxWidth>
-inline uint8_t BlurAt(const LineRing<uint8_t, Rows, MaxWidth>& ring, int x, int y, int w, int h) {
+// Column pass at column x from the row values of rows y-3..y+3 (rows[j] = row y+j-3,
+// reflected at the frame edges).
+inline uint8_t BlurColumn(const uint64_t* const rows[kBlurTaps], int x) {
 #pragma HLS INLINE
-  uint64_t r[kBlurTaps];  // row values of rows y-3..y+3, grid 2^-27
-blur_rows:
-  for (int j = 0; j < kBlurTaps; ++j) {
-#pragma HLS UNROLL
-    r[j] = BlurRowAt(ring, x, Reflect101(y + j - kBlurRadius, h), w);
-  }
-  uint64_t s = RoundToSingle(r[kBlurRadius] * kpa::tables::kBlurFloatGrid27[kBlurRadius]);
+  uint64_t s = RoundToSingle(rows[kBlurRadius][x] * kpa::tables::kBlurFloatGrid27[kBlurRadius]);
 blur_v:
   for (int k = 1; k <= kBlurRadius; ++k) {
 #pragma HLS UNROLL
-    const uint64_t pair = RoundToSingle(r[kBlurRadius + k] + r[kBlurRadius - k]);  // 2^-27
+    const uint64_t pair = RoundToSingle(rows[kBlurRadius + k][x] + rows[kBlurRadius - k][x]);
     s = RoundToSingle(s + pair * kpa::tables::kBlurFloatGrid27[kBlurRadius + k]);  // 2^-54
   }
   uint64_t q = s >> 54;  // round half to even, saturate
@@ -94,14 +93,18 @@ blur_v:
   return q > 255 ? uint8_t(255) : uint8_t(q);
 }
 
-// One blurred line y of a w x h image.
+// Blurred line y of a w x h image from the ring of row-pass lines (the rows reflected into
+// [0, h) around y must be in the ring).
 template <int Rows, int MaxWidth>
-inline void BlurLine(const LineRing<uint8_t, Rows, MaxWidth>& ring, int y, int w, int h,
+inline void BlurLine(const LineRing<uint64_t, Rows, MaxWidth>& ring, int y, int w, int h,
                      uint8_t* out) {
+  const uint64_t* rows[kBlurTaps];
+blur_rows:
+  for (int j = 0; j < kBlurTaps; ++j) rows[j] = ring.Row(Reflect101(y + j - kBlurRadius, h));
 blur_line:
   for (int x = 0; x < MaxWidth; ++x) {
 #pragma HLS PIPELINE II = 1
-    if (x < w) out[x] = BlurAt(ring, x, y, w, h);
+    if (x < w) out[x] = BlurColumn(rows, x);
   }
 }
 

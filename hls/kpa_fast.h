@@ -21,16 +21,34 @@ namespace kpa::hls {
 constexpr int kCircleDx[16] = {0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3, -3, -3, -2, -1};
 constexpr int kCircleDy[16] = {-3, -3, -2, -1, 0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3};
 
-// Score of the window's centre at threshold t (0 when not a corner).
+// Whether a 16-bit circular mask has 9 consecutive ones.
+inline bool NineInARow(uint32_t mask) {
+#pragma HLS INLINE
+  uint32_t run = mask | (mask << 16);  // the circle unrolled twice, bit i+16 = bit i
+  uint32_t all = run;
+fast_run:
+  for (int k = 1; k < 9; ++k) {
+#pragma HLS UNROLL
+    all &= run >> k;
+  }
+  return (all & 0xffffu) != 0;
+}
+
+// Score of the window's centre at threshold t (0 when not a corner). The corner test (two
+// 16-bit masks, d > t and d < -t) gates the arc search; hardware evaluates both in parallel.
 inline uint8_t FastScore(const Window<uint8_t, kFastWindow>& w, int t) {
 #pragma HLS INLINE
   const int c = w.win[3][3];
-  int d[16];  // s9
+  int d[16];                          // s9
+  uint32_t darker = 0, brighter = 0;  // u16 masks: ring pixel darker / brighter than c -+ t
 fast_ring:
   for (int i = 0; i < 16; ++i) {
 #pragma HLS UNROLL
     d[i] = c - int(w.win[3 + kCircleDy[i]][3 + kCircleDx[i]]);
+    if (d[i] > t) darker |= 1u << i;
+    if (d[i] < -t) brighter |= 1u << i;
   }
+  if (!NineInARow(darker) && !NineInARow(brighter)) return 0;
   int best = 0;  // s9, the best arc margin
 fast_arcs:
   for (int a = 0; a < 16; ++a) {

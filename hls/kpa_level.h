@@ -1,12 +1,12 @@
 // The per-level streaming unit of the detect pass: one a level, fed its level's lines in
-// order. It holds the 7-line pixel ring shared by FAST and the blur, a 3-line score ring for
-// NMS, and the level's score histogram; it writes the unblurred and the blurred line to the
-// level images in memory and appends candidates (after the border drop) to the level's
+// order. It holds the 7-line pixel ring of FAST, a 3-line score ring for NMS, a 7-line ring of
+// blur row values, and the level's score histogram; it writes the unblurred and the blurred line to
+// the level images in memory and appends candidates (after the border drop) to the level's
 // candidate region, counting what does not fit.
 //
-// Line timing (line y has just arrived): FAST scores line y-3, NMS decides line y-4, the blur
-// writes line y-3. Finish() flushes the last lines after the frame (NMS of h-4, blur of
-// h-3..h-1, with REFLECT_101 rows).
+// Line timing (line y has just arrived): the blur row pass runs on line y, FAST scores line
+// y-3, NMS decides line y-4, the blur writes line y-3. Finish() flushes the last lines after the
+// frame (NMS of h-4, blur of h-3..h-1, with REFLECT_101 rows).
 #pragma once
 
 #include <cstdint>
@@ -52,6 +52,7 @@ class LevelUnit {
         ports_.image[y * w_ + x] = line[x];
       }
     }
+    if (ports_.blurred != nullptr) BlurRowPass(line, w_, blur_rows_.Row(y));
     if (y >= 2 * kpa::kFastRadius) ScoreLine(y - kpa::kFastRadius);
     if (y >= 2 * kpa::kFastRadius + 1) NmsLine(y - kpa::kFastRadius - 1);
     if (y >= kBlurRadius) BlurOut(y - kBlurRadius);
@@ -97,6 +98,9 @@ class LevelUnit {
  private:
   void ScoreLine(int y) {
     uint8_t* out = scores_.Row(y);
+    const uint8_t* rows[kFastWindow];
+  fast_rows:
+    for (int r = 0; r < kFastWindow; ++r) rows[r] = ring_.Row(y - kpa::kFastRadius + r);
   fast_line:
     for (int x = 0; x < kMaxWidth; ++x) {
 #pragma HLS PIPELINE II = 1
@@ -105,7 +109,7 @@ class LevelUnit {
         if (x >= kpa::kFastRadius && x < w_ - kpa::kFastRadius && y >= kpa::kFastRadius &&
             y < h_ - kpa::kFastRadius) {
           Window<uint8_t, kFastWindow> win;
-          LoadWindow(ring_, x, y, &win);
+          LoadWindow<uint8_t, kFastWindow>(rows, x, &win);
           s = FastScore(win, t_);
         }
         out[x] = s;
@@ -149,12 +153,13 @@ class LevelUnit {
 
   void BlurOut(int y) {
     if (ports_.blurred == nullptr) return;
-    BlurLine(ring_, y, w_, h_, ports_.blurred + y * w_);
+    BlurLine(blur_rows_, y, w_, h_, ports_.blurred + y * w_);
   }
 
-  LineRing<uint8_t, kFastWindow, kMaxWidth> ring_;  // 7 x 1920 x u8
-  LineRing<uint8_t, kNmsLines, kMaxWidth> scores_;  // 3 x 1920 x u8
-  ScoreHistogram hist_;                             // 256 x u20
+  LineRing<uint8_t, kFastWindow, kMaxWidth> ring_;      // 7 x 1920 x u8
+  LineRing<uint8_t, kNmsLines, kMaxWidth> scores_;      // 3 x 1920 x u8
+  LineRing<uint64_t, kBlurTaps, kMaxWidth> blur_rows_;  // 7 x 1920 x u35 blur row values
+  ScoreHistogram hist_;                                 // 256 x u20
   int w_ = 0, h_ = 0, t_ = 0;
   LevelPorts ports_;
   int next_row_ = 0;

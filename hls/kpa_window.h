@@ -33,10 +33,11 @@ struct Window {
   T win[Side][Side];
 };
 
-// Copies the Side x Side window centred on (x, y) out of a ring; the rows y-Side/2..y+Side/2
-// must be in the ring and the columns inside the line.
-template <typename T, int Side, int Rows, int MaxWidth>
-inline void LoadWindow(const LineRing<T, Rows, MaxWidth>& ring, int x, int y, Window<T, Side>* w) {
+// Copies the Side x Side window centred on column x out of Side line pointers (rows[r] is
+// the line of window row r); the columns must be inside the lines. In hardware the window is
+// a shift register fed with one ring column a clock.
+template <typename T, int Side>
+inline void LoadWindow(const T* const rows[Side], int x, Window<T, Side>* w) {
   constexpr int kHalf = Side / 2;
 load_rows:
   for (int r = 0; r < Side; ++r) {
@@ -44,7 +45,7 @@ load_rows:
   load_cols:
     for (int c = 0; c < Side; ++c) {
 #pragma HLS UNROLL
-      w->win[r][c] = ring.At(y - kHalf + r, x - kHalf + c);
+      w->win[r][c] = rows[r][x - kHalf + c];
     }
   }
 }
