@@ -9,6 +9,8 @@ foreach(name hls_stage_test hls_kernel_test)
                         GTest::gtest_main kpa_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hls TIMEOUT 300)
 endforeach()
+add_dependencies(hls_stage_test kpa_tables)
+target_compile_definitions(hls_stage_test PRIVATE KPA_GENERATED_DIR="${PROJECT_BINARY_DIR}/generated")
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME check_hls_subset
@@ -25,3 +27,9 @@ target_link_libraries(csim_backend_test PRIVATE kpa_driver kpa_testutil GTest::g
 target_compile_definitions(csim_backend_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
 add_dependencies(csim_backend_test kpaccel)
 gtest_discover_tests(csim_backend_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hls)
+
+# C-sim speed (not a test): built by the `benchmarks` target.
+add_executable(hls_csim_bench EXCLUDE_FROM_ALL hls_csim_bench.cc)
+target_link_libraries(hls_csim_bench PRIVATE kpa_hls_run kpa_testutil benchmark::benchmark
+                      kpa_warnings)
+add_dependencies(benchmarks hls_csim_bench)
