@@ -14,5 +14,7 @@ namespace kpa::cli {
 
 int RunDetect(const std::vector<std::string>& args);
 int RunDemo(const std::vector<std::string>& args);
+int RunDepth(const std::vector<std::string>& args);
+int RunCalibrate(const std::vector<std::string>& args);
 
 }  // namespace kpa::cli

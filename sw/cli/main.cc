@@ -20,6 +20,9 @@ struct Command {
 // The commands, in the order `kpaccel --help` lists them.
 const Command kCommands[] = {
     {"detect", "keypoints and descriptors of one image, written as OpenCV YAML", RunDetect},
+    {"depth", "metric depth of the keypoints matched between two frames (or a video)", RunDepth},
+    {"calibrate", "camera intrinsics from chessboard views, written as OpenCV YAML",
+     RunCalibrate},
     {"demo", "run detect on a sample image and show what it found", RunDemo},
 };
 

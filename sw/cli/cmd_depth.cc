@@ -1,0 +1,371 @@
+// kpaccel depth: two frames of one moving camera (or every consecutive pair of a video) ->
+// metric depth of the matched keypoints (sw/depth).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "golden/constants.h"
+#include "sw/calib/calib.h"
+#include "sw/cli/args.h"
+#include "sw/cli/commands.h"
+#include "sw/depth/depth.h"
+#include "sw/depth/output.h"
+#include "sw/driver/backend.h"
+#include "sw/io/image.h"
+
+namespace kpa::cli {
+namespace {
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+CommandSpec DepthSpec() {
+  const depth::Options d;
+  CommandSpec spec;
+  spec.name = "depth";
+  spec.positional = "FRAME1 FRAME2";
+  spec.min_positional = 0;
+  spec.max_positional = 2;
+  spec.description =
+      "Metric depth of the keypoints matched between two frames of one moving camera.\n"
+      "Keypoints and descriptors come from the backend; matching is brute-force Hamming with\n"
+      "cross-check and one-to-one pairs; each pair is refined to sub-pixel by patch alignment\n"
+      "(pyramidal Lucas-Kanade, forward-backward checked); points are undistorted with the\n"
+      "calibration; the relative pose is estimated in RANSAC (5-point essential matrix, or the\n"
+      "normalized 8-point fundamental matrix then E = K^T F K), chosen by cheirality and\n"
+      "refined on the inliers, or given (--pose); points are triangulated (optimal:\n"
+      "Hartley-Sturm, or linear), those behind a camera, with reprojection error above " +
+      std::to_string(d.max_reprojection).substr(0, 3) +
+      " px or\n"
+      "parallax below " +
+      std::to_string(d.min_parallax_deg).substr(0, 4) +
+      " deg are dropped and counted; the translation is scaled to the baseline.\n"
+      "Writes DIR/points.csv (u1,v1,u2,v2,X,Y,Z,reprojection_px: pixels as measured, metres in\n"
+      "camera 1, x right, y down, z forward), DIR/points.ply, DIR/depth.png (frame 2, points\n"
+      "coloured by depth, colour bar in metres) and DIR/summary.json (status, counts at each\n"
+      "stage, R, t, scale, medians, milliseconds per stage).\n"
+      "With --video FILE instead of two frames: every consecutive pair, one row a pair in\n"
+      "DIR/pairs.csv, progress on stderr.";
+  spec.flags = {
+      {"calib", "FILE.yml",
+       "camera file (OpenCV sample layout: image_width, image_height, camera_matrix,\n"
+       "distortion_coefficients), as `kpaccel calibrate` writes it (required)"},
+      {"baseline", "METERS",
+       "distance the camera moved between the frames (required unless --pose/--poses)"},
+      {"pose", "FILE.yml",
+       "known relative pose instead of estimating it: YAML with R (3x3) and t (3x1, metres),\n"
+       "X2 = R X1 + t; with --baseline, t is rescaled to that length"},
+      {"video", "FILE", "a video: depth of every consecutive pair of frames"},
+      {"poses", "FILE",
+       "with --video: one camera-to-world pose a frame, 12 numbers a line (KITTI: 3x4 row-major)"},
+      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
+      {"features", "N", "keypoints a frame, 1..65535 (default 2000)"},
+      {"method", "NAME", "relative pose: essential (5-point, default) or fundamental (8-point)"},
+      {"triangulation", "NAME", "optimal (Hartley-Sturm, default) or linear (DLT)"},
+      {"subpixel", "on|off", "sub-pixel refinement of the matches (default on)"},
+      {"undistort", "WHAT",
+       "keypoints (default: undistort the matched points) or images (undistort the frames\n"
+       "before detection)"},
+      {"out", "DIR", "output folder, created if missing (required)"},
+  };
+  spec.footer =
+      "Exit status: 0 depth written (status ok); 1 an input or output failed (unreadable frame\n"
+      "or calibration: status bad_input / bad_calibration, frames of different sizes:\n"
+      "size_mismatch); 2 a wrong command line; 3 the geometry gives no depth (zero_baseline,\n"
+      "no_parallax, pure_rotation, too_few_matches, planar_degenerate); 4 depth written but\n"
+      "flagged low_parallax. summary.json names the status and says what to do.\n"
+      "example: kpaccel depth a.png b.png --calib camera.yml --baseline 0.1 --out depth-ab";
+  return spec;
+}
+
+double ParseDouble(const Args& args, const std::string& flag, double fallback) {
+  if (!args.Has(flag)) return fallback;
+  const std::string text = args.String(flag, "");
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    throw UsageError("--" + flag + " must be a number, got '" + text + "'");
+  return v;
+}
+
+geometry::RelativePose ReadPose(const std::string& path) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception&) {
+    throw std::runtime_error("pose " + path + ": not a readable OpenCV YAML file");
+  }
+  if (!fs.isOpened()) throw std::runtime_error("pose " + path + ": cannot open");
+  cv::Mat R, t;
+  fs["R"] >> R;
+  fs["t"] >> t;
+  if (R.rows != 3 || R.cols != 3 || t.total() != 3)
+    throw std::runtime_error("pose " + path + ": needs R (3x3) and t (3x1), X2 = R X1 + t");
+  R.convertTo(R, CV_64F);
+  t.convertTo(t, CV_64F);
+  geometry::RelativePose p;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.R(r, c) = R.at<double>(r, c);
+    p.t(r) = t.at<double>(r);
+  }
+  if (std::abs(p.R.determinant() - 1) > 1e-6 ||
+      (p.R.transpose() * p.R - Eigen::Matrix3d::Identity()).norm() > 1e-6)
+    throw std::runtime_error("pose " + path + ": R is not a rotation matrix");
+  return p;
+}
+
+// KITTI pose lines: camera-to-world [R | t], 12 numbers, row-major.
+std::vector<geometry::RelativePose> ReadPoseLines(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("poses " + path + ": cannot open");
+  std::vector<geometry::RelativePose> out;
+  std::string line;
+  int n = 0;
+  while (std::getline(f, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double v[12];
+    for (double& x : v)
+      if (!(s >> x))
+        throw std::runtime_error("poses " + path + ":" + std::to_string(n) +
+                                 ": need 12 numbers (3x4 camera-to-world, row-major)");
+    geometry::RelativePose p;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) p.R(r, c) = v[4 * r + c];
+      p.t(r) = v[4 * r + 3];
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+// Relative pose X2 = R X1 + t from the camera-to-world poses of two frames.
+geometry::RelativePose Relative(const geometry::RelativePose& w1,
+                                const geometry::RelativePose& w2) {
+  geometry::RelativePose p;
+  p.R = w2.R.transpose() * w1.R;
+  p.t = w2.R.transpose() * (w1.t - w2.t);
+  return p;
+}
+
+struct Setup {
+  depth::Options options;
+  calib::Camera camera;
+  std::unique_ptr<driver::Backend> backend;
+  Params params;
+  bool undistort_images = false;
+  std::string backend_name;
+};
+
+cv::Mat Prepare(const cv::Mat& grey, const Setup& s) {
+  return s.undistort_images ? calib::UndistortImage(grey, s.camera) : grey;
+}
+
+depth::Result RunPair(const cv::Mat& a, const cv::Mat& b, const Setup& s) {
+  depth::Options o = s.options;
+  calib::Camera cam = s.camera;
+  if (s.undistort_images) cam.distortion = cv::Mat();
+  if (a.size() != b.size() || a.cols != cam.width || a.rows != cam.height) {
+    // Let the pipeline name the status without running the detector on a wrong frame.
+    return depth::EstimateDepth(a, b, {}, {}, cam, o);
+  }
+  const driver::Detection d1 = s.backend->Detect(a, s.params);
+  const driver::Detection d2 = s.backend->Detect(b, s.params);
+  depth::Result r =
+      depth::EstimateDepth(a, b, depth::FeaturesFromKeypoints(d1.keypoints, d1.descriptors),
+                           depth::FeaturesFromKeypoints(d2.keypoints, d2.descriptors), cam, o);
+  return r;
+}
+
+depth::Result StatusOnly(depth::Status st, const std::string& msg) {
+  depth::Result r;
+  r.status = st;
+  r.message = msg;
+  return r;
+}
+
+int Report(const depth::Result& r, const std::string& out) {
+  std::printf("status %s: %s\n", depth::StatusName(r.status), r.message.c_str());
+  if (!r.points.empty() || r.status == depth::Status::kOk)
+    std::printf(
+        "R rotation %.3f deg, t = (%.4f, %.4f, %.4f) m, median depth %.3f m, "
+        "median parallax %.3f deg\n",
+        r.rotation_deg, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), r.median_depth,
+        r.median_parallax_deg);
+  std::printf(
+      "counts: %d/%d keypoints, %d matches, %d refined, %d pose inliers, %d points "
+      "(dropped: %d behind, %d reprojection, %d parallax)\nwrote %s/{points.csv, "
+      "points.ply, depth.png, summary.json}\n",
+      r.counts.keypoints1, r.counts.keypoints2, r.counts.matches, r.counts.refined,
+      r.counts.pose_inliers, r.counts.points, r.counts.dropped_behind,
+      r.counts.dropped_reprojection, r.counts.dropped_parallax, out.c_str());
+  if (r.status != depth::Status::kOk && r.status != depth::Status::kLowParallax)
+    std::fprintf(stderr, "kpaccel depth: %s: %s\n", depth::StatusName(r.status), r.message.c_str());
+  return depth::ExitCode(r.status);
+}
+
+int RunVideo(const Args& args, Setup& s, const std::string& out) {
+  const std::string path = args.String("video", "");
+  cv::VideoCapture cap(path);
+  if (!cap.isOpened()) throw std::runtime_error("video " + path + ": cannot open");
+  std::vector<geometry::RelativePose> poses;
+  if (args.Has("poses")) poses = ReadPoseLines(args.String("poses", ""));
+  const int total = int(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  std::filesystem::create_directories(out);
+  std::ofstream csv(out + "/pairs.csv");
+  if (!csv) throw std::runtime_error("cannot write " + out + "/pairs.csv");
+  csv << "frame1,frame2,status,points,median_depth_m,median_disparity_px,rotation_deg,tx_m,ty_m,"
+         "tz_m,ms\n";
+  cv::Mat prev, frame;
+  int index = 0, pairs = 0, ok = 0;
+  auto grey_of = [](const cv::Mat& f) {
+    cv::Mat g;
+    if (f.channels() == 3)
+      cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
+    else
+      g = f;
+    return g.clone();
+  };
+  if (cap.read(frame)) prev = Prepare(grey_of(frame), s);
+  while (cap.read(frame)) {
+    ++index;
+    const cv::Mat cur = Prepare(grey_of(frame), s);
+    if (!poses.empty()) {
+      if (index >= int(poses.size()))
+        throw std::runtime_error("poses: " + std::to_string(poses.size()) +
+                                 " lines, the video has more frames");
+      s.options.method = depth::Method::kKnownPose;
+      s.options.known_pose = Relative(poses[index - 1], poses[index]);
+    }
+    const depth::Result r = RunPair(prev, cur, s);
+    double ms = 0;
+    for (const auto& m : r.ms) ms += m.second;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%d,%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n", index - 1,
+                  index, depth::StatusName(r.status), r.counts.points, r.median_depth,
+                  r.median_disparity, r.rotation_deg, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), ms);
+    csv << buf;
+    ++pairs;
+    ok += r.status == depth::Status::kOk;
+    const int width = 30;
+    const int done = total > 1 ? std::min(width, width * index / (total - 1)) : width;
+    std::fprintf(stderr, "\r[%s%s] %d/%d pairs, %d ok", std::string(done, '#').c_str(),
+                 std::string(width - done, ' ').c_str(), pairs, std::max(total - 1, pairs), ok);
+    prev = cur;
+  }
+  std::fprintf(stderr, "\n");
+  if (pairs == 0) throw std::runtime_error("video " + path + ": fewer than two frames");
+  std::printf("%d pairs, %d with status ok; wrote %s/pairs.csv\n", pairs, ok, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int RunDepth(const std::vector<std::string>& raw) {
+  const CommandSpec spec = DepthSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  const bool video = args.Has("video");
+  if (video && !args.positional().empty())
+    throw UsageError("give either FRAME1 FRAME2 or --video FILE, not both");
+  if (!video && args.positional().size() != 2)
+    throw UsageError("give two frames FRAME1 FRAME2 (or --video FILE)");
+  if (args.Has("poses") && !video) throw UsageError("--poses goes with --video; use --pose");
+  if (!args.Has("calib")) throw UsageError("--calib FILE.yml is required");
+  if (!args.Has("out")) throw UsageError("--out DIR is required");
+  if (!args.Has("baseline") && !args.Has("pose") && !args.Has("poses"))
+    throw UsageError("--baseline METERS is required (or --pose FILE / --poses FILE)");
+
+  Setup s;
+  s.options.baseline = ParseDouble(args, "baseline", 0);
+  if (s.options.baseline < 0) throw UsageError("--baseline must be >= 0 metres");
+  const std::string method = args.String("method", "essential");
+  if (method == "essential")
+    s.options.method = depth::Method::kEssential;
+  else if (method == "fundamental")
+    s.options.method = depth::Method::kFundamental;
+  else
+    throw UsageError("--method must be essential or fundamental, got '" + method + "'");
+  if (!geometry::ParseTriangulation(args.String("triangulation", "optimal"),
+                                    &s.options.triangulation))
+    throw UsageError("--triangulation must be optimal or linear");
+  const std::string sub = args.String("subpixel", "on");
+  if (sub != "on" && sub != "off") throw UsageError("--subpixel must be on or off");
+  s.options.subpixel.enabled = sub == "on";
+  const std::string und = args.String("undistort", "keypoints");
+  if (und != "keypoints" && und != "images")
+    throw UsageError("--undistort must be keypoints or images");
+  s.undistort_images = und == "images";
+  s.params.features = args.Int("features", 2000);
+  const std::string bad = s.params.Check();
+  if (!bad.empty()) throw UsageError(bad);
+  s.backend_name = args.String("backend", "golden");
+  try {
+    s.backend = driver::MakeBackend(s.backend_name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (args.Has("pose")) {
+    s.options.method = depth::Method::kKnownPose;
+    s.options.known_pose = ReadPose(args.String("pose", ""));
+  }
+  const std::string out = args.String("out", "");
+
+  // The calibration: a failure is a status of its own (written to summary.json).
+  try {
+    s.camera = calib::ReadCamera(args.String("calib", ""));
+  } catch (const std::runtime_error& e) {
+    if (video) throw;
+    cv::Mat blank;
+    try {
+      blank = io::ReadGreyImage(args.positional()[1]);
+    } catch (const std::exception&) {
+    }
+    const depth::Result r = StatusOnly(depth::Status::kBadCalibration, e.what());
+    depth::WriteOutputs(out, blank.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : blank, r,
+                        s.backend_name);
+    return Report(r, out);
+  }
+  if (video) return RunVideo(args, s, out);
+
+  cv::Mat a, b;
+  try {
+    a = io::ReadGreyImage(args.positional()[0]);
+    b = io::ReadGreyImage(args.positional()[1]);
+  } catch (const std::invalid_argument& e) {
+    const depth::Result r = StatusOnly(depth::Status::kBadInput, e.what());
+    depth::WriteOutputs(out, b.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : b, r,
+                        s.backend_name);
+    return Report(r, out);
+  }
+  for (const cv::Mat* m : {&a, &b}) {
+    const std::string e = CheckFrameSize(m->cols, m->rows);
+    if (!e.empty()) {
+      const depth::Result r = StatusOnly(depth::Status::kBadInput, "frame: " + e);
+      depth::WriteOutputs(out, b, r, s.backend_name);
+      return Report(r, out);
+    }
+  }
+  const cv::Mat pa = Prepare(a, s), pb = a.size() == b.size() ? Prepare(b, s) : b;
+  const depth::Result r = RunPair(pa, pb, s);
+  depth::WriteOutputs(out, pb, r, s.backend_name);
+  return Report(r, out);
+}
+
+}  // namespace kpa::cli
