@@ -23,7 +23,7 @@ const Command kCommands[] = {
     {"depth", "metric depth of the keypoints matched between two frames (or a video)", RunDepth},
     {"calibrate", "camera intrinsics from chessboard views, written as OpenCV YAML",
      RunCalibrate},
-    {"demo", "run detect on a sample image and show what it found", RunDemo},
+    {"demo", "depth of the built-in synthetic scene, against its exact ground truth", RunDemo},
 };
 
 void PrintOverview() {

@@ -274,19 +274,21 @@ TEST_F(Cli, FailedDetectLeavesAnExistingOutputAsItWas) {
 }
 
 TEST_F(Cli, DemoWritesIntoItsFolder) {
+  // `kpaccel demo` is the depth pipeline on the built-in synthetic scene (sw/cli/cmd_demo.cc);
+  // its accuracy is tested in testbench/depth.
   const Outcome o = Run({"demo"});
   ASSERT_EQ(o.status, 0) << o.err;
-  EXPECT_NE(o.out.find("level 7"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("kpaccel-demo/graf1.yml"), std::string::npos) << o.out;
-  const driver::Detection d = io::ReadDetection((dir_ / "kpaccel-demo" / "graf1.yml").string());
-  EXPECT_EQ(d.keypoints.size(),
-            golden::Run(testutil::SampleGrey("graf1.png"), Params{}).kept.size());
+  EXPECT_NE(o.out.find("status ok"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("depth error against ground truth"), std::string::npos) << o.out;
+  for (const char* f : {"frame1.png", "frame2.png", "points.csv", "points.ply", "depth.png",
+                        "summary.json"})
+    EXPECT_TRUE(fs::exists(dir_ / "kpaccel-demo" / f)) << f;
   EXPECT_EQ(Run({"demo", "--out", "elsewhere"}).status, 0);
-  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "graf1.yml"));
-  const Outcome bad = Run({"demo", "--image", "missing.png", "--out", "x"});
-  EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.err.find("missing.png: no such file"), std::string::npos) << bad.err;
-  EXPECT_FALSE(fs::exists(dir_ / "x" / "missing.yml"));
+  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "points.csv"));
+  const Outcome bad = Run({"demo", "--backend", "nonesuch", "--out", "x"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("unknown backend 'nonesuch'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
 }  // namespace
