@@ -36,7 +36,7 @@ constexpr int kPatchSide = 2 * kHalfPatch + 1;  // 31
 constexpr int kPatternRadius = 18;
 constexpr int kBriefSide = 2 * kPatternRadius + 1;  // 37
 
-// Gaussian 7x7, Q8 separable kernel.
+// Gaussian 7x7, separable (ORB's float arithmetic done exactly in integers, kpa_blur.h).
 constexpr int kBlurTaps = kpa::kBlurSize;  // 7
 constexpr int kBlurRadius = kpa::kBlurRadius;
 

@@ -71,19 +71,15 @@ class LevelUnit {
   int LinesIn() const {
     return next_row_;
   }
+  // Candidates after the border drop, and how many of them found no room.
   uint32_t Count() const {
     return count_;
-  }  // candidates after the border drop
+  }
   uint32_t Dropped() const {
     return dropped_;
-  }  // of those, not stored
+  }
   const ScoreHistogram& Histogram() const {
     return hist_;
-  }
-
-  // FAST scores of line y (0 outside 3..h-4), for the per-stage tests.
-  const uint8_t* Scores(int y) const {
-    return scores_.Row(y);
   }
 
 #ifndef __SYNTHESIS__
