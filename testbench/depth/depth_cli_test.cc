@@ -1,0 +1,204 @@
+// The depth commands end to end: kpaccel depth (two frames, known pose, statuses and exit codes,
+// video with poses), kpaccel calibrate, and kpaccel demo on every backend giving one
+// points.csv.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "sw/driver/backend.h"
+#include "testbench/depth/thesis_scene.h"
+
+namespace kpa::testbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class DepthCli : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ =
+        fs::temp_directory_path() / ("kpa_depth_cli_" + std::to_string(::getpid()) + "_" +
+                                     testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs kpaccel with `args` in the test's folder; returns the exit status, output in out_.
+  int Run(const std::string& args) {
+    const std::string cmd =
+        "cd '" + dir_.string() + "' && '" KPA_BINARY "' " + args + " > out.txt 2> err.txt";
+    const int rc = std::system(cmd.c_str());
+    out_ = Slurp(dir_ / "out.txt");
+    err_ = Slurp(dir_ / "err.txt");
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+
+  void WriteCell(double d, double b) {
+    const CellFrames f = RenderCell(d, b);
+    cv::imwrite((dir_ / "a.png").string(), f.image1);
+    cv::imwrite((dir_ / "b.png").string(), f.image2);
+    cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
+    fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(f.camera.K)
+       << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+  }
+
+  fs::path dir_;
+  std::string out_, err_;
+};
+
+TEST_F(DepthCli, TwoFramesWriteTheFourFiles) {
+  WriteCell(2.5, 0.1);
+  ASSERT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --out o"), 0) << err_;
+  const std::string summary = Slurp(dir_ / "o" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"scale_m\": 0.1"), std::string::npos) << summary;
+  const std::string csv = Slurp(dir_ / "o" / "points.csv");
+  EXPECT_EQ(csv.rfind("u1,v1,u2,v2,X,Y,Z,reprojection_px\n", 0), 0u);
+  const std::string ply = Slurp(dir_ / "o" / "points.ply");
+  EXPECT_EQ(ply.rfind("ply\nformat ascii 1.0\n", 0), 0u);
+  const cv::Mat png = cv::imread((dir_ / "o" / "depth.png").string());
+  EXPECT_EQ(png.rows, 480);
+  EXPECT_GT(png.cols, 640);  // the colour bar
+  // The median depth of the points lies between the box (2.5 m) and the wall (5 m).
+  const size_t at = summary.find("\"median_depth_m\": ");
+  ASSERT_NE(at, std::string::npos);
+  const double median = std::atof(summary.c_str() + at + 18);
+  EXPECT_GT(median, 2.4);
+  EXPECT_LT(median, 5.1);
+  // Linear triangulation and the 8-point path run too.
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --triangulation linear "
+                "--method fundamental --out o2"),
+            0)
+      << err_;
+  EXPECT_NE(Slurp(dir_ / "o2" / "summary.json").find("\"method\": \"fundamental\""),
+            std::string::npos);
+}
+
+TEST_F(DepthCli, KnownPoseFile) {
+  WriteCell(2.5, 0.1);
+  {
+    cv::FileStorage fs((dir_ / "pose.yml").string(), cv::FileStorage::WRITE);
+    fs << "R" << cv::Mat::eye(3, 3, CV_64F) << "t" << cv::Mat(cv::Vec3d(-0.1, 0, 0));
+  }
+  ASSERT_EQ(Run("depth a.png b.png --calib camera.yml --pose pose.yml --out o"), 0) << err_;
+  EXPECT_NE(Slurp(dir_ / "o" / "summary.json").find("\"method\": \"known_pose\""),
+            std::string::npos);
+}
+
+TEST_F(DepthCli, StatusesAndExitCodes) {
+  WriteCell(2.5, 0.1);
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0 --out z"), 3);
+  EXPECT_NE(Slurp(dir_ / "z" / "summary.json").find("\"status\": \"zero_baseline\""),
+            std::string::npos);
+  EXPECT_NE(err_.find("zero_baseline"), std::string::npos) << err_;
+  EXPECT_EQ(Run("depth a.png a.png --calib camera.yml --baseline 0.1 --out n"), 3);
+  EXPECT_NE(Slurp(dir_ / "n" / "summary.json").find("no_parallax"), std::string::npos);
+  std::ofstream(dir_ / "broken.yml") << "not: [a camera";
+  EXPECT_EQ(Run("depth a.png b.png --calib broken.yml --baseline 0.1 --out c"), 1);
+  EXPECT_NE(Slurp(dir_ / "c" / "summary.json").find("bad_calibration"), std::string::npos);
+  cv::imwrite((dir_ / "small.png").string(), cv::Mat(240, 320, CV_8UC1, cv::Scalar(9)));
+  EXPECT_EQ(Run("depth a.png small.png --calib camera.yml --baseline 0.1 --out s"), 1);
+  EXPECT_NE(Slurp(dir_ / "s" / "summary.json").find("size_mismatch"), std::string::npos);
+  EXPECT_EQ(Run("depth a.png missing.png --calib camera.yml --baseline 0.1 --out m"), 1);
+  EXPECT_NE(Slurp(dir_ / "m" / "summary.json").find("bad_input"), std::string::npos);
+  // Wrong command lines.
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --out o"), 2);
+  EXPECT_NE(err_.find("--baseline"), std::string::npos) << err_;
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline x --out o"), 2);
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --method sfm --out o"), 2);
+  EXPECT_EQ(Run("depth --help"), 0);
+  EXPECT_NE(out_.find("Exit status"), std::string::npos);
+}
+
+TEST_F(DepthCli, VideoWithPoses) {
+  // Four frames moving 0.05 m right a frame, in front of the box at 2 m.
+  const scene::Scene s = scene::BoxBeforeWall(2.0);
+  const scene::Camera cam;
+  cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
+                    cv::Size(640, 480), false);
+  ASSERT_TRUE(w.isOpened());
+  std::ofstream poses(dir_ / "poses.txt");
+  for (int i = 0; i < 4; ++i) {
+    scene::RenderOptions ro;
+    ro.noise_sigma = 2;
+    ro.seed = 10 + i;
+    w.write(scene::Render(s, cam, scene::Pose::FromCenter(cv::Vec3d(0.05 * i, 0, 0)), ro).image);
+    poses << "1 0 0 " << 0.05 * i << " 0 1 0 0 0 0 1 0\n";
+  }
+  w.release();
+  poses.close();
+  cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
+  fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K);
+  fs.release();
+  ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --poses poses.txt --out o"), 0) << err_;
+  const std::string rows = Slurp(dir_ / "o" / "pairs.csv");
+  std::istringstream in(rows);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("frame1,frame2,status,points,median_depth_m", 0), 0u);
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    EXPECT_NE(line.find(",ok,"), std::string::npos) << line;
+  }
+  EXPECT_EQ(n, 3);
+  EXPECT_NE(err_.find("3/3 pairs"), std::string::npos) << err_;
+  // Estimated poses with a per-frame baseline work too.
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.05 --out e"), 0) << err_;
+}
+
+TEST_F(DepthCli, CalibrateWritesTheSampleLayout) {
+  std::string images;
+  for (int i : {1, 2, 3, 4, 5, 6}) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %s/left%02d.jpg", KPA_SAMPLE_DATA, i);
+    images += buf;
+  }
+  ASSERT_EQ(Run("calibrate" + images + " --board 9x6 --square 0.025 --out cam.yml"), 0) << err_;
+  EXPECT_NE(out_.find("RMS reprojection error"), std::string::npos) << out_;
+  cv::FileStorage fs((dir_ / "cam.yml").string(), cv::FileStorage::READ);
+  ASSERT_TRUE(fs.isOpened());
+  EXPECT_EQ(int(fs["image_width"]), 640);
+  EXPECT_EQ(int(fs["image_height"]), 480);
+  cv::Mat K, D;
+  fs["camera_matrix"] >> K;
+  fs["distortion_coefficients"] >> D;
+  EXPECT_EQ(K.size(), cv::Size(3, 3));
+  EXPECT_EQ(D.total(), 5u);
+  EXPECT_EQ(Run("calibrate" + images + " --board 9by6 --out cam.yml"), 2);
+}
+
+TEST_F(DepthCli, EveryBackendGivesTheSamePointsCsv) {
+  std::string first;
+  for (const std::string& b : driver::BackendNames()) {
+    ASSERT_EQ(Run("demo --backend " + b + " --out d_" + b), 0) << b << ": " << err_;
+    const std::string csv = Slurp(dir_ / ("d_" + b) / "points.csv");
+    EXPECT_GT(csv.size(), 1000u) << b;
+    if (first.empty())
+      first = csv;
+    else
+      EXPECT_TRUE(csv == first) << "backend " << b << " differs from " << driver::BackendNames()[0];
+  }
+  // Runs are repeatable.
+  ASSERT_EQ(Run("demo --out again"), 0);
+  EXPECT_TRUE(Slurp(dir_ / "again" / "points.csv") == first);
+}
+
+}  // namespace
+}  // namespace kpa::testbench
