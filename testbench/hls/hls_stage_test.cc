@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <random>
 #include <set>
@@ -188,6 +189,45 @@ TEST(Blur, EqualsOrbsGaussianBlurOnTheInterior) {
     EXPECT_EQ(FirstDiff(got, want), "") << name << " whole image";
     EXPECT_EQ(FirstDiff(got, golden::DescriptorImage(frame)), "") << name << " vs golden";
   }
+}
+
+// The same float filter with each product rounded before it is added (no FMA, as on a CPU
+// without it) at (x, y) of a REFLECT_101-bordered image.
+int MulThenAddBlur(const cv::Mat& img, int x, int y) {
+  const uint32_t* f = kpa::tables::kBlurFloatGrid27;
+  auto row = [&](int yy) {
+    uint64_t r = 0;
+    for (int i = 0; i < kBlurTaps; ++i) {
+      const int col = Reflect101(x + i - kBlurRadius, img.cols);
+      r = RoundToSingle(r + RoundToSingle(uint64_t(img.at<uint8_t>(yy, col)) * f[i]));
+    }
+    return r;
+  };
+  uint64_t r[kBlurTaps];
+  for (int j = 0; j < kBlurTaps; ++j) r[j] = row(Reflect101(y + j - kBlurRadius, img.rows));
+  uint64_t s = RoundToSingle(r[3] * f[3]);
+  for (int k = 1; k <= 3; ++k)
+    s = RoundToSingle(s + RoundToSingle(RoundToSingle(r[3 + k] + r[3 - k]) * f[3 + k]));
+  uint64_t q = s >> 54;
+  const uint64_t rem = s & ((uint64_t(1) << 54) - 1), half = uint64_t(1) << 53;
+  if (rem > half || (rem == half && (q & 1))) ++q;
+  return int(std::min<uint64_t>(q, 255));
+}
+
+// ORB's blur depends on fused multiply-adds: without them some pixels differ, so the blur
+// unit's FMA order is not an arbitrary choice (docs/hls.md, "Blur").
+TEST(Blur, MulThenAddIsNotOrbsBlur) {
+  int64_t pixels = 0, differ = 0;
+  for (const auto& [name, frame] : Frames()) {
+    const cv::Mat orb = OrbBlur(frame);
+    for (int y = 0; y < frame.rows; ++y)
+      for (int x = 0; x < frame.cols; ++x)
+        differ += MulThenAddBlur(frame, x, y) != orb.at<uint8_t>(y, x);
+    pixels += int64_t(frame.total());
+  }
+  std::cout << "[ figures  ] blur without FMA differs from ORB's on " << differ << " of " << pixels
+            << " pixels\n";
+  EXPECT_GT(differ, 0);
 }
 
 TEST(Blur, GeneratedTapsAreOpenCvsFloatKernel) {
