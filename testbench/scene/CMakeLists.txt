@@ -6,3 +6,6 @@ target_link_libraries(kpa_scene PUBLIC kpa_root ${OpenCV_LIBS} PRIVATE kpa_warni
 if(TARGET kpaccel)
   target_link_libraries(kpaccel PRIVATE kpa_scene)
 endif()
+add_executable(scene_test scene_test.cc)
+target_link_libraries(scene_test PRIVATE kpa_scene GTest::gtest_main kpa_warnings)
+gtest_discover_tests(scene_test DISCOVERY_TIMEOUT 60)
