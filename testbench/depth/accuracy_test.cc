@@ -5,6 +5,8 @@
 // >= 20 px; elsewhere <= 5% or the named status low_parallax. Baseline 0: zero_baseline.
 #include <cstdio>
 
+#include <opencv2/calib3d.hpp>
+
 #include <gtest/gtest.h>
 
 #include "testbench/depth/thesis_scene.h"
@@ -61,6 +63,68 @@ TEST(DepthAccuracy, ZeroBaselineIsAStatus) {
   EXPECT_TRUE(r.points.empty());
   EXPECT_NE(r.message.find("baseline"), std::string::npos);
   EXPECT_EQ(depth::ExitCode(r.status), 3);
+}
+
+}  // namespace
+}  // namespace kpa::testbench
+
+namespace kpa::testbench {
+namespace {
+
+// A camera with barrel distortion: undistorting the keypoints (default) or the whole frames
+// before detection both give the bound; ignoring the distortion does not.
+TEST(DepthAccuracy, DistortedCameraUndistortedByKeypointsOrImages) {
+  const double d = 2.5, b = 0.15;
+  CellFrames f;
+  f.scene = scene::BoxBeforeWall(d, 77);
+  f.camera.distortion = cv::Vec<double, 5>(-0.25, 0.08, 0, 0, 0);
+  f.pose1 = scene::Pose::FromCenter(cv::Vec3d(-b / 2, 0, 0));
+  f.pose2 = scene::Pose::FromCenter(cv::Vec3d(b / 2, 0, 0));
+  f.baseline = b;
+  scene::RenderOptions ro;
+  ro.noise_sigma = 2;
+  ro.seed = 1;
+  f.image1 = scene::Render(f.scene, f.camera, f.pose1, ro).image;
+  ro.seed = 2;
+  f.image2 = scene::Render(f.scene, f.camera, f.pose2, ro).image;
+  const Detector detect = BackendDetector("golden", kTableFeatures);
+  depth::Options o;
+  o.baseline = b;
+
+  const calib::Camera cam = ToCalib(f.camera);
+  const depth::Result by_points =
+      depth::EstimateDepth(f.image1, f.image2, detect(f.image1), detect(f.image2), cam, o);
+  const CellError ep = BoxError(f, by_points);
+  EXPECT_EQ(ep.status, "ok");
+  EXPECT_LE(ep.median_rel_error, 0.01);
+
+  // Whole frames undistorted: the points are then in undistorted pixels; compare each with
+  // the truth at its distorted position.
+  const cv::Mat u1 = calib::UndistortImage(f.image1, cam),
+                u2 = calib::UndistortImage(f.image2, cam);
+  calib::Camera pinhole = cam;
+  pinhole.distortion = cv::Mat();
+  depth::Result by_images = depth::EstimateDepth(u1, u2, detect(u1), detect(u2), pinhole, o);
+  EXPECT_EQ(by_images.status, depth::Status::kOk) << by_images.message;
+  std::vector<cv::Point3d> rays;
+  for (const depth::Point& p : by_images.points)
+    rays.emplace_back((p.x1.x - cam.K(0, 2)) / cam.K(0, 0), (p.x1.y - cam.K(1, 2)) / cam.K(1, 1),
+                      1);
+  std::vector<cv::Point2d> distorted;
+  cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cam.K, cam.distortion, distorted);
+  for (size_t i = 0; i < distorted.size(); ++i) by_images.points[i].x1 = distorted[i];
+  const CellError ei = BoxError(f, by_images);
+  EXPECT_LE(ei.median_rel_error, 0.01);
+
+  const depth::Result ignored =
+      depth::EstimateDepth(f.image1, f.image2, detect(f.image1), detect(f.image2), pinhole, o);
+  const CellError en = BoxError(f, ignored);
+  std::printf(
+      "distorted camera: keypoints undistorted %.3f%%, images undistorted %.3f%%, "
+      "distortion ignored %.3f%% (%s)\n",
+      100 * ep.median_rel_error, 100 * ei.median_rel_error, 100 * en.median_rel_error,
+      en.status.c_str());
+  EXPECT_TRUE(en.status != "ok" || en.median_rel_error > 2 * ep.median_rel_error);
 }
 
 }  // namespace
