@@ -16,5 +16,7 @@ int RunDetect(const std::vector<std::string>& args);
 int RunDemo(const std::vector<std::string>& args);
 int RunDepth(const std::vector<std::string>& args);
 int RunCalibrate(const std::vector<std::string>& args);
+int RunMap(const std::vector<std::string>& args);
+int RunLocalize(const std::vector<std::string>& args);
 
 }  // namespace kpa::cli

@@ -23,6 +23,8 @@ const Command kCommands[] = {
     {"depth", "metric depth of the keypoints matched between two frames (or a video)", RunDepth},
     {"calibrate", "camera intrinsics from chessboard views, written as OpenCV YAML",
      RunCalibrate},
+    {"map", "build a localization map from keyframes (build) or merge duplicates (filter)", RunMap},
+    {"localize", "camera pose of every frame in a map, with an AR overlay", RunLocalize},
     {"demo", "depth of the built-in synthetic scene, against its exact ground truth", RunDemo},
 };
 

@@ -1,0 +1,332 @@
+// kpaccel localize --map map.yml --calib camera.yml INPUT... --out trajectory.csv: the pose of
+// every frame in the map, with an optional AR overlay.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "sw/calib/calib.h"
+#include "sw/cli/args.h"
+#include "sw/cli/commands.h"
+#include "sw/driver/backend.h"
+#include "sw/io/image.h"
+#include "sw/map/localize.h"
+#include "sw/map/map.h"
+#include "sw/map/overlay.h"
+
+namespace kpa::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Double(const Args& args, const std::string& flag, double fallback) {
+  if (!args.Has(flag)) return fallback;
+  const std::string text = args.String(flag, "");
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("--" + flag + " must be a number, got '" + text + "'");
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool IsVideo(const std::string& path) {
+  const std::string e = Lower(std::filesystem::path(path).extension().string());
+  return e == ".avi" || e == ".mp4" || e == ".mkv" || e == ".mov" || e == ".webm" || e == ".mpg" ||
+         e == ".mpeg";
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+CommandSpec LocalizeSpec() {
+  const map::LocalizeOptions d;
+  CommandSpec spec;
+  spec.name = "localize";
+  spec.positional = "INPUT...";
+  spec.min_positional = 1;
+  spec.max_positional = 1000000;
+  spec.description =
+      "Finds the camera pose of every frame in a map (kpaccel map build). INPUT is image files\n"
+      "(in order) or one video (.avi, .mp4, .mkv, .mov, .webm, .mpg). A frame's keypoints are\n"
+      "matched against the whole map (global: ratio 0.8, cross-check, <= 64 bits), or, after\n"
+      "a valid frame, only against the map points visible from the predicted pose, each\n"
+      "searched within 12 px of its projection (tracking); the pose comes from P3P or EPnP in\n"
+      "RANSAC with refinement and is valid with at least --min-inliers inliers. After\n"
+      "--max-invalid invalid frames in a row it returns to global matching. With --flow N only\n"
+      "every N-th frame is detected; the frames between follow the last inliers by pyramidal\n"
+      "Lucas-Kanade optical flow.\n"
+      "The CSV has one row a frame: frame, input, valid, mode, keypoints, candidates (map\n"
+      "points matched against), matches, inliers, rms_px, the pose map->camera as tx, ty, tz\n"
+      "and quaternion qw, qx, qy, qz, the camera centre cx, cy, cz (metres, map frame), the\n"
+      "milliseconds of detect, match (or flow), pnp and total, and the reason when invalid.\n"
+      "--overlay writes DIR/frame_NNNNNN.png (the folder is created), or an MJPG video when\n"
+      "it names a video file.";
+  spec.flags = {
+      {"map", "map.yml", "the map (required)"},
+      {"calib", "camera.yml", "the camera (required; must be the map's camera)"},
+      {"out", "trajectory.csv", "the CSV to write (required)"},
+      {"overlay", "DIR|FILE.avi", "draw a cube and axes at the map's centre on every frame"},
+      {"mode", "auto|global", "auto tracks after a valid frame; global always (default auto)"},
+      {"solver", "p3p|epnp", "minimal solver in RANSAC (default p3p)"},
+      {"reprojection", "px", "inlier bound, pixels of the keypoint's level (default 1.5)"},
+      {"min-inliers", "n",
+       "inliers a valid pose needs (default " + std::to_string(d.min_inliers) + ")"},
+      {"max-invalid", "n",
+       "invalid frames in a row before global matching (default " + std::to_string(d.max_invalid) +
+           ")"},
+      {"flow", "N", "detect every N-th frame, optical flow between (default 1: every frame)"},
+      {"features", "N", "keypoints a frame (default 1000)"},
+      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
+  };
+  spec.footer =
+      "Exit status: 0 written (invalid frames are rows with valid 0), 1 an input or output\n"
+      "failed (unreadable frame, corrupt map, calibration not the map's), 2 a wrong command\n"
+      "line.\n"
+      "example: kpaccel localize --map map.yml --calib camera.yml f*.png --out traj.csv";
+  return spec;
+}
+
+// Frames from image files or one video.
+class Frames {
+ public:
+  explicit Frames(const std::vector<std::string>& inputs) : inputs_(inputs) {
+    if (inputs.size() == 1 && IsVideo(inputs[0])) {
+      if (!std::filesystem::is_regular_file(inputs[0]))
+        throw std::invalid_argument(inputs[0] + ": no such video file");
+      video_.open(inputs[0]);
+      if (!video_.isOpened())
+        throw std::invalid_argument(inputs[0] + ": OpenCV cannot open it as a video");
+      const double n = video_.get(cv::CAP_PROP_FRAME_COUNT);
+      total_ = n > 0 ? int(n) : -1;
+    } else {
+      for (const std::string& p : inputs)
+        if (IsVideo(p)) throw std::invalid_argument(p + ": a video must be the only INPUT");
+      total_ = int(inputs.size());
+    }
+  }
+  int total() const { return total_; }  // -1 when a video does not say
+  // False at the end; throws std::invalid_argument for an unreadable frame.
+  bool Next(cv::Mat* grey, std::string* name) {
+    if (video_.isOpened()) {
+      cv::Mat f;
+      if (!video_.read(f) || f.empty()) return false;
+      if (f.channels() == 3)
+        cv::cvtColor(f, *grey, cv::COLOR_BGR2GRAY);
+      else
+        *grey = f;
+      *name = inputs_[0] + "#" + std::to_string(index_++);
+      return true;
+    }
+    if (index_ >= int(inputs_.size())) return false;
+    *name = inputs_[index_++];
+    *grey = io::ReadGreyImage(*name);
+    return true;
+  }
+
+ private:
+  std::vector<std::string> inputs_;
+  cv::VideoCapture video_;
+  int total_ = 0, index_ = 0;
+};
+
+void Progress(int done, int total, int valid) {
+  static int last = -1;
+  if (total < 20) return;
+  const int pct = 100 * done / total;
+  if (pct == last) return;
+  last = pct;
+  if (isatty(2)) {
+    const int w = 30, fill = w * done / total;
+    std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d valid", std::string(fill, '#').c_str(),
+                 std::string(w - fill, ' ').c_str(), done, total, valid);
+    if (done == total) std::fputc('\n', stderr);
+  } else if (pct % 10 == 0) {
+    std::fprintf(stderr, "%d/%d frames, %d valid\n", done, total, valid);
+  }
+}
+
+double Stage(const map::FrameResult& r, const std::string& name) {
+  for (const auto& [n, ms] : r.ms)
+    if (n == name) return ms;
+  return 0;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int RunLocalize(const std::vector<std::string>& raw) {
+  const CommandSpec spec = LocalizeSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  for (const char* f : {"map", "calib", "out"})
+    if (!args.Has(f)) throw UsageError(std::string("--") + f + " is required");
+  map::LocalizeOptions o;
+  const std::string mode = args.String("mode", "auto");
+  if (mode != "auto" && mode != "global")
+    throw UsageError("--mode must be auto or global, got '" + mode + "'");
+  o.tracking = mode == "auto";
+  if (!map::ParsePnpSolver(args.String("solver", "p3p"), &o.pnp.solver))
+    throw UsageError("--solver must be p3p or epnp, got '" + args.String("solver", "") + "'");
+  o.pnp.threshold = Double(args, "reprojection", 1.5);
+  o.min_inliers = args.Int("min-inliers", o.min_inliers);
+  o.max_invalid = args.Int("max-invalid", o.max_invalid);
+  const std::string bad = o.Check();
+  if (!bad.empty()) throw UsageError(bad);
+  const int flow = args.Int("flow", 1);
+  if (flow < 1) throw UsageError("--flow must be >= 1, got " + std::to_string(flow));
+  Params params;
+  params.features = args.Int("features", 1000);
+  const std::string bad_params = params.Check();
+  if (!bad_params.empty()) throw UsageError(bad_params);
+  std::unique_ptr<driver::Backend> backend;
+  try {
+    backend = driver::MakeBackend(args.String("backend", "golden"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const std::string out = args.String("out", "");
+  const std::filesystem::path folder = std::filesystem::path(out).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
+
+  const std::string map_path = args.String("map", "");
+  const map::Map m = map::ReadMap(map_path);
+  const calib::Camera camera = calib::ReadCamera(args.String("calib", ""));
+  const std::string differs = map::CompareCameras(m.camera, camera);
+  if (!differs.empty())
+    throw std::invalid_argument(args.String("calib", "") + " does not fit " + map_path + ": " +
+                                differs);
+  map::Localizer loc(m, o);
+  Frames frames(args.positional());
+
+  const std::string overlay = args.String("overlay", "");
+  const bool overlay_video = !overlay.empty() && IsVideo(overlay);
+  cv::VideoWriter writer;
+  if (!overlay.empty() && !overlay_video) {
+    std::error_code ec;
+    std::filesystem::create_directories(overlay, ec);
+    if (!std::filesystem::is_directory(overlay))
+      throw std::runtime_error(overlay + ": cannot create the overlay folder");
+  }
+  const map::OverlayObject object = map::DefaultObject(m);
+
+  const std::string tmp = out + ".tmp";
+  std::ofstream csv(tmp);
+  if (!csv) throw std::runtime_error(out + ": cannot open for writing");
+  csv << "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,qy,"
+         "qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n";
+  int n = 0, valid = 0, global = 0, tracking = 0, flowed = 0;
+  std::vector<double> ms_total;
+  cv::Mat grey;
+  std::string name;
+  try {
+    while (frames.Next(&grey, &name)) {
+      if (grey.cols != m.camera.width || grey.rows != m.camera.height)
+        throw std::invalid_argument(name + ": " + std::to_string(grey.cols) + "x" +
+                                    std::to_string(grey.rows) + ", the map's camera is " +
+                                    std::to_string(m.camera.width) + "x" +
+                                    std::to_string(m.camera.height));
+      const auto t0 = Clock::now();
+      map::FrameResult r;
+      double ms_detect = 0;
+      if (n % flow != 0) {
+        r = loc.ProcessFlow(grey);
+      } else {
+        const driver::Detection d = backend->Detect(grey, params);
+        ms_detect = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        r = loc.Process(map::FromKeypoints(d.keypoints, d.descriptors),
+                        flow > 1 ? grey : cv::Mat());
+      }
+      const double total = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      ms_total.push_back(total);
+      valid += r.valid;
+      global += r.mode == map::Mode::kGlobal;
+      tracking += r.mode == map::Mode::kTracking;
+      flowed += r.mode == map::Mode::kFlow;
+      const Eigen::Quaterniond q(r.pose.R);
+      const Eigen::Vector3d c = r.pose.Center();
+      char row[512];
+      std::snprintf(row, sizeof row,
+                    "%d,%s,%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
+                    "%.6f,%.3f,%.3f,%.3f,%.3f,",
+                    n, name.c_str(), int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates,
+                    r.matches, r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(),
+                    q.x(), q.y(), q.z(), c.x(), c.y(), c.z(), ms_detect,
+                    Stage(r, "match") + Stage(r, "flow"), Stage(r, "pnp"), total);
+      csv << row << '"' << r.reason << "\"\n";
+      if (!overlay.empty()) {
+        char text[160];
+        std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
+                      r.valid ? "valid" : "INVALID", r.inliers);
+        const cv::Mat img = map::DrawOverlay(grey, camera, r.pose, r.valid, object, text);
+        if (overlay_video) {
+          if (!writer.isOpened()) {
+            writer.open(overlay, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, img.size());
+            if (!writer.isOpened()) throw std::runtime_error(overlay + ": cannot write a video");
+          }
+          writer.write(img);
+        } else {
+          char file[32];
+          std::snprintf(file, sizeof file, "frame_%06d.png", n);
+          const std::string path = (std::filesystem::path(overlay) / file).string();
+          if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write");
+        }
+      }
+      ++n;
+      Progress(n, frames.total(), valid);
+    }
+  } catch (...) {
+    csv.close();
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  csv.close();
+  if (n == 0) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, out, ec);
+  if (ec) throw std::runtime_error(out + ": cannot write (" + ec.message() + ")");
+  std::printf(
+      "%d frames, %d valid (%.1f%%): %d global, %d tracking, %d flow; map %d points; median "
+      "%.1f ms a frame (backend %s)\nwrote %s\n",
+      n, valid, 100.0 * valid / n, global, tracking, flowed, m.size(), Median(ms_total),
+      backend->Name().c_str(), out.c_str());
+  if (!overlay.empty()) std::printf("wrote the overlay to %s\n", overlay.c_str());
+  return 0;
+}
+
+}  // namespace kpa::cli

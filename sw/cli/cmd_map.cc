@@ -1,0 +1,207 @@
+// kpaccel map build IMAGES... --calib camera.yml --baseline B --out map.yml: a localization map
+// from keyframes. kpaccel map filter MAP --out OUT: the map without duplicate points.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sw/calib/calib.h"
+#include "sw/cli/args.h"
+#include "sw/cli/commands.h"
+#include "sw/driver/backend.h"
+#include "sw/io/image.h"
+#include "sw/map/build.h"
+#include "sw/map/filter.h"
+#include "sw/map/map.h"
+
+namespace kpa::cli {
+namespace {
+
+double Double(const Args& args, const std::string& flag, double fallback) {
+  if (!args.Has(flag)) return fallback;
+  const std::string text = args.String(flag, "");
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("--" + flag + " must be a number, got '" + text + "'");
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string RequireYamlOut(const Args& args) {
+  if (!args.Has("out")) throw UsageError("--out FILE.yml is required");
+  const std::string out = args.String("out", "");
+  if (!EndsWith(out, ".yml") && !EndsWith(out, ".yaml"))
+    throw UsageError("--out must name a .yml or .yaml file, got '" + out + "'");
+  const std::filesystem::path folder = std::filesystem::path(out).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
+  return out;
+}
+
+CommandSpec BuildSpec() {
+  CommandSpec spec;
+  spec.name = "map build";
+  spec.positional = "IMAGES...";
+  spec.min_positional = 2;
+  spec.max_positional = 1000;
+  spec.description =
+      "Builds a localization map from keyframe images of one camera, in order: the first two\n"
+      "by the two-view depth pipeline (5-point essential matrix in RANSAC, optimal\n"
+      "triangulation, metric scale from --baseline, the distance the camera moved between\n"
+      "them), every further one registered by P3P in RANSAC against the points its\n"
+      "predecessor sees, new points triangulated with its predecessor, then a bundle\n"
+      "adjustment of every pose and point (Ceres, Huber loss, first keyframe fixed). The\n"
+      "map frame is the first keyframe's camera; units are metres. Prints the reprojection\n"
+      "error before and after the adjustment. The map file format is described in\n"
+      "sw/map/map.h (OpenCV YAML, versioned, with a checksum).";
+  spec.flags = {
+      {"calib", "camera.yml", "the camera (OpenCV calibration YAML; required)"},
+      {"baseline", "B", "metres between the first two keyframes' cameras (required, > 0)"},
+      {"out", "map.yml", "the map file to write (required)"},
+      {"features", "N", "keypoints a frame (default 1000)"},
+      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
+  };
+  spec.footer =
+      "Exit status: 0 written, 1 an input failed or the geometry did not hold (the message\n"
+      "says which keyframe), 2 a wrong command line.\n"
+      "example: kpaccel map build kf*.png --calib camera.yml --baseline 0.2 --out map.yml";
+  return spec;
+}
+
+CommandSpec FilterSpec() {
+  const map::FilterOptions d;
+  CommandSpec spec;
+  spec.name = "map filter";
+  spec.positional = "MAP";
+  spec.min_positional = spec.max_positional = 1;
+  spec.description =
+      "Merges map points that are one feature seen several times: descriptor distance and 3D\n"
+      "distance both below the bounds (clusters are the connected components). A merged\n"
+      "point is the observation-weighted mean of its cluster; observation counts add up.\n"
+      "Prints the point counts before and after.";
+  spec.flags = {
+      {"out", "FILE.yml", "the filtered map to write (required)"},
+      {"max-descriptor-distance", "bits",
+       "Hamming bound, 0..256 (default " + std::to_string(d.max_descriptor_distance) + ")"},
+      {"max-distance", "m", "3D bound, metres, > 0 (default 0.01)"},
+  };
+  spec.footer = "Exit status: 0 written, 1 MAP or FILE.yml failed, 2 a wrong command line.";
+  return spec;
+}
+
+int MapBuild(const std::vector<std::string>& raw) {
+  const CommandSpec spec = BuildSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  if (!args.Has("calib")) throw UsageError("--calib camera.yml is required");
+  if (!args.Has("baseline")) throw UsageError("--baseline B (metres) is required");
+  map::BuildOptions options;
+  options.baseline = Double(args, "baseline", 0);
+  if (!(options.baseline > 0))
+    throw UsageError("--baseline must be > 0 metres, got " + args.String("baseline", ""));
+  const std::string out = RequireYamlOut(args);
+  Params params;
+  params.features = args.Int("features", 1000);
+  const std::string bad = params.Check();
+  if (!bad.empty()) throw UsageError(bad);
+  std::unique_ptr<driver::Backend> backend;
+  try {
+    backend = driver::MakeBackend(args.String("backend", "golden"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const calib::Camera camera = calib::ReadCamera(args.String("calib", ""));
+  std::vector<cv::Mat> images;
+  std::vector<map::FrameFeatures> features;
+  std::vector<std::string> names;
+  for (const std::string& path : args.positional()) {
+    const cv::Mat grey = io::ReadGreyImage(path);
+    if (grey.cols != camera.width || grey.rows != camera.height)
+      throw std::invalid_argument(path + ": " + std::to_string(grey.cols) + "x" +
+                                  std::to_string(grey.rows) + ", the calibration is for " +
+                                  std::to_string(camera.width) + "x" +
+                                  std::to_string(camera.height) + " images");
+    const driver::Detection d = backend->Detect(grey, params);
+    images.push_back(grey);
+    features.push_back(map::FromKeypoints(d.keypoints, d.descriptors));
+    names.push_back(std::filesystem::path(path).filename().string());
+  }
+  map::BuildReport r;
+  const map::Map m = map::BuildMap(images, features, names, camera, options, &r);
+  map::WriteMap(out, m);
+  std::printf("%d keyframes, backend %s, %d features a frame\n", r.keyframes,
+              backend->Name().c_str(), params.features);
+  for (size_t k = 0; k < names.size(); ++k)
+    std::printf("  %-24s %s %d\n", names[k].c_str(),
+                k < 2 ? "two-view points" : "registration inliers", r.registration_inliers[k]);
+  std::printf(
+      "%d points, %d observations\nreprojection error before bundle adjustment: RMS %.3f px, "
+      "median %.3f px\nreprojection error after bundle adjustment:  RMS %.3f px, median %.3f "
+      "px\n%d observations above %.1f px and %d points left with one view dropped\n",
+      r.points, r.observations, r.rms_before, r.median_before, r.rms_after, r.median_after,
+      r.dropped_observations, options.max_reprojection, r.dropped_points);
+  for (const auto& [stage, ms] : r.ms) std::printf("  %-18s %8.1f ms\n", stage.c_str(), ms);
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+int MapFilter(const std::vector<std::string>& raw) {
+  const CommandSpec spec = FilterSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  map::FilterOptions o;
+  o.max_descriptor_distance = args.Int("max-descriptor-distance", o.max_descriptor_distance);
+  o.max_distance = Double(args, "max-distance", o.max_distance);
+  const std::string bad = o.Check();
+  if (!bad.empty()) throw UsageError(bad);
+  const std::string out = RequireYamlOut(args);
+  const map::Map m = map::ReadMap(args.positional()[0]);
+  map::FilterReport r;
+  const map::Map f = map::FilterMap(m, o, &r);
+  map::WriteMap(out, f);
+  std::printf("points before %d, after %d (%d clusters of duplicates merged)\nwrote %s\n", r.before,
+              r.after, r.clusters_merged, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int RunMap(const std::vector<std::string>& args) {
+  const std::string usage =
+      "usage: kpaccel map build IMAGES... --calib camera.yml --baseline B --out map.yml\n"
+      "       kpaccel map filter MAP --out FILE.yml\n"
+      "`kpaccel map build --help`, `kpaccel map filter --help` tell more.\n";
+  if (args.empty()) throw UsageError("needs a subcommand: build or filter");
+  if (args[0] == "--help" || args[0] == "-h") {
+    std::fputs(usage.c_str(), stdout);
+    return 0;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "build") return MapBuild(rest);
+  if (args[0] == "filter") return MapFilter(rest);
+  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: build, filter");
+}
+
+}  // namespace kpa::cli

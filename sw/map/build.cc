@@ -1,0 +1,351 @@
+#include "sw/map/build.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <Eigen/Geometry>
+
+#include "sw/geometry/triangulation.h"
+#include "sw/match/subpixel.h"
+
+namespace kpa::map {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+}
+
+struct Obs {
+  int kf = 0, kp = 0;
+  Eigen::Vector2d uv;  // undistorted pixels
+};
+struct Track {
+  Eigen::Vector3d X;
+  std::vector<Obs> obs;
+};
+
+std::vector<Eigen::Vector2d> Ideal(const std::vector<cv::Point2f>& pts, const calib::Camera& cam) {
+  std::vector<Eigen::Vector2d> out(pts.size());
+  if (cam.HasDistortion()) {
+    const std::vector<cv::Point2d> u = calib::UndistortPoints(pts, cam);
+    for (size_t i = 0; i < pts.size(); ++i) out[i] = {u[i].x, u[i].y};
+  } else {
+    for (size_t i = 0; i < pts.size(); ++i) out[i] = {pts[i].x, pts[i].y};
+  }
+  return out;
+}
+
+Eigen::Vector2d Project(const Eigen::Matrix3d& K, const Pose& p, const Eigen::Vector3d& X) {
+  return (K * p.Apply(X)).hnormalized();
+}
+
+// Ceres cost of one observation: projection of the point by the camera (angle-axis, t) minus
+// the measured undistorted pixel.
+struct ReprojectionCost {
+  ReprojectionCost(const Eigen::Vector2d& uv, const Eigen::Matrix3d& K) : uv(uv), K(K) {}
+  template <class T>
+  bool operator()(const T* cam, const T* X, T* r) const {
+    T p[3];
+    ceres::AngleAxisRotatePoint(cam, X, p);
+    p[0] += cam[3];
+    p[1] += cam[4];
+    p[2] += cam[5];
+    const T x = p[0] / p[2], y = p[1] / p[2];
+    r[0] = K(0, 0) * x + K(0, 1) * y + K(0, 2) - uv.x();
+    r[1] = K(1, 1) * y + K(1, 2) - uv.y();
+    return true;
+  }
+  Eigen::Vector2d uv;
+  Eigen::Matrix3d K;
+};
+
+void ErrorStats(const std::vector<Track>& tracks, const std::vector<Pose>& poses,
+                const Eigen::Matrix3d& K, double* rms, double* median) {
+  std::vector<double> e;
+  double sum = 0;
+  for (const Track& t : tracks) {
+    for (const Obs& o : t.obs) {
+      const double d = (Project(K, poses[o.kf], t.X) - o.uv).norm();
+      e.push_back(d);
+      sum += d * d;
+    }
+  }
+  *rms = e.empty() ? 0 : std::sqrt(sum / e.size());
+  if (e.empty()) {
+    *median = 0;
+    return;
+  }
+  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+  *median = e[e.size() / 2];
+}
+
+// Bundle adjustment of every pose but the first and every point (Huber loss, 1 pixel).
+void BundleAdjust(std::vector<Track>* tracks, std::vector<Pose>* poses, const Eigen::Matrix3d& K,
+                  int iterations) {
+  std::vector<std::array<double, 6>> cams(poses->size());
+  for (size_t k = 0; k < poses->size(); ++k) {
+    ceres::RotationMatrixToAngleAxis(static_cast<const double*>((*poses)[k].R.data()),
+                                     cams[k].data());
+    for (int j = 0; j < 3; ++j) cams[k][3 + j] = (*poses)[k].t(j);
+  }
+  ceres::Problem problem;
+  for (Track& t : *tracks) {
+    for (const Obs& o : t.obs) {
+      auto* cost =
+          new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(new ReprojectionCost(o.uv, K));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(1.0), cams[o.kf].data(), t.X.data());
+    }
+  }
+  if (problem.NumResidualBlocks() == 0) return;
+  problem.SetParameterBlockConstant(cams[0].data());
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.max_num_iterations = iterations;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  for (size_t k = 0; k < poses->size(); ++k) {
+    ceres::AngleAxisToRotationMatrix(cams[k].data(), (*poses)[k].R.data());
+    for (int j = 0; j < 3; ++j) (*poses)[k].t(j) = cams[k][3 + j];
+  }
+}
+
+}  // namespace
+
+BuildOptions::BuildOptions() {
+  match.ratio = 0.8;
+  match.max_distance = 64;
+  two_view.match = match;
+  pnp.threshold = 2.0;
+}
+
+std::string BuildOptions::Check() const {
+  if (!(baseline > 0)) return "the baseline of the first keyframe pair must be > 0 metres";
+  std::string e = match.Check();
+  if (e.empty()) e = subpixel.Check();
+  if (e.empty()) e = pnp.Check();
+  if (!e.empty()) return e;
+  if (min_registration_inliers < 6) return "min registration inliers must be >= 6";
+  if (!(max_reprojection > 0)) return "max reprojection must be > 0 pixels";
+  if (!(min_parallax_deg >= 0)) return "min parallax must be >= 0 degrees";
+  if (ba_iterations < 0) return "bundle adjustment iterations must be >= 0";
+  return {};
+}
+
+Map BuildMap(const std::vector<cv::Mat>& images, const std::vector<FrameFeatures>& features,
+             const std::vector<std::string>& names, const calib::Camera& camera,
+             const BuildOptions& options, BuildReport* report) {
+  const std::string err = options.Check();
+  if (!err.empty()) throw std::invalid_argument(err);
+  const int n = int(images.size());
+  if (n < 2)
+    throw std::invalid_argument("map building needs at least 2 keyframes, got " +
+                                std::to_string(n));
+  if (int(features.size()) != n || int(names.size()) != n)
+    throw std::invalid_argument("one feature set and one name per keyframe needed");
+  const std::string cam_err = camera.Check();
+  if (!cam_err.empty()) throw std::invalid_argument("calibration: " + cam_err);
+  for (int k = 0; k < n; ++k) {
+    if (images[k].cols != camera.width || images[k].rows != camera.height)
+      throw std::invalid_argument(names[k] + ": frame is " + std::to_string(images[k].cols) + "x" +
+                                  std::to_string(images[k].rows) + ", the calibration is for " +
+                                  std::to_string(camera.width) + "x" +
+                                  std::to_string(camera.height));
+  }
+  BuildReport rep;
+  rep.keyframes = n;
+  Eigen::Matrix3d K;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K(r, c) = camera.K(r, c);
+
+  std::vector<Pose> poses(n);
+  std::vector<std::vector<int>> track_of(n);
+  std::vector<std::vector<cv::Point2f>> pos(n);  // keypoint positions, refined where matched
+  for (int k = 0; k < n; ++k) {
+    track_of[k].assign(features[k].size(), -1);
+    pos[k] = features[k].points;
+  }
+  std::vector<Track> tracks;
+
+  // Two-view start.
+  auto t0 = Clock::now();
+  depth::Options dopt = options.two_view;
+  dopt.baseline = options.baseline;
+  const depth::Features f0{features[0].points, features[0].descriptors};
+  const depth::Features f1{features[1].points, features[1].descriptors};
+  const depth::Result dr = depth::EstimateDepth(images[0], images[1], f0, f1, camera, dopt);
+  if (dr.status != depth::Status::kOk && dr.status != depth::Status::kLowParallax)
+    throw std::runtime_error("two-view start on " + names[0] + " and " + names[1] + " failed (" +
+                             depth::StatusName(dr.status) + "): " + dr.message);
+  poses[1].R = dr.pose.R;
+  poses[1].t = dr.pose.t;
+  {
+    std::vector<cv::Point2f> a, b;
+    for (const depth::Point& p : dr.points) {
+      a.emplace_back(float(p.x1.x), float(p.x1.y));
+      b.emplace_back(float(p.x2.x), float(p.x2.y));
+    }
+    const auto ua = Ideal(a, camera), ub = Ideal(b, camera);
+    for (size_t i = 0; i < dr.points.size(); ++i) {
+      const depth::Point& p = dr.points[i];
+      if (track_of[0][p.query] >= 0 || track_of[1][p.train] >= 0) continue;
+      Track t;
+      t.X = p.X;
+      t.obs = {{0, p.query, ua[i]}, {1, p.train, ub[i]}};
+      track_of[0][p.query] = track_of[1][p.train] = int(tracks.size());
+      pos[1][p.train] = b[i];
+      tracks.push_back(t);
+    }
+  }
+  rep.two_view_points = int(tracks.size());
+  rep.registration_inliers = {rep.two_view_points, rep.two_view_points};
+  rep.ms.emplace_back("two_view", Ms(t0));
+
+  // Registration of keyframes 3..n and new points.
+  t0 = Clock::now();
+  for (int k = 2; k < n; ++k) {
+    const int j = k - 1;
+    const std::vector<match::Match> matches =
+        match::MatchDescriptors(features[k].descriptors, features[j].descriptors, options.match);
+    std::vector<cv::Point2f> prev, cur;
+    for (const match::Match& m : matches) {
+      prev.push_back(pos[j][m.train]);
+      cur.push_back(features[k].points[m.query]);
+    }
+    std::vector<bool> keep;
+    match::RefineMatches(images[j], images[k], prev, &cur, &keep, options.subpixel);
+    const auto uprev = Ideal(prev, camera), ucur = Ideal(cur, camera);
+    Correspondences c;
+    std::vector<int> which;
+    for (size_t i = 0; i < matches.size(); ++i) {
+      if (!keep[i] || track_of[j][matches[i].train] < 0) continue;
+      c.Add(tracks[track_of[j][matches[i].train]].X, ucur[i], 1.0);
+      which.push_back(int(i));
+    }
+    Pose pose;
+    std::vector<bool> inl;
+    PnpReport pr;
+    PnpOptions po = options.pnp;
+    po.seed = options.pnp.seed + uint64_t(k);
+    if (!SolvePnpRansac(c, K, po, &pose, &inl, &pr) ||
+        pr.inliers < options.min_registration_inliers)
+      throw std::runtime_error(
+          "keyframe " + names[k] + " could not be registered: " + std::to_string(pr.inliers) +
+          " inliers of " + std::to_string(c.size()) + " map matches (need " +
+          std::to_string(options.min_registration_inliers) + "); give keyframes closer together");
+    poses[k] = pose;
+    rep.registration_inliers.push_back(pr.inliers);
+    for (size_t q = 0; q < which.size(); ++q) {
+      if (!inl[q]) continue;
+      const match::Match& m = matches[which[q]];
+      if (track_of[k][m.query] >= 0) continue;
+      const int t = track_of[j][m.train];
+      tracks[t].obs.push_back({k, m.query, ucur[which[q]]});
+      track_of[k][m.query] = t;
+      pos[k][m.query] = cur[which[q]];
+    }
+    // New points from the pairs without a track.
+    geometry::Projection P;
+    P.P1.leftCols<3>() = K * poses[j].R;
+    P.P1.col(3) = K * poses[j].t;
+    P.P2.leftCols<3>() = K * poses[k].R;
+    P.P2.col(3) = K * poses[k].t;
+    const Eigen::Vector3d Cj = poses[j].Center(), Ck = poses[k].Center();
+    for (size_t i = 0; i < matches.size(); ++i) {
+      const match::Match& m = matches[i];
+      if (!keep[i] || track_of[j][m.train] >= 0 || track_of[k][m.query] >= 0) continue;
+      const Eigen::Vector3d X = geometry::TriangulateLinear(P, uprev[i], ucur[i]);
+      if (!X.allFinite() || poses[j].Apply(X).z() <= 0 || poses[k].Apply(X).z() <= 0) continue;
+      if ((Project(K, poses[j], X) - uprev[i]).norm() > options.max_reprojection ||
+          (Project(K, poses[k], X) - ucur[i]).norm() > options.max_reprojection)
+        continue;
+      const double cosp = (Cj - X).normalized().dot((Ck - X).normalized());
+      if (std::acos(std::min(1.0, cosp)) * 180 / 3.14159265358979323846 < options.min_parallax_deg)
+        continue;
+      Track t;
+      t.X = X;
+      t.obs = {{j, m.train, uprev[i]}, {k, m.query, ucur[i]}};
+      track_of[j][m.train] = track_of[k][m.query] = int(tracks.size());
+      pos[k][m.query] = cur[i];
+      tracks.push_back(t);
+    }
+  }
+  rep.ms.emplace_back("registration", Ms(t0));
+
+  // Bundle adjustment, outlier removal, a second adjustment.
+  t0 = Clock::now();
+  ErrorStats(tracks, poses, K, &rep.rms_before, &rep.median_before);
+  BundleAdjust(&tracks, &poses, K, options.ba_iterations);
+  std::vector<Track> kept;
+  for (Track& t : tracks) {
+    std::vector<Obs> good;
+    for (const Obs& o : t.obs) {
+      if (poses[o.kf].Apply(t.X).z() > 0 &&
+          (Project(K, poses[o.kf], t.X) - o.uv).norm() <= options.max_reprojection)
+        good.push_back(o);
+    }
+    rep.dropped_observations += int(t.obs.size() - good.size());
+    if (good.size() < 2) {
+      ++rep.dropped_points;
+      continue;
+    }
+    t.obs = good;
+    kept.push_back(t);
+  }
+  tracks.swap(kept);
+  BundleAdjust(&tracks, &poses, K, options.ba_iterations);
+  // Metric scale: the first pair's baseline.
+  const double d01 = (poses[1].Center() - poses[0].Center()).norm();
+  if (!(d01 > 0)) throw std::runtime_error("bundle adjustment collapsed the first baseline");
+  const double s = options.baseline / d01;
+  for (Pose& p : poses) p.t *= s;
+  for (Track& t : tracks) t.X *= s;
+  ErrorStats(tracks, poses, K, &rep.rms_after, &rep.median_after);
+  rep.ms.emplace_back("bundle_adjustment", Ms(t0));
+
+  // The map.
+  Map map;
+  map.camera = camera;
+  for (int k = 0; k < n; ++k) map.keyframes.push_back({names[k], poses[k]});
+  map.descriptors = cv::Mat(int(tracks.size()), 32, CV_8U);
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const Track& t = tracks[i];
+    size_t best = 0;
+    long best_sum = -1;
+    for (size_t a = 0; a < t.obs.size(); ++a) {
+      long sum = 0;
+      for (size_t b = 0; b < t.obs.size(); ++b)
+        sum += match::Hamming256(features[t.obs[a].kf].descriptors.ptr<uint8_t>(t.obs[a].kp),
+                                 features[t.obs[b].kf].descriptors.ptr<uint8_t>(t.obs[b].kp));
+      if (best_sum < 0 || sum < best_sum) {
+        best_sum = sum;
+        best = a;
+      }
+    }
+    features[t.obs[best].kf].descriptors.row(t.obs[best].kp).copyTo(map.descriptors.row(int(i)));
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    for (const Obs& o : t.obs) normal += (poses[o.kf].Center() - t.X).normalized();
+    map.points.push_back(t.X);
+    map.normals.push_back(normal.normalized());
+    map.observations.push_back(int(t.obs.size()));
+    std::vector<int> by;
+    for (const Obs& o : t.obs) by.push_back(o.kf);
+    std::sort(by.begin(), by.end());
+    map.observed_by.push_back(by);
+    map.reference.push_back(t.obs[best].kf);
+    rep.observations += int(t.obs.size());
+  }
+  rep.points = map.size();
+  if (report) *report = rep;
+  return map;
+}
+
+}  // namespace kpa::map
