@@ -218,15 +218,28 @@ RelativePose ChoosePose(const Eigen::Matrix3d& E, const std::vector<Eigen::Vecto
                         const std::vector<Eigen::Vector2d>& px2, const std::vector<bool>& inliers,
                         const Eigen::Matrix3d& K, int* in_front) {
   const std::vector<RelativePose> poses = DecomposeEssential(E);
+  const Eigen::Matrix3d Ki = K.inverse();
+  std::vector<Eigen::Vector3d> b1, b2;
+  for (size_t i = 0; i < px1.size(); ++i)
+    if (inliers[i]) {
+      b1.push_back(Ki * px1[i].homogeneous());
+      b2.push_back(Ki * px2[i].homogeneous());
+    }
   int best = -1, best_count = -1;
   for (int k = 0; k < 4; ++k) {
-    const Projection P = MakeProjections(K, poses[k]);
+    // Depths along the rays: s1 R b1 - s2 b2 = -t in least squares (the midpoint method);
+    // a point is in front when both are positive.
+    const RelativePose& p = poses[k];
     int count = 0;
-    for (size_t i = 0; i < px1.size(); ++i) {
-      if (!inliers[i]) continue;
-      const Eigen::Vector3d X = TriangulateLinear(P, px1[i], px2[i]);
-      const double z2 = (poses[k].R * X + poses[k].t).z();
-      if (X.z() > 0 && z2 > 0) ++count;
+    for (size_t i = 0; i < b1.size(); ++i) {
+      const Eigen::Vector3d a = p.R * b1[i], b = b2[i];
+      const double aa = a.dot(a), ab = a.dot(b), bb = b.dot(b);
+      const double at = a.dot(p.t), bt = b.dot(p.t);
+      const double det = aa * bb - ab * ab;
+      if (!(std::abs(det) > 1e-300)) continue;
+      const double s1 = (-at * bb + ab * bt) / det;  // from [aa -ab; ab -bb] [s1 s2] = [-at -bt]
+      const double s2 = (aa * bt - ab * at) / det;
+      if (s1 > 0 && s2 > 0) ++count;
     }
     if (count > best_count) {
       best_count = count;
@@ -296,7 +309,7 @@ RelativePose RefinePose(const RelativePose& start, const std::vector<Eigen::Vect
         cost = c2;
         lambda = std::max(lambda / 10, 1e-9);
         improved = true;
-        if (rel < 1e-12) return cur;
+        if (rel < 1e-10) return cur;
       } else {
         lambda *= 10;
       }

@@ -1,5 +1,6 @@
 #include "sw/match/match.h"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -62,21 +63,30 @@ std::vector<Match> MatchDescriptors(const cv::Mat& query, const cv::Mat& train,
   const int nq = int(q.size()), nt = int(t.size());
   std::vector<int> best(nq), best_d(nq, 1 << 20), second_d(nq, 1 << 20);
   std::vector<int> train_best(nt, -1), train_best_d(nt, 1 << 20);
+  // One row of the distance matrix at a time (a tight popcount loop), then the best and
+  // second best of the row, then the running best query of every train point. Strict `<`
+  // everywhere: ties go to the lowest index, as in cv::BFMatcher.
+  std::vector<int> row(nt);
   for (int i = 0; i < nq; ++i) {
+    const Words qi = q[i];
+    for (int j = 0; j < nt; ++j) row[j] = Distance(qi, t[j]);
     int b = -1, bd = 1 << 20, sd = 1 << 20;
     for (int j = 0; j < nt; ++j) {
-      const int d = Distance(q[i], t[j]);
-      if (d < bd) {
-        sd = bd;
-        bd = d;
-        b = j;
-      } else if (d < sd) {
-        sd = d;
+      const int d = row[j];
+      if (d < sd) {
+        if (d < bd) {
+          sd = bd;
+          bd = d;
+          b = j;
+        } else {
+          sd = d;
+        }
       }
-      if (d < train_best_d[j]) {
-        train_best_d[j] = d;
-        train_best[j] = i;
-      }
+    }
+    for (int j = 0; j < nt; ++j) {
+      const bool better = row[j] < train_best_d[j];
+      train_best_d[j] = better ? row[j] : train_best_d[j];
+      train_best[j] = better ? i : train_best[j];
     }
     best[i] = b;
     best_d[i] = bd;

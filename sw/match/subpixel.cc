@@ -1,5 +1,6 @@
 #include "sw/match/subpixel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -40,9 +41,14 @@ void RefineMatches(const cv::Mat& img1, const cv::Mat& img2, const std::vector<c
   std::vector<cv::Point2f> fwd = *pts2, back = pts1;
   std::vector<uint8_t> st1, st2;
   std::vector<float> e1, e2;
-  cv::calcOpticalFlowPyrLK(img1, img2, pts1, fwd, st1, e1, win, options.pyramid_levels, crit,
+  // One pyramid an image serves both directions.
+  std::vector<cv::Mat> pyr1, pyr2;
+  const int levels1 = cv::buildOpticalFlowPyramid(img1, pyr1, win, options.pyramid_levels);
+  const int levels2 = cv::buildOpticalFlowPyramid(img2, pyr2, win, options.pyramid_levels);
+  const int levels = std::min(levels1, levels2);
+  cv::calcOpticalFlowPyrLK(pyr1, pyr2, pts1, fwd, st1, e1, win, levels, crit,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
-  cv::calcOpticalFlowPyrLK(img2, img1, fwd, back, st2, e2, win, options.pyramid_levels, crit,
+  cv::calcOpticalFlowPyrLK(pyr2, pyr1, fwd, back, st2, e2, win, levels, crit,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   for (size_t i = 0; i < pts1.size(); ++i) {
     if (!st1[i] || !st2[i]) {

@@ -14,3 +14,7 @@ target_link_libraries(depth_cli_test PRIVATE kpa_thesis_scene GTest::gtest_main 
 target_compile_definitions(depth_cli_test PRIVATE KPA_BINARY="$<TARGET_FILE:kpaccel>")
 add_dependencies(depth_cli_test kpaccel)
 gtest_discover_tests(depth_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Benchmark (built by `make bench`, never run by `make test`).
+add_executable(depth_bench EXCLUDE_FROM_ALL depth_bench.cc)
+target_link_libraries(depth_bench PRIVATE kpa_thesis_scene benchmark::benchmark kpa_warnings)
+add_dependencies(benchmarks depth_bench)
