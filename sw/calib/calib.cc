@@ -1,6 +1,7 @@
 #include "sw/calib/calib.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
@@ -108,6 +109,11 @@ CalibrationResult Calibrate(const std::vector<std::string>& images,
   std::vector<std::vector<cv::Point2f>> corners;
   cv::Size size;
   for (const std::string& path : images) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      res.rejected.push_back(path + " (no such file)");
+      continue;
+    }
     const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (img.empty()) {
       res.rejected.push_back(path + " (unreadable)");

@@ -35,9 +35,7 @@ CommandSpec DemoSpec() {
       "the points against the scene's exact depth. Needs no file from outside the build.";
   spec.flags = {
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
-      {"out", "DIR",
-       "folder for frame1.png, frame2.png and the depth outputs, created if missing\n"
-       "(default ./kpaccel-demo)"},
+      {"out", "DIR", "folder for the frames and the depth outputs (default ./kpaccel-demo)"},
   };
   spec.footer =
       "Exit status: 0 done and the median depth error is below 1%, 1 the output failed or the\n"

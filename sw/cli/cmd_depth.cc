@@ -57,27 +57,25 @@ CommandSpec DepthSpec() {
       "coloured by depth, colour bar in metres) and DIR/summary.json (status, counts at each\n"
       "stage, R, t, scale, medians, milliseconds per stage).\n"
       "With --video FILE instead of two frames: every consecutive pair, one row a pair in\n"
-      "DIR/pairs.csv, progress on stderr.";
+      "DIR/pairs.csv, progress on stderr. The camera file has the layout of OpenCV's\n"
+      "calibration sample (image_width, image_height, camera_matrix, distortion_coefficients).\n"
+      "With --pose and --baseline, t is rescaled to the baseline.";
   spec.flags = {
-      {"calib", "FILE.yml",
-       "camera file (OpenCV sample layout: image_width, image_height, camera_matrix,\n"
-       "distortion_coefficients), as `kpaccel calibrate` writes it (required)"},
-      {"baseline", "METERS",
-       "distance the camera moved between the frames (required unless --pose/--poses)"},
-      {"pose", "FILE.yml",
-       "known relative pose instead of estimating it: YAML with R (3x3) and t (3x1, metres),\n"
-       "X2 = R X1 + t; with --baseline, t is rescaled to that length"},
-      {"video", "FILE", "a video: depth of every consecutive pair of frames"},
-      {"poses", "FILE",
-       "with --video: one camera-to-world pose a frame, 12 numbers a line (KITTI: 3x4 row-major)"},
+      {"calib", "FILE.yml", "camera file as `kpaccel calibrate` writes it (required)"},
+      {"baseline", "METERS", "how far the camera moved between the frames (or --pose/--poses)"},
+      {"pose", "FILE.yml", "known relative pose: YAML R (3x3), t (3x1, m), X2 = R X1 + t"},
+      {"video", "FILE", "a video instead of two frames: every consecutive pair"},
+      {"poses", "FILE", "with --video: camera-to-world pose a frame, KITTI's 12 numbers a line"},
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
       {"features", "N", "keypoints a frame, 1..65535 (default 2000)"},
       {"method", "NAME", "relative pose: essential (5-point, default) or fundamental (8-point)"},
       {"triangulation", "NAME", "optimal (Hartley-Sturm, default) or linear (DLT)"},
+      {"cross-check", "on|off", "keep a match only when it is mutual (default on)"},
+      {"ratio", "R", "Lowe's ratio test: best < R * second best, 0 = off (default 0)"},
+      {"max-distance", "BITS", "drop matches further than BITS, 0..256 (default 256 = off)"},
+      {"one-to-one", "on|off", "one query a train keypoint, the closest (default on)"},
       {"subpixel", "on|off", "sub-pixel refinement of the matches (default on)"},
-      {"undistort", "WHAT",
-       "keypoints (default: undistort the matched points) or images (undistort the frames\n"
-       "before detection)"},
+      {"undistort", "WHAT", "keypoints (default: the matched points) or images (before detection)"},
       {"out", "DIR", "output folder, created if missing (required)"},
   };
   spec.footer =
@@ -305,9 +303,19 @@ int RunDepth(const std::vector<std::string>& raw) {
   if (!geometry::ParseTriangulation(args.String("triangulation", "optimal"),
                                     &s.options.triangulation))
     throw UsageError("--triangulation must be optimal or linear");
-  const std::string sub = args.String("subpixel", "on");
-  if (sub != "on" && sub != "off") throw UsageError("--subpixel must be on or off");
-  s.options.subpixel.enabled = sub == "on";
+  auto on_off = [&](const std::string& flag) {
+    const std::string v = args.String(flag, "on");
+    if (v != "on" && v != "off")
+      throw UsageError("--" + flag + " must be on or off, got '" + v + "'");
+    return v == "on";
+  };
+  s.options.subpixel.enabled = on_off("subpixel");
+  s.options.match.cross_check = on_off("cross-check");
+  s.options.match.one_to_one = on_off("one-to-one");
+  s.options.match.ratio = ParseDouble(args, "ratio", 0);
+  s.options.match.max_distance = args.Int("max-distance", 256);
+  const std::string mbad = s.options.match.Check();
+  if (!mbad.empty()) throw UsageError(mbad);
   const std::string und = args.String("undistort", "keypoints");
   if (und != "keypoints" && und != "images")
     throw UsageError("--undistort must be keypoints or images");

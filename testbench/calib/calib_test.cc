@@ -19,7 +19,7 @@ std::vector<std::string> LeftImages() {
   for (int i = 1; i <= 14; ++i) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "left%02d.jpg", i);
-    v.push_back(Data(buf));  // left10.jpg is not in opencv-doc: reported as unreadable
+    v.push_back(Data(buf));  // left10.jpg is not in opencv-doc: reported as missing
   }
   return v;
 }
