@@ -17,7 +17,11 @@ struct Fnv {
       h *= 1099511628211ull;
     }
   }
-  void Double(double v) { Bytes(&v, sizeof v); }
+  // -0.0 as +0.0: FileStorage writes a negative zero as "0.", which reads back positive.
+  void Double(double v) {
+    v += 0.0;
+    Bytes(&v, sizeof v);
+  }
   void Int(int64_t v) { Bytes(&v, sizeof v); }
 };
 
@@ -73,8 +77,10 @@ uint64_t Checksum(const Map& m) {
       for (int c = 0; c < 3; ++c) f.Double(k.pose.R(r, c));
     for (int r = 0; r < 3; ++r) f.Double(k.pose.t(r));
   }
-  for (const auto& p : m.points) f.Bytes(p.data(), 3 * sizeof(double));
-  for (const auto& p : m.normals) f.Bytes(p.data(), 3 * sizeof(double));
+  for (const auto& p : m.points)
+    for (int c = 0; c < 3; ++c) f.Double(p(c));
+  for (const auto& p : m.normals)
+    for (int c = 0; c < 3; ++c) f.Double(p(c));
   if (!m.descriptors.empty()) {
     const cv::Mat d = m.descriptors.isContinuous() ? m.descriptors : m.descriptors.clone();
     f.Bytes(d.data, d.total());

@@ -70,14 +70,16 @@ std::string ReadError(const std::string& path) {
 }
 
 TEST(MapFile, RoundTripIsExact) {
-  const Map m = RandomMap(200, 1);
+  Map m = RandomMap(200, 1);
+  m.keyframes[0].pose.R(0, 1) = -0.0;  // written as "0.": the checksum must not tell
+  m.points[5].x() = -0.0;
   const std::string path = TempPath("round.yml");
   WriteMap(path, m);
   const Map r = ReadMap(path);
   ASSERT_EQ(r.size(), m.size());
   EXPECT_EQ(Checksum(r), Checksum(m));
   for (int i = 0; i < m.size(); ++i) {
-    ASSERT_EQ(r.points[i], m.points[i]) << i;  // doubles read back bit for bit
+    ASSERT_EQ(r.points[i], m.points[i]) << i;  // doubles read back exactly
     ASSERT_EQ(r.normals[i], m.normals[i]) << i;
   }
   EXPECT_EQ(cv::norm(r.descriptors, m.descriptors, cv::NORM_INF), 0);

@@ -1,0 +1,295 @@
+// kpaccel map build, map filter and localize end to end on frames of the synthetic sequence
+// written as PNG (and as a video), and their errors for bad inputs. One CTest test: the frames
+// are rendered once.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "sw/map/map.h"
+#include "testbench/map/sequence.h"
+
+namespace kpa::testbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream f(p);
+  std::string line;
+  while (std::getline(f, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+constexpr int kStep = 10;  // localize every 10th frame of the 300
+
+struct Files {
+  fs::path dir;
+  Sequence seq;
+  std::vector<int> keyframes;
+  double baseline = 0;
+};
+Files* files = nullptr;
+
+class MapCli : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (files) return;
+    files = new Files;
+    files->dir = fs::temp_directory_path() / ("kpa_map_cli_" + std::to_string(::getpid()));
+    fs::remove_all(files->dir);
+    fs::create_directories(files->dir);
+    const SequenceOptions o;
+    files->seq = MakeSequence(o);
+    files->keyframes = KeyframeIndices(o.frames, 12);
+    files->baseline =
+        PoseInMap(files->seq, files->keyframes[1], files->keyframes[0]).Center().norm();
+    std::vector<int> wanted = files->keyframes;
+    for (int i = 0; i < o.frames; i += kStep) wanted.push_back(i);
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    for (int i : wanted) {
+      char name[32];
+      std::snprintf(name, sizeof name, "f%03d.png", i);
+      cv::imwrite((files->dir / name).string(), RenderFrame(files->seq, i, o));
+    }
+    cv::FileStorage fs((files->dir / "camera.yml").string(), cv::FileStorage::WRITE);
+    fs << "image_width" << o.width << "image_height" << o.height << "camera_matrix"
+       << cv::Mat(files->seq.camera.K) << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+    fs.release();
+    cv::FileStorage big((files->dir / "camera_1280.yml").string(), cv::FileStorage::WRITE);
+    big << "image_width" << 1280 << "image_height" << 960 << "camera_matrix"
+        << cv::Mat(cv::Matx33d(1902, 0, 639.5, 0, 1902, 479.5, 0, 0, 1))
+        << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+    big.release();
+    std::string kf;
+    for (int k : files->keyframes) {
+      char name[32];
+      std::snprintf(name, sizeof name, "f%03d.png ", k);
+      kf += name;
+    }
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9f", files->baseline);
+    Run("map build " + kf + "--calib camera.yml --baseline " + b + " --out map.yml");
+  }
+
+  static void TearDownTestSuite() {
+    if (!files) return;
+    std::error_code ec;
+    fs::remove_all(files->dir, ec);
+    delete files;
+    files = nullptr;
+  }
+
+  // Runs kpaccel with `args` in the folder of the files; returns the exit status.
+  static int Run(const std::string& args, std::string* out = nullptr, std::string* err = nullptr) {
+    const std::string cmd =
+        "cd '" + files->dir.string() + "' && '" KPA_BINARY "' " + args + " > out.txt 2> err.txt";
+    const int rc = std::system(cmd.c_str());
+    if (out) *out = Slurp(files->dir / "out.txt");
+    if (err) *err = Slurp(files->dir / "err.txt");
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+
+  static std::string Frames() {
+    std::string s;
+    for (int i = 0; i < 300; i += kStep) {
+      char name[32];
+      std::snprintf(name, sizeof name, "f%03d.png ", i);
+      s += name;
+    }
+    return s;
+  }
+
+  // Median camera-centre error (metres) and the valid count of a trajectory of Frames().
+  static void Score(const fs::path& csv, double* median, int* valid, int* rows) {
+    const auto table = ReadCsv(csv);
+    ASSERT_GE(table.size(), 2u);
+    EXPECT_EQ(table[0][0], "frame");
+    EXPECT_EQ(table[0][16], "cx");
+    std::vector<double> e;
+    *valid = 0;
+    *rows = int(table.size()) - 1;
+    for (size_t r = 1; r < table.size(); ++r) {
+      if (table[r][2] != "1") continue;
+      ++*valid;
+      const int frame = std::stoi(table[r][0]) * kStep;
+      const Eigen::Vector3d c(std::stod(table[r][16]), std::stod(table[r][17]),
+                              std::stod(table[r][18]));
+      e.push_back((c - PoseInMap(files->seq, frame, files->keyframes[0]).Center()).norm());
+    }
+    std::sort(e.begin(), e.end());
+    *median = e.empty() ? 1e9 : e[e.size() / 2];
+  }
+};
+
+TEST_F(MapCli, BuildFilterLocalizeWithOverlay) {
+  ASSERT_TRUE(fs::exists(files->dir / "map.yml")) << Slurp(files->dir / "err.txt");
+  std::string out, err;
+  ASSERT_EQ(Run("map filter map.yml --out filtered.yml", &out, &err), 0) << err;
+  std::printf("%s", out.c_str());
+  EXPECT_NE(out.find("points before"), std::string::npos);
+  const map::Map m = map::ReadMap((files->dir / "filtered.yml").string());
+  EXPECT_GT(m.size(), 1000);
+  ASSERT_EQ(Run("localize --map filtered.yml --calib camera.yml " + Frames() +
+                    "--out traj.csv --overlay overlay",
+                &out, &err),
+            0)
+      << err;
+  std::printf("%s", out.c_str());
+  double median;
+  int valid, rows;
+  Score(files->dir / "traj.csv", &median, &valid, &rows);
+  std::printf("  CLI trajectory: %d/%d valid, median camera-centre error %.2f mm\n", valid, rows,
+              median * 1e3);
+  EXPECT_EQ(rows, 30);
+  EXPECT_GE(valid, 29);
+  EXPECT_LE(median, 0.01);
+  // The overlay: one PNG a frame, with the cube's yellow edges drawn on the grey frame.
+  const cv::Mat img = cv::imread((files->dir / "overlay" / "frame_000015.png").string());
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.size(), cv::Size(640, 480));
+  int yellow = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      yellow += p[0] < 80 && p[1] > 200 && p[2] > 200;
+    }
+  EXPECT_GT(yellow, 200);
+  EXPECT_TRUE(fs::exists(files->dir / "overlay" / "frame_000029.png"));
+}
+
+TEST_F(MapCli, VideoInputAndVideoOverlay) {
+  cv::VideoWriter w((files->dir / "seq.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                    10, cv::Size(640, 480), false);
+  ASSERT_TRUE(w.isOpened());
+  for (int i = 0; i < 300; i += kStep) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", i);
+    w.write(cv::imread((files->dir / name).string(), cv::IMREAD_GRAYSCALE));
+  }
+  w.release();
+  std::string out, err;
+  ASSERT_EQ(Run("localize --map map.yml --calib camera.yml seq.avi --out video.csv --overlay "
+                "overlay.avi",
+                &out, &err),
+            0)
+      << err;
+  double median;
+  int valid, rows;
+  Score(files->dir / "video.csv", &median, &valid, &rows);
+  std::printf("  video (MJPG) trajectory: %d/%d valid, median error %.2f mm\n", valid, rows,
+              median * 1e3);
+  EXPECT_EQ(rows, 30);
+  EXPECT_GE(valid, 27);
+  EXPECT_LE(median, 0.02);  // JPEG compression moves keypoints
+  cv::VideoCapture r((files->dir / "overlay.avi").string());
+  ASSERT_TRUE(r.isOpened());
+  EXPECT_EQ(int(r.get(cv::CAP_PROP_FRAME_COUNT)), 30);
+}
+
+TEST_F(MapCli, BadInputsGiveClearErrors) {
+  std::string out, err;
+  const std::string frames = "f000.png f010.png ";
+  // A corrupt map: one digit of a point changed.
+  std::string text = Slurp(files->dir / "map.yml");
+  const size_t at = text.find("data: [", text.find("points:"));
+  ASSERT_NE(at, std::string::npos);
+  size_t d = at + 8;
+  while (!std::isdigit(static_cast<unsigned char>(text[d]))) ++d;
+  d += 2;
+  text[d] = text[d] == '3' ? '4' : '3';
+  std::ofstream(files->dir / "corrupt.yml") << text;
+  EXPECT_EQ(
+      Run("localize --map corrupt.yml --calib camera.yml " + frames + "--out t.csv", &out, &err),
+      1);
+  EXPECT_NE(err.find("checksum mismatch"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(files->dir / "t.csv"));
+  // A truncated map.
+  std::ofstream(files->dir / "truncated.yml") << text.substr(0, text.size() / 2);
+  EXPECT_EQ(
+      Run("localize --map truncated.yml --calib camera.yml " + frames + "--out t.csv", &out, &err),
+      1);
+  EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  // An empty file.
+  std::ofstream(files->dir / "empty.yml").flush();
+  EXPECT_EQ(
+      Run("localize --map empty.yml --calib camera.yml " + frames + "--out t.csv", &out, &err), 1);
+  EXPECT_NE(err.find("empty.yml"), std::string::npos) << err;
+  {
+    // A well-formed map with no points.
+    std::string t = Slurp(files->dir / "map.yml");
+    const size_t p = t.find("points:");
+    std::ofstream(files->dir / "nopoints.yml")
+        << t.substr(0, p) << "points: !!opencv-matrix\n   rows: 0\n   cols: 3\n   dt: d\n   "
+        << "data: []\n";
+  }
+  EXPECT_EQ(
+      Run("localize --map nopoints.yml --calib camera.yml " + frames + "--out t.csv", &out, &err),
+      1);
+  EXPECT_NE(err.find("no points"), std::string::npos) << err;
+  // Map and calibration of different image sizes.
+  EXPECT_EQ(
+      Run("localize --map map.yml --calib camera_1280.yml " + frames + "--out t.csv", &out, &err),
+      1);
+  EXPECT_NE(err.find("1280x960"), std::string::npos) << err;
+  EXPECT_NE(err.find("640x480"), std::string::npos) << err;
+  // Unreadable frames: not an image, and missing.
+  std::ofstream(files->dir / "bad.png") << "not a png";
+  EXPECT_EQ(
+      Run("localize --map map.yml --calib camera.yml f000.png bad.png --out t.csv", &out, &err), 1);
+  EXPECT_NE(err.find("bad.png"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(files->dir / "t.csv"));
+  EXPECT_EQ(Run("localize --map map.yml --calib camera.yml missing.png --out t.csv", &out, &err),
+            1);
+  EXPECT_NE(err.find("missing.png"), std::string::npos) << err;
+  EXPECT_EQ(
+      Run("map build f000.png bad.png --calib camera.yml --baseline 0.2 --out m.yml", &out, &err),
+      1);
+  EXPECT_NE(err.find("bad.png"), std::string::npos) << err;
+  // A frame of an unrelated scene is a row with valid 0, not a pose.
+  cv::imwrite((files->dir / "other.png").string(), RenderUnrelatedFrame());
+  ASSERT_EQ(
+      Run("localize --map map.yml --calib camera.yml other.png f000.png --out u.csv", &out, &err),
+      0)
+      << err;
+  const auto rows = ReadCsv(files->dir / "u.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1][2], "0");
+  EXPECT_EQ(rows[2][2], "1");
+  // Wrong command lines.
+  EXPECT_EQ(
+      Run("map build f000.png f010.png --calib camera.yml --baseline 0 --out m.yml", &out, &err),
+      2);
+  EXPECT_NE(err.find("--baseline"), std::string::npos) << err;
+  EXPECT_EQ(
+      Run("localize --map map.yml --calib camera.yml f000.png --out t.csv --mode x", &out, &err),
+      2);
+  EXPECT_EQ(Run("map frobnicate", &out, &err), 2);
+  EXPECT_NE(err.find("build, filter"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace kpa::testbench
