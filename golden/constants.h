@@ -40,6 +40,7 @@ constexpr int kDescriptorBits = 256;
 constexpr int kPatternPoints = 512;  // ORB's bit_pattern_31_: 256 pairs of points
 constexpr int kBlurSize = 7;          // Gaussian 7x7, sigma 2
 constexpr int kBlurRadius = 3;
+constexpr double kBlurSigma = 2.0;  // ORB's GaussianBlur(Size(7, 7), 2, 2)
 
 // ---------------------------------------------------------------------------------------------
 // Angle bins. The orientation of a keypoint is the direction of its intensity-centroid vector

@@ -29,7 +29,6 @@
 
 namespace {
 
-constexpr double kBlurSigma = 2.0;       // ORB's GaussianBlur(Size(7, 7), 2, 2)
 constexpr int kPatternRadiusLimit = 18;  // hls/kpa_config.h kPatternRadius
 
 const char* const kOrigin =
@@ -70,7 +69,7 @@ void RotatePattern(int bins, std::vector<int>* out, int* max_radius) {
 // integers on the grid 2^-27 (exact: every tap is >= 2^-4).
 void BlurKernel(uint32_t grid27[kpa::kBlurSize], uint32_t bits[kpa::kBlurSize]) {
   const int n = kpa::kBlurSize, half = n / 2;
-  const double scale2 = -0.125 / (kBlurSigma * kBlurSigma);
+  const double scale2 = -0.125 / (kpa::kBlurSigma * kpa::kBlurSigma);
   double values[kpa::kBlurSize], sum = 0;
   for (int i = 0, x = 1 - n; i < half; ++i, x += 2) {
     values[i] = std::exp(double(x * x) * scale2);
