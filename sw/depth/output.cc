@@ -94,6 +94,11 @@ cv::Mat RenderDepthOverlay(const cv::Mat& frame2, const Result& r) {
     cv::circle(out, at, rad + 1, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
     cv::circle(out, at, rad, cv::Scalar(c[0], c[1], c[2]), cv::FILLED, cv::LINE_AA);
   }
+  if (r.points.empty()) {
+    cv::putText(out, std::string("no points: ") + StatusName(r.status), {10, 24},
+                cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+    return out;
+  }
   // Colour bar: near (top) to far (bottom), labelled in metres.
   const int top = 20, bottom = base.rows - 20, x0 = base.cols + 8;
   for (int y = top; y <= bottom; ++y) {

@@ -6,8 +6,6 @@
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
 
-#include "sw/geometry/triangulation.h"
-
 namespace kpa::geometry {
 namespace {
 

@@ -20,19 +20,25 @@ int main(int argc, char** argv) {
   lin.triangulation = geometry::Triangulation::kLinear;
   depth::Options nosub = opt;
   nosub.subpixel.enabled = false;
+  depth::Options eight = opt;
+  eight.method = depth::Method::kFundamental;
+  depth::Options thesis = eight;  // the thesis's path: 8-point F, linear, no sub-pixel
+  thesis.triangulation = geometry::Triangulation::kLinear;
+  thesis.subpixel.enabled = false;
   std::printf(
       "| distance m | baseline m | disparity px | ours | ours, linear | ours, no sub-pixel "
-      "| OpenCV only |\n|---|---|---|---|---|---|---|\n");
+      "| ours, 8-point F | 8-point F, linear, no sub-pixel | OpenCV only |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
   auto cell = [](const testbench::CellError& e) {
-    static char buf[8][64];
+    static char buf[12][64];
     static int k = 0;
-    char* b = buf[k++ % 8];
+    char* b = buf[k++ % 12];
     if (!e.has_result)
       std::snprintf(b, 64, "%s", e.status.c_str());
     else if (e.status == "ok")
-      std::snprintf(b, 64, "%.2f%%", 100 * e.median_rel_error);
+      std::snprintf(b, 64, "%.3f%%", 100 * e.median_rel_error);
     else
-      std::snprintf(b, 64, "%.2f%% (%s)", 100 * e.median_rel_error, e.status.c_str());
+      std::snprintf(b, 64, "%.3f%% (%s)", 100 * e.median_rel_error, e.status.c_str());
     return b;
   };
   for (double d : testbench::TableDistances())
@@ -42,9 +48,11 @@ int main(int argc, char** argv) {
       const auto ours = testbench::RunOurs(f, detect, opt);
       const auto ol = testbench::RunOurs(f, detect, lin);
       const auto on = testbench::RunOurs(f, detect, nosub);
+      const auto e8 = testbench::RunOurs(f, detect, eight);
+      const auto th = testbench::RunOurs(f, detect, thesis);
       const auto cv = testbench::RunOpenCv(f, features);
-      std::printf("| %g | %g | %.1f | %s | %s | %s | %s |\n", d, b, f.nominal_disparity, cell(ours),
-                  cell(ol), cell(on), cell(cv));
+      std::printf("| %g | %g | %.1f | %s | %s | %s | %s | %s | %s |\n", d, b, f.nominal_disparity,
+                  cell(ours), cell(ol), cell(on), cell(e8), cell(th), cell(cv));
       std::fflush(stdout);
     }
   return 0;
