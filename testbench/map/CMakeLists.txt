@@ -19,3 +19,10 @@ target_compile_definitions(map_cli_test PRIVATE KPA_BINARY="$<TARGET_FILE:kpacce
 add_dependencies(map_cli_test kpaccel)
 add_test(NAME map_cli_test COMMAND map_cli_test)
 set_tests_properties(map_cli_test PROPERTIES TIMEOUT 600)
+# Benchmark (make bench): matching + PnP frames per second on a 1,000-point map.
+add_executable(map_bench map_bench.cc)
+target_link_libraries(map_bench PRIVATE kpa_map_sequence benchmark::benchmark kpa_warnings)
+add_dependencies(benchmarks map_bench)
+# The trajectory figure of docs/localization.md (not a test).
+add_executable(trajectory_plot trajectory_plot.cc)
+target_link_libraries(trajectory_plot PRIVATE kpa_map_sequence kpa_warnings)
