@@ -28,6 +28,9 @@ std::string Camera::Check() const {
 }
 
 Camera ReadCamera(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error("calibration " + path + ": no such file");
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
