@@ -88,6 +88,8 @@ CommandSpec LocalizeSpec() {
       {"calib", "camera.yml", "the camera (required; must be the map's camera)"},
       {"out", "trajectory.csv", "the CSV to write (required)"},
       {"overlay", "DIR|FILE.avi", "draw a cube and axes at the map's centre on every frame"},
+      {"anchor", "x,y,z", "the overlay's corner in map metres (default the points' median)"},
+      {"size", "m", "the overlay cube's edge, metres (default a tenth of the scene depth)"},
       {"mode", "auto|global", "auto tracks after a valid frame; global always (default auto)"},
       {"solver", "p3p|epnp", "minimal solver in RANSAC (default p3p)"},
       {"reprojection", "px", "inlier bound, pixels of the keypoint's level (default 1.5)"},
@@ -238,7 +240,17 @@ int RunLocalize(const std::vector<std::string>& raw) {
     if (!std::filesystem::is_directory(overlay))
       throw std::runtime_error(overlay + ": cannot create the overlay folder");
   }
-  const map::OverlayObject object = map::DefaultObject(m);
+  map::OverlayObject object = map::DefaultObject(m);
+  if (args.Has("anchor")) {
+    const std::string a = args.String("anchor", "");
+    double x, y, z;
+    char tail;
+    if (std::sscanf(a.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3)
+      throw UsageError("--anchor must be x,y,z in metres, got '" + a + "'");
+    object.anchor = Eigen::Vector3d(x, y, z);
+  }
+  object.size = Double(args, "size", object.size);
+  if (!(object.size > 0)) throw UsageError("--size must be > 0 metres");
 
   const std::string tmp = out + ".tmp";
   std::ofstream csv(tmp);

@@ -193,7 +193,7 @@ TEST_F(MapCli, VideoInputAndVideoOverlay) {
   w.release();
   std::string out, err;
   ASSERT_EQ(Run("localize --map map.yml --calib camera.yml seq.avi --out video.csv --overlay "
-                "overlay.avi",
+                "overlay.avi --anchor 0,-0.2,3 --size 0.25",
                 &out, &err),
             0)
       << err;
@@ -287,6 +287,11 @@ TEST_F(MapCli, BadInputsGiveClearErrors) {
   EXPECT_EQ(
       Run("localize --map map.yml --calib camera.yml f000.png --out t.csv --mode x", &out, &err),
       2);
+  EXPECT_EQ(Run("localize --map map.yml --calib camera.yml f000.png --out t.csv --overlay o "
+                "--anchor 1,2",
+                &out, &err),
+            2);
+  EXPECT_NE(err.find("--anchor must be x,y,z"), std::string::npos) << err;
   EXPECT_EQ(Run("map frobnicate", &out, &err), 2);
   EXPECT_NE(err.find("build, filter"), std::string::npos) << err;
 }
