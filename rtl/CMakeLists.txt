@@ -16,9 +16,10 @@ set(KPA_RTL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_detect.sv
   CACHE INTERNAL "SystemVerilog sources of the detection front end, leaves first")
 
-# Candidate memory depth per level of the simulated model: deep enough that no test image
-# overflows it (the overflow path is tested through the run-time capacity port).
-set(KPA_RTL_CAND_DEPTH 16384 CACHE INTERNAL "CandDepth of the Verilator model")
+# Candidate memory depth per level of the simulated model: deep enough that no sample image
+# overflows it (digits.png has some 30,000 candidates on level 0); the overflow path is tested
+# through the run-time capacity port. The synthesized depth is a separate choice (docs/rtl.md).
+set(KPA_RTL_CAND_DEPTH 65536 CACHE INTERNAL "CandDepth of the Verilator model")
 
 # The model: a static library of Verilator's C++ (no project warnings on generated code).
 add_library(kpa_rtl_detect STATIC)
@@ -37,7 +38,9 @@ set_target_properties(kpa_rtl_detect PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTO
                       "${_kpa_rtl_inc}")
 
 # Lint: every module as its own top, then the whole front end, under -Wall.
+# kpa_synth_top.sv (the top that scripts/fpga-report synthesizes) is linted, not simulated.
 add_test(NAME rtl_lint
-  COMMAND ${CMAKE_COMMAND} -DVERILATOR=${VERILATOR_BIN} "-DSOURCES=${KPA_RTL_SOURCES}"
+  COMMAND ${CMAKE_COMMAND} -DVERILATOR=${VERILATOR_BIN}
+          "-DSOURCES=${KPA_RTL_SOURCES};${CMAKE_CURRENT_SOURCE_DIR}/kpa_synth_top.sv"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/lint.cmake)
 set_tests_properties(rtl_lint PROPERTIES LABELS rtl)

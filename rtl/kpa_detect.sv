@@ -5,8 +5,9 @@
 // level k-1's stream -> per level kpa_fast (FAST-9 score, 3x3 NMS, border drop) ->
 // per level kpa_select (candidate memory, score histogram, cut-off) -> at the end of the
 // frame, the kept candidates leave on the output stream, level by level in raster order
-// (the canonical order), one 64-bit record a beat, tlast on the last one:
-//   [10:0] x, [26:16] y (level coordinates), [39:32] score, [42:40] level, other bits 0.
+// (the canonical order), one 64-bit record a beat, tlast on the last one, laid out as word 0
+// of the HLS output record (hls/kpa_types.h) without the angle bin:
+//   [15:0] x, [31:16] y (level coordinates), [39:32] level, [47:40] score, other bits 0.
 //
 // Run-time inputs (driven by the register file, hls/kpa_types.h Regs): level sizes
 // (kpa::LevelExtent, level 0 = the frame), levels, FAST threshold, features per level
@@ -61,8 +62,11 @@ module kpa_detect #(
   output logic [31:0]                      cand_dropped_o,  // candidates lost to a full memory
   output logic [MaxLevels*CountWidth-1:0]  cand_count_o,
   output logic [31:0]                      kept_count_o,    // records of the last frame
+  output logic [MaxLevels*9-1:0]           cutoff_o,        // per level; 256: keep none
   output logic [UsageWidth-1:0]            out_fifo_max_o,  // largest output FIFO occupancy
-  // Observation of the level streams and candidates (verification; no effect on function).
+  // Observation of the frame start, level streams and candidates (verification; no effect on
+  // function). frame_start_o pulses two cycles after the start-of-frame beat entered.
+  output logic                             frame_start_o,
   output logic [MaxLevels-1:0]             lvl_valid_o,
   output logic [MaxLevels*8-1:0]           lvl_pix_o,
   output logic [MaxLevels-1:0]             cand_valid_o,
@@ -80,7 +84,7 @@ module kpa_detect #(
       num = num * 5;
       den = den * 6;
     end
-    return int'(num / den) + 2;
+    level_max = int'(num / den) + 2;
   endfunction
 
   // ------------------------------------------------------------------------------------------
@@ -162,7 +166,8 @@ module kpa_detect #(
   logic [CountWidth-1:0]         em_idx_q;  // may reach CandDepth when a memory is full
   logic [RecWidth-1:0]           sel_rd_data [MaxLevels];
 
-  assign lvl_valid[0] = v_pix_valid;
+  assign frame_start_o = v_start;
+  assign lvl_valid[0]  = v_pix_valid;
   assign lvl_pix[0]   = v_pix;
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
@@ -234,6 +239,7 @@ module kpa_detect #(
     assign cand_valid_o[k]                     = cand_valid[k];
     assign cand_data_o[RecWidth*k +: RecWidth] = {cand_score[k], cand_y[k], cand_x[k]};
     assign cand_count_o[CountWidth*k +: CountWidth] = sel_count[k];
+    assign cutoff_o[9*k +: 9] = sel_keep_none[k] ? 9'd256 : {1'b0, sel_cutoff[k]};
   end
 
   assign taps_ready = &(lvl_ready | ~lvl_on);
@@ -382,7 +388,7 @@ module kpa_detect #(
   assign rd_rec    = sel_rd_data[rd_lvl_q];
   assign push      = rd_valid_q && !sel_keep_none[rd_lvl_q] &&
                      (rd_rec[2*CoordWidth +: 8] >= sel_cutoff[rd_lvl_q]);
-  assign push_data = {21'd0, rd_lvl_q, rd_rec[2*CoordWidth +: 8],
+  assign push_data = {16'd0, rd_rec[2*CoordWidth +: 8], 5'd0, rd_lvl_q,
                       5'd0, rd_rec[CoordWidth +: CoordWidth],
                       5'd0, rd_rec[0 +: CoordWidth]};
   assign em_done   = em_end_q && !rd_valid_q && (fifo_usage == '0);

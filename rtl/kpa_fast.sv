@@ -111,7 +111,9 @@ module kpa_fast #(
 
   always_ff @(posedge clk_i) begin
     if (a_valid_q) begin
-      for (int c = 0; c < 6; c++) win_q[c] <= win_q[c+1];
+      for (int c = 0; c < 6; c++) begin
+        for (int r = 0; r < 7; r++) win_q[c][r] <= win_q[c+1][r];
+      end
       for (int r = 0; r < 6; r++) win_q[6][r] <= col_rdata[8*r +: 8];
       win_q[6][6] <= a_pix_q;
     end
@@ -190,7 +192,9 @@ module kpa_fast #(
 
   always_ff @(posedge clk_i) begin
     if (u_valid_q) begin
-      for (int c = 0; c < 2; c++) nw_q[c] <= nw_q[c+1];
+      for (int c = 0; c < 2; c++) begin
+        for (int r = 0; r < 3; r++) nw_q[c][r] <= nw_q[c+1][r];
+      end
       nw_q[2][0] <= tcol_rdata[7:0];
       nw_q[2][1] <= tcol_rdata[15:8];
       nw_q[2][2] <= u_score_q;

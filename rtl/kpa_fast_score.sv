@@ -29,10 +29,12 @@ module kpa_fast_score #(
   typedef logic signed [9:0] diff_t;  // -255..255
 
   function automatic diff_t min2(diff_t a, diff_t b);
-    return (a < b) ? a : b;
+    if (a < b) min2 = a;
+    else min2 = b;
   endfunction
   function automatic diff_t max2(diff_t a, diff_t b);
-    return (a > b) ? a : b;
+    if (a > b) max2 = a;
+    else max2 = b;
   endfunction
 
   // ------------------------------------------------------------------------------------------

@@ -33,7 +33,8 @@ module kpa_fifo #(
   assign out_fire    = out_valid_o && out_ready_i;
 
   function automatic logic [PtrWidth-1:0] next_ptr(logic [PtrWidth-1:0] p);
-    return (p == PtrWidth'(Depth - 1)) ? '0 : p + 1'b1;
+    if (p == PtrWidth'(Depth - 1)) next_ptr = '0;
+    else next_ptr = p + 1'b1;
   endfunction
 
   always_ff @(posedge clk_i or negedge rst_ni) begin

@@ -78,7 +78,7 @@ module kpa_resize_dda #(
       r.pos = r.pos + 1'b1;
     end
     r.rho = rho2[CoordWidth:0];
-    return r;
+    step = r;
   endfunction
 
   function automatic tap_t derive(dda_t v, logic [CoordWidth-1:0] s_ext,
@@ -103,7 +103,7 @@ module kpa_resize_dda #(
       t.trigger = CoordWidth'(s + 1'b1);
       t.weight  = q;
     end
-    return t;
+    derive = t;
   endfunction
 
   always_ff @(posedge clk_i or negedge rst_ni) begin

@@ -4,6 +4,11 @@ target_link_libraries(kpa_rtl_harness PUBLIC kpa_rtl_detect kpa_golden kpa_root
                       PRIVATE kpa_warnings)
 
 add_executable(rtl_detect_test rtl_detect_test.cc)
-target_link_libraries(rtl_detect_test PRIVATE kpa_rtl_harness kpa_golden kpa_testutil
+target_link_libraries(rtl_detect_test PRIVATE kpa_rtl_harness kpa_golden kpa_testutil kpa_hls_run
                       GTest::gtest kpa_warnings)
 gtest_discover_tests(rtl_detect_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 600)
+
+# Cycles per frame (not a test; `make bench` builds it, docs/rtl.md says how to run it).
+add_executable(rtl_detect_bench rtl_detect_bench.cc)
+target_link_libraries(rtl_detect_bench PRIVATE kpa_rtl_harness kpa_testutil kpa_warnings)
+add_dependencies(benchmarks rtl_detect_bench)

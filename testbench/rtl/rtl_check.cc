@@ -1,11 +1,14 @@
 #include "testbench/rtl/rtl_check.h"
 
+#include <algorithm>
+#include <functional>
 #include <sstream>
 
 namespace kpa::rtl {
 
 std::string CompareRecords(const std::vector<golden::Keypoint>& want, const FrameRun& run) {
   std::ostringstream out;
+  if (run.bad_records != 0) return std::to_string(run.bad_records) + " records with bits 63:48 set";
   const size_t n = std::min(want.size(), run.records.size());
   for (size_t i = 0; i < n; ++i) {
     const golden::Keypoint& w = want[i];
@@ -81,6 +84,19 @@ std::string CompareWithGolden(const golden::Result& want, const FrameRun& run) {
     }
     if (wc.size() != gc.size()) {
       out << "level " << k << ": rtl found " << gc.size() << " candidates, golden " << wc.size();
+      return out.str();
+    }
+    // The cut-off, derived independently: 256 for n_k = 0, else the n_k-th best score when
+    // there are more candidates than n_k; otherwise any value that keeps them all.
+    const int n = want.features_per_level[k];
+    std::vector<int> scores;
+    for (const golden::Keypoint& c : wc) scores.push_back(c.score);
+    std::sort(scores.begin(), scores.end(), std::greater<int>());
+    const bool exact = n == 0 || int(scores.size()) > n;
+    const int cut = n == 0 ? 256 : exact ? scores[n - 1] : scores.empty() ? 0 : scores.back();
+    if (exact ? run.cutoff[k] != cut : run.cutoff[k] > cut) {
+      out << "level " << k << ": cut-off " << run.cutoff[k] << ", want " << (exact ? "" : "<= ")
+          << cut;
       return out.str();
     }
     if (run.cand_count[k] != wc.size()) {

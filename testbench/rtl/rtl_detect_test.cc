@@ -1,12 +1,23 @@
-// Co-simulation of rtl/kpa_detect.sv against the golden model, bit for bit: level images,
-// candidates and kept records, under random tvalid gaps and tready back-pressure.
-// `+trace` on the command line writes a VCD of every test (rtl_<test>.vcd).
+// Co-simulation of rtl/kpa_detect.sv against the golden model, bit for bit: every level pixel,
+// every candidate, the cut-offs and the kept records, with seeded random tvalid gaps and
+// tready back-pressure. `+trace` on the command line writes a VCD of every test
+// (rtl_<suite>_<test>.vcd in the working directory).
+//
+// Matrix (docs/rtl.md, "Verification"): every sample image at one setting and one traffic
+// seed; thresholds 5, 20, 60 x levels 1, 4, 8 x three seeds on small frames; odd sizes,
+// uniform and checkerboard frames; 1920x1080 once; frames of different sizes back to back;
+// a frame after each kind of malformed frame; candidate memory overflow.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
 #include <string>
 
 #include "golden/golden.h"
 #include "testbench/common/testutil.h"
+#include "testbench/hls/hls_run.h"
 #include "testbench/rtl/rtl_check.h"
 #include "testbench/rtl/rtl_harness.h"
 
@@ -18,7 +29,9 @@ bool g_trace = false;
 std::string TracePath() {
   if (!g_trace) return {};
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string("rtl_") + info->test_suite_name() + "_" + info->name() + ".vcd";
+  std::string name = std::string("rtl_") + info->test_suite_name() + "_" + info->name();
+  std::replace(name.begin(), name.end(), '/', '_');
+  return name + ".vcd";
 }
 
 Params MakeParams(int levels, int threshold, int features = 500) {
@@ -29,38 +42,289 @@ Params MakeParams(int levels, int threshold, int features = 500) {
   return p;
 }
 
-// Runs one frame on the RTL and checks it against the golden model.
-void ExpectExact(RtlDetect& dut, const cv::Mat& grey, const Params& params, const Traffic& traffic,
-                 const std::string& what) {
+Config MakeConfig(const cv::Mat& grey, const Params& params, int capacity = -1) {
   Config config;
   config.width = grey.cols;
   config.height = grey.rows;
   config.params = params;
-  dut.Configure(config);
-  const golden::Result want = golden::Run(grey, params);
-  const FrameRun run = dut.Stream(FrameBeats(grey), 1, traffic).front();
-  if (getenv("KPA_RTL_VERBOSE")) {
-    printf("%s %dx%d: %zu records, %llu cycles (%.4f per pixel), stalls %llu, cands", what.c_str(),
-           grey.cols, grey.rows, run.records.size(), (unsigned long long)run.cycles,
-           double(run.cycles) / (grey.cols * grey.rows), (unsigned long long)run.input_stalls);
-    for (int k = 0; k < params.levels; ++k)
-      printf(" %zu/%zu", run.candidates[k].size(), run.level_pixels[k].size());
-    printf("\n");
-  }
-  EXPECT_EQ(CompareWithGolden(want, run), "")
-      << what << " " << grey.cols << "x" << grey.rows << " levels " << params.levels
-      << " threshold " << params.threshold << " seed " << traffic.seed;
+  config.capacity = capacity;
+  return config;
 }
 
-TEST(RtlDetect, RandomSceneSmall) {
+// Back-pressure of the co-simulation runs: gaps on a third of the input cycles, the output
+// taken on half of them.
+Traffic Random(uint64_t seed) {
+  return Traffic{seed, 0.67, 0.5};
+}
+
+// Empty when the RTL's records and level images equal the HLS C-sim's (hls_run.h), else the
+// first difference.
+std::string CompareWithCsim(const hls::test::RunOutput& csim, const FrameRun& run) {
+  std::ostringstream out;
+  for (size_t k = 0; k < csim.levels.size(); ++k) {
+    const cv::Mat& level = csim.levels[k];
+    const std::vector<uint8_t>& pixels = run.level_pixels[k];
+    if (pixels.size() != level.total()) {
+      out << "level " << k << ": rtl " << pixels.size() << " pixels, C-sim " << level.total();
+      return out.str();
+    }
+    for (int y = 0; y < level.rows; ++y)
+      for (int x = 0; x < level.cols; ++x)
+        if (pixels[size_t(y) * level.cols + x] != level.at<uint8_t>(y, x)) {
+          out << "level " << k << " pixel (" << x << ", " << y << "): rtl "
+              << int(pixels[size_t(y) * level.cols + x]) << ", C-sim "
+              << int(level.at<uint8_t>(y, x));
+          return out.str();
+        }
+  }
+  for (size_t i = 0; i < std::min(csim.records.size(), run.records.size()); ++i) {
+    const hls::Record& c = csim.records[i];
+    const OutRecord& r = run.records[i];
+    if (c.level != r.level || c.x != r.x || c.y != r.y || c.score != r.score) {
+      out << "record " << i << ": rtl (level " << r.level << ", x " << r.x << ", y " << r.y
+          << ", score " << r.score << "), C-sim (level " << c.level << ", x " << c.x << ", y "
+          << c.y << ", score " << c.score << ")";
+      return out.str();
+    }
+  }
+  if (csim.records.size() != run.records.size()) {
+    out << "rtl " << run.records.size() << " records, C-sim " << csim.records.size();
+    return out.str();
+  }
+  return {};
+}
+
+// Runs one frame on the RTL and checks it against the golden model and, when `csim`, against
+// the HLS C-sim kernel.
+void ExpectExact(RtlDetect& dut, const cv::Mat& grey, const Params& params, const Traffic& traffic,
+                 const std::string& what, bool csim = true) {
+  dut.Configure(MakeConfig(grey, params));
+  const golden::Result want = golden::Run(grey, params);
+  const FrameRun run = dut.Stream(FrameBeats(grey), 1, traffic).front();
+  EXPECT_EQ(CompareWithGolden(want, run), "")
+      << what << " " << grey.cols << "x" << grey.rows << ", levels " << params.levels
+      << ", threshold " << params.threshold << ", seed " << traffic.seed;
+  if (csim) {
+    EXPECT_EQ(CompareWithCsim(hls::test::RunKernel(grey, params), run), "")
+        << what << " " << grey.cols << "x" << grey.rows << ", levels " << params.levels
+        << ", threshold " << params.threshold;
+  }
+  // The input is never stalled inside a frame.
+  EXPECT_EQ(run.input_stalls, 0u) << what;
+}
+
+cv::Mat Checkerboard(int width, int height, int square) {
+  cv::Mat m(height, width, CV_8UC1);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      m.at<uint8_t>(y, x) = ((x / square + y / square) % 2) ? 230 : 20;
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sample images: all of them (at least 100x100), one setting, one seed; four shards so that
+// CTest can run them in parallel.
+// ---------------------------------------------------------------------------------------------
+constexpr int kShards = 4;
+
+class RtlSampleImages : public ::testing::TestWithParam<int> {};
+
+TEST_P(RtlSampleImages, ExactAgainstGolden) {
+  const std::vector<testutil::SampleImage> images = testutil::SampleImages(100, 100);
+  ASSERT_FALSE(images.empty());
   RtlDetect dut(TracePath());
-  const cv::Mat grey = testutil::RandomScene(160, 120, 7);
-  ExpectExact(dut, grey, MakeParams(4, 20), Traffic{1, 1.0, 1.0}, "scene");
-  ExpectExact(dut, grey, MakeParams(8, 5), Traffic{2, 0.7, 0.5}, "scene");
-  const cv::Mat big = testutil::RandomScene(640, 480, 3);
-  ExpectExact(dut, big, MakeParams(8, 20), Traffic{3, 1.0, 1.0}, "scene");
-  ExpectExact(dut, testutil::SampleGrey("graf1.png"), MakeParams(8, 20), Traffic{3, 0.8, 0.3},
-              "graf1");
+  int run = 0;
+  for (size_t i = GetParam(); i < images.size(); i += kShards) {
+    const cv::Mat grey = testutil::FitToAccelerator(images[i].grey);
+    ExpectExact(dut, grey, MakeParams(8, 20), Traffic{11 + i, 0.9, 0.5}, images[i].name);
+    ++run;
+  }
+  EXPECT_GT(run, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shards, RtlSampleImages, ::testing::Range(0, kShards));
+
+// ---------------------------------------------------------------------------------------------
+// Thresholds x levels x seeds.
+// ---------------------------------------------------------------------------------------------
+TEST(RtlDetect, ThresholdLevelSeedMatrixSmallScene) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::RandomScene(97, 131, 5);
+  for (int threshold : {5, 20, 60})
+    for (int levels : {1, 4, 8})
+      for (uint64_t seed : {1, 2, 3})
+        ExpectExact(dut, grey, MakeParams(levels, threshold), Random(seed), "scene");
+}
+
+TEST(RtlDetect, ThresholdLevelSeedMatrixSampleCrop) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::SampleGrey("graf1.png")(cv::Rect(200, 150, 240, 180)).clone();
+  for (int threshold : {5, 20, 60})
+    for (int levels : {1, 4, 8})
+      for (uint64_t seed : {4, 5, 6})
+        ExpectExact(dut, grey, MakeParams(levels, threshold), Random(seed), "graf1 crop");
+}
+
+TEST(RtlDetect, ThresholdLevelMatrixOddSize641x479) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::RandomScene(641, 479, 9);
+  for (int threshold : {5, 20, 60})
+    for (int levels : {1, 4, 8})
+      ExpectExact(dut, grey, MakeParams(levels, threshold), Random(threshold + levels), "scene");
+}
+
+TEST(RtlDetect, SeedsOnSampleImage) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::SampleGrey("box.png");
+  for (uint64_t seed : {21, 22, 23}) ExpectExact(dut, grey, MakeParams(8, 20), Random(seed), "box");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sizes and special frames.
+// ---------------------------------------------------------------------------------------------
+TEST(RtlDetect, OddSizes) {
+  RtlDetect dut(TracePath());
+  ExpectExact(dut, testutil::RandomScene(97, 131, 1), MakeParams(8, 20), Random(7), "scene");
+  ExpectExact(dut, testutil::RandomNoise(201, 149, 2), MakeParams(8, 20), Random(8), "noise");
+  // The smallest frame: the upper levels are under 63 pixels and keep nothing.
+  ExpectExact(dut, testutil::RandomScene(32, 32, 3), MakeParams(8, 5), Random(9), "scene");
+  ExpectExact(dut, testutil::RandomScene(63, 70, 4), MakeParams(2, 5), Random(10), "scene");
+}
+
+TEST(RtlDetect, UniformAndCheckerboard) {
+  RtlDetect dut(TracePath());
+  ExpectExact(dut, cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), MakeParams(8, 20), Random(1),
+              "black");
+  ExpectExact(dut, cv::Mat(240, 320, CV_8UC1, cv::Scalar(255)), MakeParams(8, 20), Random(2),
+              "white");
+  ExpectExact(dut, Checkerboard(320, 240, 8), MakeParams(8, 20), Random(3), "checkerboard");
+  ExpectExact(dut, Checkerboard(333, 251, 5), MakeParams(4, 5), Random(4), "checkerboard");
+}
+
+TEST(RtlDetect, FullHd) {
+  RtlDetect dut(TracePath());
+  ExpectExact(dut, testutil::RandomScene(1920, 1080, 12), MakeParams(8, 20, 2000), Random(13),
+              "scene");
+}
+
+TEST(RtlDetect, FeatureCounts) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::RandomScene(320, 240, 14);
+  // N = 1 leaves n_k = 0 on the lower levels (keep none); N = 65535 keeps everything.
+  for (int features : {1, 10, 65535})
+    ExpectExact(dut, grey, MakeParams(8, 10, features), Random(features), "scene");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Frame sequences.
+// ---------------------------------------------------------------------------------------------
+TEST(RtlDetect, BackToBackFramesOfDifferentSizes) {
+  RtlDetect dut(TracePath());
+  const Params params = MakeParams(8, 20);
+  const cv::Mat a = testutil::RandomScene(320, 240, 15);
+  const cv::Mat b = testutil::RandomScene(211, 173, 16);
+  const cv::Mat c = testutil::RandomScene(211, 173, 17);
+  std::vector<Beat> beats = FrameBeats(a);
+  for (const cv::Mat* m : {&b, &c}) {
+    const std::vector<Beat> more = FrameBeats(*m);
+    beats.insert(beats.end(), more.begin(), more.end());
+  }
+  dut.Configure(MakeConfig(a, params));
+  const std::vector<FrameRun> runs =
+      dut.Stream(beats, 3, Random(18), {MakeConfig(b, params), MakeConfig(c, params)});
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(CompareWithGolden(golden::Run(a, params), runs[0]), "") << "frame 1";
+  EXPECT_EQ(CompareWithGolden(golden::Run(b, params), runs[1]), "") << "frame 2";
+  EXPECT_EQ(CompareWithGolden(golden::Run(c, params), runs[2]), "") << "frame 3";
+}
+
+enum class Malformation { kShortLine, kMissingTlast, kEarlyStart };
+
+// A malformed frame of `grey`'s size, then the well-formed frame `next`: the error bit is set,
+// the malformed frame yields nothing, the next one is exact.
+void ExpectRecovery(Malformation kind, uint32_t err_bit, uint64_t seed) {
+  RtlDetect dut(TracePath());
+  // Few features, so that every level's cut-off depends on a cleared histogram.
+  const Params params = MakeParams(8, 20, 60);
+  const cv::Mat bad = testutil::RandomScene(200, 150, seed);
+  const cv::Mat next = testutil::RandomScene(200, 150, seed + 100);
+  std::vector<Beat> beats = FrameBeats(bad);
+  const int w = bad.cols;
+  switch (kind) {
+    case Malformation::kShortLine:  // line 40 ends 3 pixels early
+      beats.erase(beats.begin() + 40 * w + w - 4, beats.begin() + 40 * w + w - 1);
+      beats[40 * w + w - 5].last = true;
+      break;
+    case Malformation::kMissingTlast:  // line 60 has no tlast
+      beats[60 * w + w - 1].last = false;
+      break;
+    case Malformation::kEarlyStart:  // the frame stops after 100.5 lines
+      beats.resize(100 * w + w / 2);
+      break;
+  }
+  const std::vector<Beat> good = FrameBeats(next);
+  beats.insert(beats.end(), good.begin(), good.end());
+  dut.Configure(MakeConfig(bad, params));
+  std::vector<FrameRun> runs = dut.Stream(beats, 1, Random(seed));
+  ASSERT_EQ(runs.size(), 1u);
+  FrameRun run = runs[0];
+  EXPECT_EQ(run.err, err_bit) << "sticky error bits";
+  if (kind != Malformation::kEarlyStart) {
+    EXPECT_GT(run.drop_count, 0u) << "dropped beats counted";
+  }
+  run.err = 0;
+  EXPECT_EQ(CompareWithGolden(golden::Run(next, params), run), "") << "frame after the bad one";
+
+  // The sticky bits stay until cleared; a further frame runs clean.
+  dut.ClearErrors();
+  const std::vector<FrameRun> again = dut.Stream(FrameBeats(bad), 1, Random(seed + 1));
+  EXPECT_EQ(CompareWithGolden(golden::Run(bad, params), again.at(0)), "") << "clean frame";
+}
+
+TEST(RtlDetect, RecoversAfterShortLine) {
+  ExpectRecovery(Malformation::kShortLine, 1u, 30);
+}
+TEST(RtlDetect, RecoversAfterMissingTlast) {
+  ExpectRecovery(Malformation::kMissingTlast, 2u, 31);
+}
+TEST(RtlDetect, RecoversAfterEarlyStartOfFrame) {
+  ExpectRecovery(Malformation::kEarlyStart, 4u, 32);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Candidate memory overflow: flagged, counted, and the kept set is the tie-inclusive best of
+// the candidates that were stored (the first `capacity` in raster order).
+// ---------------------------------------------------------------------------------------------
+TEST(RtlDetect, CandidateOverflowIsFlaggedAndCounted) {
+  RtlDetect dut(TracePath());
+  const Params params = MakeParams(4, 10, 100);
+  const cv::Mat grey = testutil::RandomScene(320, 240, 40);
+  constexpr int kCapacity = 12;
+  dut.Configure(MakeConfig(grey, params, kCapacity));
+  const golden::Result want = golden::Run(grey, params);
+  const FrameRun run = dut.Stream(FrameBeats(grey), 1, Random(41)).front();
+  ASSERT_TRUE(run.done);
+  EXPECT_EQ(run.err, 0u);
+  std::vector<golden::Keypoint> kept;
+  uint32_t overflow = 0, dropped = 0;
+  for (int k = 0; k < params.levels; ++k) {
+    const std::vector<golden::Keypoint>& all = want.candidates[k];
+    ASSERT_GT(all.size(), size_t(kCapacity)) << "level " << k << " must overflow";
+    overflow |= 1u << k;
+    dropped += uint32_t(all.size() - kCapacity);
+    EXPECT_EQ(run.cand_count[k], uint32_t(kCapacity));
+    const std::vector<golden::Keypoint> stored(all.begin(), all.begin() + kCapacity);
+    const int n = want.features_per_level[k];
+    std::vector<int> scores;
+    for (const golden::Keypoint& c : stored) scores.push_back(c.score);
+    std::sort(scores.begin(), scores.end(), std::greater<int>());
+    const int cut = (n == 0) ? 256 : (int(stored.size()) > n ? scores[n - 1] : 0);
+    for (const golden::Keypoint& c : stored)
+      if (c.score >= cut) kept.push_back(c);
+  }
+  EXPECT_EQ(run.overflow, overflow);
+  EXPECT_EQ(run.cand_dropped, dropped);
+  EXPECT_EQ(CompareRecords(kept, run), "");
 }
 
 }  // namespace

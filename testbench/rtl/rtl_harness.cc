@@ -10,6 +10,9 @@ namespace kpa::rtl {
 namespace {
 
 constexpr int kCoordBits = 11;
+// Cycles from the handshake of the start-of-frame beat to frame_start_o (the input spill
+// register and kpa_video_in's output register).
+constexpr uint64_t kInputLatency = 2;
 
 int BitsFor(int value) {
   int bits = 0;
@@ -180,6 +183,9 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
       run.drop_count = top_->drop_count_o;
       run.out_fifo_max = top_->out_fifo_max_o;
       run.cand_count.clear();
+      run.cutoff.clear();
+      for (int k = 0; k < kMaxLevels; ++k)
+        run.cutoff.push_back(int(GetField(top_->cutoff_o, 9 * k, 9)));
       for (int k = 0; k < kMaxLevels; ++k)
         run.cand_count.push_back(
             uint32_t(GetField(top_->cand_count_o, count_bits * k, count_bits)));
@@ -197,16 +203,22 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
     if (in_fire) {
       if (beat.user) {
         frame_open = true;
-        frame_start = cycle;
         frame_accepted = 0;
       }
       ++frame_accepted;
       last_accept = cycle;
     }
+    if (top_->frame_start_o) {
+      // The frame starts inside the block; what an aborted frame left is not part of it.
+      // Cycles count from the start-of-frame beat's handshake, kInputLatency cycles earlier.
+      run = fresh_run();
+      frame_start = cycle - kInputLatency;
+    }
     if (top_->m_axis_tvalid_o && ready) {
       const uint64_t d = top_->m_axis_tdata_o;
-      run.records.push_back(OutRecord{int(GetField(d, 40, 3)), int(GetField(d, 0, 11)),
-                                      int(GetField(d, 16, 11)), int(GetField(d, 32, 8)),
+      if (GetField(d, 48, 16) != 0) ++run.bad_records;
+      run.records.push_back(OutRecord{int(GetField(d, 32, 8)), int(GetField(d, 0, 16)),
+                                      int(GetField(d, 16, 16)), int(GetField(d, 40, 8)),
                                       bool(top_->m_axis_tlast_o)});
     }
     for (int k = 0; k < kMaxLevels; ++k) {

@@ -51,9 +51,10 @@ struct Candidate {
 // What one frame produced.
 struct FrameRun {
   std::vector<OutRecord> records;
+  int bad_records = 0;  // records with bits set above the score (must be 0)
   std::vector<std::vector<uint8_t>> level_pixels;  // per level, in stream order
   std::vector<std::vector<Candidate>> candidates;  // per level, in stream order
-  uint64_t cycles = 0;        // from the start-of-frame beat's acceptance to done
+  uint64_t cycles = 0;        // from the start-of-frame beat's handshake to done, inclusive
   uint64_t input_cycles = 0;  // from the start-of-frame beat to the last beat accepted
   uint64_t input_stalls = 0;  // cycles inside the frame where a beat was offered, not taken
   uint32_t err = 0;           // sticky error bits after the frame
@@ -62,6 +63,7 @@ struct FrameRun {
   uint32_t cand_dropped = 0;
   uint32_t drop_count = 0;
   std::vector<uint32_t> cand_count;
+  std::vector<int> cutoff;  // per level, 256 = keep none
   int out_fifo_max = 0;
   bool done = false;  // done_o was seen
 };
