@@ -169,6 +169,13 @@ void Progress(int done, int total, int valid) {
   }
 }
 
+// A CSV field in double quotes, its quotes doubled (RFC 4180).
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + '"';
+}
+
 double Stage(const map::FrameResult& r, const std::string& name) {
   for (const auto& [n, ms] : r.ms)
     if (n == name) return ms;
@@ -289,13 +296,13 @@ int RunLocalize(const std::vector<std::string>& raw) {
       const Eigen::Vector3d c = r.pose.Center();
       char row[512];
       std::snprintf(row, sizeof row,
-                    "%d,%s,%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
+                    "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
                     "%.6f,%.3f,%.3f,%.3f,%.3f,",
-                    n, name.c_str(), int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates,
-                    r.matches, r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(),
-                    q.x(), q.y(), q.z(), c.x(), c.y(), c.z(), ms_detect,
-                    Stage(r, "match") + Stage(r, "flow"), Stage(r, "pnp"), total);
-      csv << row << '"' << r.reason << "\"\n";
+                    int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
+                    r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
+                    q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
+                    Stage(r, "pnp"), total);
+      csv << n << ',' << Quote(name) << ',' << row << Quote(r.reason) << '\n';
       if (!overlay.empty()) {
         char text[160];
         std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
