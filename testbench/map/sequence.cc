@@ -12,6 +12,7 @@ Sequence MakeSequence(const SequenceOptions& o) {
   s.camera.width = o.width;
   s.camera.height = o.height;
   s.camera.K = cv::Matx33d(o.fx, 0, (o.width - 1) / 2.0, 0, o.fx, (o.height - 1) / 2.0, 0, 0, 1);
+  s.camera.distortion = o.distortion;
   // About one texel an image pixel at 3 m (boxes) and 4.6 m (wall) for fx = 951.
   const double box_texels = 1.1 * o.fx / o.radius;
   const cv::Vec3d pivot(0, 0, o.radius);

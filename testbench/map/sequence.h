@@ -25,6 +25,7 @@ struct SequenceOptions {
   double sweep_deg = 40;     // azimuth covered, centred on the pivot's axis
   double bob = 0.15;         // metres of vertical motion (one sine period over the sequence)
   double noise_sigma = 1.0;  // sensor noise, grey levels
+  cv::Vec<double, 5> distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);  // k1, k2, p1, p2, k3
   uint64_t seed = 11;
 };
 

@@ -316,5 +316,55 @@ TEST_F(Sequence, BadInputs) {
   }
 }
 
+TEST(DistortedSequence, LensDistortionIsModelled) {
+  // 60 frames over 10 degrees of a camera with barrel distortion (k1 = -0.15, k2 = 0.05, a
+  // little tangential): the map from 6 keyframes and every frame localized.
+  testbench::SequenceOptions o;
+  o.frames = 60;
+  o.sweep_deg = 10;
+  o.distortion = cv::Vec<double, 5>(-0.15, 0.05, 0.001, -0.0005, 0);
+  const testbench::Sequence seq = testbench::MakeSequence(o);
+  const calib::Camera camera = testbench::CalibCamera(seq.camera);
+  ASSERT_TRUE(camera.HasDistortion());
+  Params params;
+  params.features = 1000;
+  std::vector<cv::Mat> images;
+  std::vector<FrameFeatures> features;
+  for (int i = 0; i < o.frames; ++i) {
+    images.push_back(testbench::RenderFrame(seq, i, o));
+    features.push_back(Detect(images.back(), params));
+  }
+  const std::vector<int> kf = testbench::KeyframeIndices(o.frames, 6);
+  std::vector<cv::Mat> ki;
+  std::vector<FrameFeatures> kfeat;
+  std::vector<std::string> names;
+  for (int k : kf) {
+    ki.push_back(images[k]);
+    kfeat.push_back(features[k]);
+    names.push_back(std::to_string(k));
+  }
+  BuildOptions bo;
+  bo.baseline = testbench::PoseInMap(seq, kf[1], kf[0]).Center().norm();
+  BuildReport br;
+  const Map m = BuildMap(ki, kfeat, names, camera, bo, &br);
+  Localizer loc(m, LocalizeOptions());
+  std::vector<double> te, re;
+  for (int i = 0; i < o.frames; ++i) {
+    const FrameResult r = loc.Process(features[i]);
+    if (!r.valid) continue;
+    double t, a;
+    testbench::PoseError(r.pose, testbench::PoseInMap(seq, i, kf[0]), &t, &a);
+    te.push_back(t);
+    re.push_back(a);
+  }
+  std::printf(
+      "  distorted camera: map %d points, RMS %.3f -> %.3f px; %zu/%d valid, median error %.2f "
+      "mm %.4f deg\n",
+      br.points, br.rms_before, br.rms_after, te.size(), o.frames, Median(te) * 1e3, Median(re));
+  EXPECT_GE(int(te.size()), int(0.98 * o.frames));
+  EXPECT_LE(Median(te), 0.01);
+  EXPECT_LE(Median(re), 0.2);
+}
+
 }  // namespace
 }  // namespace kpa::map
