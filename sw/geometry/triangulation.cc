@@ -147,8 +147,18 @@ bool CorrectOptimal(const Eigen::Matrix3d& F0, const Eigen::Vector2d& x1, const 
 Eigen::Vector3d TriangulateOptimal(const Projection& P, const Eigen::Matrix3d& F,
                                    const Eigen::Vector2d& x1, const Eigen::Vector2d& x2) {
   Eigen::Vector2d a, b;
-  CorrectOptimal(F, x1, x2, &a, &b);
-  return TriangulateLinear(P, a, b);
+  if (!CorrectOptimal(F, x1, x2, &a, &b)) return TriangulateLinear(P, x1, x2);
+  // The corrected rays meet: the 4x3 inhomogeneous system A [X; 1] = 0 is consistent, and its
+  // least-squares solution by the normal equations is that point.
+  Eigen::Matrix<double, 4, 4> A;
+  A.row(0) = a.x() * P.P1.row(2) - P.P1.row(0);
+  A.row(1) = a.y() * P.P1.row(2) - P.P1.row(1);
+  A.row(2) = b.x() * P.P2.row(2) - P.P2.row(0);
+  A.row(3) = b.y() * P.P2.row(2) - P.P2.row(1);
+  for (int r = 0; r < 4; ++r) A.row(r) /= A.row(r).head<3>().norm();
+  const Eigen::Matrix<double, 4, 3> A3 = A.leftCols<3>();
+  const Eigen::Matrix3d N = A3.transpose() * A3;
+  return N.ldlt().solve(-A3.transpose() * A.col(3));
 }
 
 void ReprojectionErrors(const Projection& P, const Eigen::Vector3d& X, const Eigen::Vector2d& x1,

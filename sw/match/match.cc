@@ -22,6 +22,52 @@ inline int Distance(const Words& a, const Words& b) {
          __builtin_popcountll(a.w[2] ^ b.w[2]) + __builtin_popcountll(a.w[3] ^ b.w[3]);
 }
 
+// Kernels of the matcher, built twice (AVX2 and baseline x86-64) and picked at load time by
+// the CPU (GCC target_clones); both give the same integers.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define KPA_MATCH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define KPA_MATCH_CLONES
+#endif
+
+void DistanceRowPlain(const Words& q, const Words* t, int n, int* row) {
+  for (int j = 0; j < n; ++j) row[j] = Distance(q, t[j]);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// The same loop where the CPU has AVX-512 VPOPCNTDQ (vectorized by the compiler).
+__attribute__((target("avx2,avx512f,avx512vl,avx512bw,avx512dq,avx512vpopcntdq"))) void
+DistanceRow512(const Words& q, const Words* t, int n, int* row) {
+  for (int j = 0; j < n; ++j) row[j] = Distance(q, t[j]);
+}
+#endif
+
+void DistanceRow(const Words& q, const Words* t, int n, int* row) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  static const bool vpopcnt =
+      __builtin_cpu_supports("avx512vpopcntdq") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+  if (vpopcnt) return DistanceRow512(q, t, n, row);
+#endif
+  DistanceRowPlain(q, t, n, row);
+}
+
+// Minimum of row[from..to), 1 << 20 when empty.
+KPA_MATCH_CLONES int RowMin(const int* row, int from, int to) {
+  int m = 1 << 20;
+  for (int j = from; j < to; ++j) m = row[j] < m ? row[j] : m;
+  return m;
+}
+
+// Train point j's best query becomes `query` where the row is strictly closer.
+KPA_MATCH_CLONES void UpdateTrainBest(const int* row, int n, int query, int* best_d, int* best) {
+  for (int j = 0; j < n; ++j) {
+    const bool closer = row[j] < best_d[j];
+    best_d[j] = closer ? row[j] : best_d[j];
+    best[j] = closer ? query : best[j];
+  }
+}
+
 void CheckDescriptors(const cv::Mat& d, const char* which) {
   if (d.empty()) return;
   if (d.type() != CV_8UC1 || d.cols != 32)
@@ -63,31 +109,17 @@ std::vector<Match> MatchDescriptors(const cv::Mat& query, const cv::Mat& train,
   const int nq = int(q.size()), nt = int(t.size());
   std::vector<int> best(nq), best_d(nq, 1 << 20), second_d(nq, 1 << 20);
   std::vector<int> train_best(nt, -1), train_best_d(nt, 1 << 20);
-  // One row of the distance matrix at a time (a tight popcount loop), then the best and
-  // second best of the row, then the running best query of every train point. Strict `<`
-  // everywhere: ties go to the lowest index, as in cv::BFMatcher.
+  // One row of the distance matrix at a time, then the best and second best of the row and
+  // the running best query of every train point, each a loop the compiler vectorizes (see
+  // the kernels above). Ties go to the lowest index, as in cv::BFMatcher.
   std::vector<int> row(nt);
   for (int i = 0; i < nq; ++i) {
-    const Words qi = q[i];
-    for (int j = 0; j < nt; ++j) row[j] = Distance(qi, t[j]);
-    int b = -1, bd = 1 << 20, sd = 1 << 20;
-    for (int j = 0; j < nt; ++j) {
-      const int d = row[j];
-      if (d < sd) {
-        if (d < bd) {
-          sd = bd;
-          bd = d;
-          b = j;
-        } else {
-          sd = d;
-        }
-      }
-    }
-    for (int j = 0; j < nt; ++j) {
-      const bool better = row[j] < train_best_d[j];
-      train_best_d[j] = better ? row[j] : train_best_d[j];
-      train_best[j] = better ? i : train_best[j];
-    }
+    DistanceRow(q[i], t.data(), nt, row.data());
+    const int bd = RowMin(row.data(), 0, nt);
+    int b = 0;
+    while (row[b] != bd) ++b;
+    const int sd = std::min(RowMin(row.data(), 0, b), RowMin(row.data(), b + 1, nt));
+    UpdateTrainBest(row.data(), nt, i, train_best_d.data(), train_best.data());
     best[i] = b;
     best_d[i] = bd;
     second_d[i] = sd;
