@@ -243,7 +243,7 @@ Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const Features& f
   ro.threshold = options.ransac_threshold;
   ro.confidence = options.ransac_confidence;
   ro.max_iterations = options.ransac_max_iterations;
-  ro.min_iterations = std::min(10, ro.max_iterations);
+  ro.min_iterations = std::min(5, ro.max_iterations);
   ro.seed = options.seed;
   geometry::EpipolarModel model;
   std::vector<bool> inl;
@@ -314,11 +314,11 @@ Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const Features& f
         se.push_back(std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])));
       }
     geometry::HomographyEstimator hest(h1, h2);
-    // A plane holding more than planar_ratio (0.9) of the points is found within 100 samples
-    // with probability 1 - (1 - 0.9^4)^100 > 1 - 1e-40.
+    // A plane holding more than planar_ratio (0.9) of the points is found within 50 samples
+    // with probability 1 - (1 - 0.9^4)^50 > 1 - 1e-23.
     geometry::RansacOptions hro = ro;
     hro.min_iterations = 10;
-    hro.max_iterations = 100;
+    hro.max_iterations = 50;
     hro.threshold = std::min(ro.threshold, std::max(0.1, 3 * 1.4826 * Percentile(se, 0.5)));
     Eigen::Matrix3d H;
     std::vector<bool> hin;

@@ -56,7 +56,7 @@ struct Options {
   Method method = Method::kEssential;
   geometry::Triangulation triangulation = geometry::Triangulation::kOptimal;
   double ransac_threshold = 1.0;  // Sampson distance, pixels
-  double ransac_confidence = 0.9999;
+  double ransac_confidence = 0.999;
   int ransac_max_iterations = 5000;
   uint64_t seed = 1;
   bool refine_pose = true;  // non-linear refinement of (R, t) on the inliers
