@@ -393,7 +393,7 @@ module kpa_detect #(
                       5'd0, rd_rec[0 +: CoordWidth]};
   assign em_done   = em_end_q && !rd_valid_q && (fifo_usage == '0);
 
-  kpa_fifo #(.Width(65), .Depth(OutDepth)) u_out_fifo (
+  kpa_fifo #(.Width(65), .Depth(OutDepth), .CreditOnly(1'b1)) u_out_fifo (
     .clk_i,
     .rst_ni,
     .in_valid_i (push),
@@ -418,7 +418,7 @@ module kpa_detect #(
   end
 
 `ifndef SYNTHESIS
-  // Credit keeps the FIFO from ever being written while full.
+  // Credit keeps the emitter from ever offering a record to a full FIFO.
   a_no_push_full: assert property (@(posedge clk_i) disable iff (!rst_ni) push |-> push_ready);
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)

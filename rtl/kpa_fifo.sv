@@ -6,6 +6,7 @@
 module kpa_fifo #(
   parameter int unsigned Width = 8,
   parameter int unsigned Depth = 4,
+  parameter bit          CreditOnly = 1'b0,  // the producer never offers a beat when full
   localparam int unsigned PtrWidth = (Depth > 1) ? $clog2(Depth) : 1,
   localparam int unsigned UsageWidth = $clog2(Depth + 1)
 ) (
@@ -55,10 +56,13 @@ module kpa_fifo #(
   end
 
 `ifndef SYNTHESIS
-  // No write to a full FIFO, no read from an empty one (the handshake makes both impossible;
-  // the assertions catch a producer that ignores in_ready_o).
-  a_no_overflow: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      in_valid_i && usage_q == UsageWidth'(Depth) |-> !in_fire);
+  // No write is offered to a full FIFO when the producer works by credit (CreditOnly): a
+  // beat offered while full would stall the producer, which a credit-based producer must
+  // never need.
+  if (CreditOnly) begin : g_credit
+    a_no_write_when_full: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        in_valid_i |-> in_ready_o);
+  end
   a_usage_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       usage_q <= UsageWidth'(Depth));
   a_out_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
