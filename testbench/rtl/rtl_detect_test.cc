@@ -332,6 +332,7 @@ TEST(RtlDetect, CandidateOverflowIsFlaggedAndCounted) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  kpa::rtl::SetCommandArgs(argc, argv);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "+trace") kpa::rtl::g_trace = true;
   return RUN_ALL_TESTS();

@@ -48,7 +48,15 @@ uint64_t GetField(uint64_t word, int lsb, int width) {
   return (word >> lsb) & ((width >= 64) ? ~uint64_t(0) : ((uint64_t(1) << width) - 1));
 }
 
+int g_argc = 0;
+char** g_argv = nullptr;
+
 }  // namespace
+
+void SetCommandArgs(int argc, char** argv) {
+  g_argc = argc;
+  g_argv = argv;
+}
 
 int RtlDetect::CandDepth() {
   return KPA_RTL_CAND_DEPTH;
@@ -68,6 +76,7 @@ std::vector<Beat> FrameBeats(const cv::Mat& grey) {
 
 RtlDetect::RtlDetect(const std::string& trace_path)
     : context_(std::make_unique<VerilatedContext>()) {
+  if (g_argc > 0) context_->commandArgs(g_argc, g_argv);
   if (!trace_path.empty()) context_->traceEverOn(true);
   top_ = std::make_unique<Vkpa_detect>(context_.get(), "kpa_detect");
   if (!trace_path.empty()) {

@@ -75,6 +75,10 @@ struct Config {
   int capacity = -1;  // candidate memory entries per level; -1: all of CandDepth
 };
 
+// The program's command line, handed to every model's VerilatedContext (plusargs such as
+// +trace and +verilator+...); call it from main() before the first RtlDetect.
+void SetCommandArgs(int argc, char** argv);
+
 class RtlDetect {
  public:
   // trace_path: write a VCD there when non-empty (the tests pass it on +trace).
