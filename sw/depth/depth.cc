@@ -173,7 +173,8 @@ Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const Features& f
                     std::to_string(camera.height) + " images, the frames are " +
                     std::to_string(img1.cols) + "x" + std::to_string(img1.rows));
   double baseline = options.baseline;
-  if (options.method == Method::kKnownPose && baseline == 0) baseline = options.known_pose.t.norm();
+  if (options.method == Method::kKnownPose && (baseline == 0 || !(options.known_pose.t.norm() > 0)))
+    baseline = options.known_pose.t.norm();  // a known pose without translation has no scale
   if (!(baseline > 0))
     return fail(Status::kZeroBaseline,
                 options.method == Method::kKnownPose

@@ -82,6 +82,8 @@ TEST(DepthStatus, ZeroBaseline) {
   depth::Options o;
   o.method = depth::Method::kKnownPose;  // a known pose without translation
   EXPECT_EQ(Estimate(f.image1, f.image2, Cam(), o).status, Status::kZeroBaseline);
+  o.baseline = 0.1;  // ... even with a baseline to scale it to
+  EXPECT_EQ(Estimate(f.image1, f.image2, Cam(), o).status, Status::kZeroBaseline);
 }
 
 TEST(DepthStatus, NoParallaxWhenTheCameraStands) {
