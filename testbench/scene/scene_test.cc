@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "testbench/scene/scene.h"
 
@@ -84,6 +85,26 @@ TEST(Scene, NoiseIsSeededAndHasTheRequestedSigma) {
   EXPECT_NEAR(mean[0], 0, 0.05);
   o.seed = 6;
   EXPECT_GT(cv::norm(Render(s, Camera{}, Pose{}, o).image, n1, cv::NORM_INF), 0);
+}
+
+TEST(Scene, BlurSmoothsAndKeepsTheMean) {
+  const Scene s = BoxBeforeWall(1.0);
+  RenderOptions o;
+  o.supersample = 1;
+  const cv::Mat sharp = Render(s, Camera{}, Pose{}, o).image;
+  o.blur_sigma = 1.5;
+  const cv::Mat blurred = Render(s, Camera{}, Pose{}, o).image;
+  auto gradient_energy = [](const cv::Mat& m) {
+    cv::Mat dx;
+    cv::Sobel(m, dx, CV_32F, 1, 0);
+    return cv::norm(dx, cv::NORM_L2SQR);
+  };
+  EXPECT_LT(gradient_energy(blurred), 0.7 * gradient_energy(sharp));
+  EXPECT_NEAR(cv::mean(blurred)[0], cv::mean(sharp)[0], 0.5);
+  // Depth does not blur.
+  EXPECT_EQ(cv::norm(Render(s, Camera{}, Pose{}, o).depth, Render(s, Camera{}, Pose{}).depth,
+                     cv::NORM_INF),
+            0);
 }
 
 TEST(Scene, RejectsInvalidInput) {
