@@ -69,9 +69,11 @@ struct Options {
   double min_median_parallax_deg = 0.1;  // below: status low_parallax
   int min_matches = 15;                  // for the pose, and points for the depth
   double min_motion = 0.5;               // pixels of median match displacement: below, no parallax
-  double pure_rotation = 0.3;            // pixels (see PureRotationTest in depth.cc)
-  double planar_ratio = 0.9;             // 8-point path: homography inliers / F inliers above this
-  std::string Check() const;             // empty when valid, else what is wrong
+  // Pure rotation when the 90th percentile of a rotation-only fit's transfer error is below
+  // max(pure_rotation, 3x that of the epipolar model's Sampson distance), pixels.
+  double pure_rotation = 0.3;
+  double planar_ratio = 0.9;  // 8-point path: homography inliers / F inliers above this
+  std::string Check() const;  // empty when valid, else what is wrong
 };
 
 // Keypoints and descriptors of one frame, keypoints in level-0 pixel coordinates.
