@@ -55,8 +55,7 @@ class P3PEstimator {
 
 // EPnP on six points: the pose from four virtual control points (V. Lepetit, F. Moreno-Noguer,
 // P. Fua, "EPnP: an accurate O(n) solution to the PnP problem", IJCV 2009, as
-// cv::solvePnP(SOLVEPNP_EPNP) implements it). Precondition: the points are not coplanar-
-// degenerate with the camera centre.
+// cv::solvePnP(SOLVEPNP_EPNP) implements it). Precondition: the six points are not collinear.
 class EPnPEstimator {
  public:
   using Model = Pose;
