@@ -72,7 +72,7 @@ struct Options {
   // Pure rotation when the 90th percentile of a rotation-only fit's transfer error is below
   // max(pure_rotation, 3x that of the epipolar model's Sampson distance), pixels.
   double pure_rotation = 0.3;
-  double planar_ratio = 0.9;  // 8-point path: homography inliers / F inliers above this
+  double planar_ratio = 0.9;  // homography inliers / pose inliers above: planar_degenerate
   std::string Check() const;  // empty when valid, else what is wrong
 };
 
