@@ -100,5 +100,20 @@ int main(int argc, char** argv) {
                 (unsigned long long)run.input_stalls, run.out_fifo_max, run.records.size(),
                 run.overflow ? " (candidate memory overflow)" : "");
   }
+  // The same 640x480 frame with the sink taking a record on half of the cycles: the output
+  // FIFO fills, the input is still never stalled inside the frame.
+  {
+    const Frame& f = frames.front();
+    kpa::rtl::Config config;
+    config.width = f.grey.cols;
+    config.height = f.grey.rows;
+    config.params = params;
+    dut.Configure(config);
+    const kpa::rtl::FrameRun run =
+        dut.Stream(kpa::rtl::FrameBeats(f.grey), 1, kpa::rtl::Traffic{1, 1.0, 0.5}).front();
+    std::printf("%-36s %9s %11llu %9.4f %7llu %8d %7zu\n", (f.name + ", sink ready 50%").c_str(),
+                "640x480", (unsigned long long)run.cycles, double(run.cycles) / (640.0 * 480.0),
+                (unsigned long long)run.input_stalls, run.out_fifo_max, run.records.size());
+  }
   return 0;
 }
