@@ -92,9 +92,9 @@ CommandSpec FilterSpec() {
   spec.min_positional = spec.max_positional = 1;
   spec.description =
       "Merges map points that are one feature seen several times: descriptor distance and 3D\n"
-      "distance both below the bounds (clusters are the connected components). A merged\n"
-      "point is the observation-weighted mean of its cluster; observation counts add up.\n"
-      "Prints the point counts before and after.";
+      "distance both below the bounds, and no keyframe that observed both (two keypoints of\n"
+      "one image are two features). A merged point is the observation-weighted mean of its\n"
+      "cluster; observation counts add up. Prints the point counts before and after.";
   spec.flags = {
       {"out", "FILE.yml", "the filtered map to write (required)"},
       {"max-descriptor-distance", "bits",
