@@ -51,6 +51,7 @@ CommandSpec DetectSpec() {
            std::to_string(kMaxThreshold) + " (default " + std::to_string(defaults.threshold) + ")"},
       {"bins", "B", "angle bins, 32 or 64 (default " + std::to_string(defaults.bins) + ")"},
       {"backend", "NAME", "what computes it: " + backends + " (default golden)"},
+      {"device", "DEV", "for mmio: /dev/uioN, /dev/mem:REGS:MEM:BYTES, or model:DIR (the C-sim\n                  register model on files in DIR); default $KPA_DEVICE"},
       {"out", "FILE.yml", "the YAML file to write (required; .yml or .yaml)"},
   };
   spec.footer =
@@ -90,7 +91,7 @@ int RunDetect(const std::vector<std::string>& raw) {
     throw UsageError("--out must name a .yml or .yaml file, got '" + out + "'");
   std::unique_ptr<driver::Backend> backend;
   try {
-    backend = driver::MakeBackend(args.String("backend", "golden"));
+    backend = driver::MakeBackend(args.String("backend", "golden"), {args.String("device", "")});
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

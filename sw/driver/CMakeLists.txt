@@ -1,5 +1,28 @@
-# kpa_driver: the Backend interface and its registry (backend.cc). Backends that live in other
-# folders link into it here.
-add_library(kpa_driver backend.cc csim_backend.cc)
+# kpa_driver: the Backend interface and its registry (backend.cc), the register-level driver
+# (device.cc) over a register/memory Bus, the memory-mapped bus (mapped_bus.cc), the C-sim
+# register model (register_model.cc) and the backends. Backends that live in other folders
+# link into it here.
+#
+# The register map: rtl/kpa_regmap.json is the one table; scripts/kpa_regmap.py makes the
+# driver header and the RTL package from it at build time (build/generated/), and
+# docs/register-map.md (checked by the test regmap_doc_up_to_date).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(KPA_REGMAP_TABLE ${PROJECT_SOURCE_DIR}/rtl/kpa_regmap.json)
+set(KPA_REGMAP_TOOL ${PROJECT_SOURCE_DIR}/scripts/kpa_regmap.py)
+set(KPA_REGMAP_HEADER ${PROJECT_BINARY_DIR}/generated/kpa_regmap.h)
+set(KPA_REGMAP_SV ${PROJECT_BINARY_DIR}/generated/kpa_regmap_pkg.sv)
+add_custom_command(
+  OUTPUT ${KPA_REGMAP_HEADER} ${KPA_REGMAP_SV}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated
+  COMMAND Python3::Interpreter ${KPA_REGMAP_TOOL} --table ${KPA_REGMAP_TABLE}
+          --constants ${PROJECT_SOURCE_DIR}/golden/constants.h --header ${KPA_REGMAP_HEADER}
+          --sv-package ${KPA_REGMAP_SV}
+  DEPENDS ${KPA_REGMAP_TABLE} ${KPA_REGMAP_TOOL} ${PROJECT_SOURCE_DIR}/golden/constants.h
+  COMMENT "Register map: kpa_regmap.h and kpa_regmap_pkg.sv from rtl/kpa_regmap.json")
+add_custom_target(kpa_regmap DEPENDS ${KPA_REGMAP_HEADER} ${KPA_REGMAP_SV})
+
+add_library(kpa_driver backend.cc csim_backend.cc device.cc mapped_bus.cc register_model.cc
+                       mmio_backend.cc ${KPA_REGMAP_HEADER})
+add_dependencies(kpa_driver kpa_regmap)
 target_link_libraries(kpa_driver PRIVATE kpa_hls)
 target_link_libraries(kpa_driver PUBLIC kpa_golden kpa_root PRIVATE kpa_warnings)

@@ -1,6 +1,7 @@
 // The backend registry and the golden backend.
 #include "sw/driver/backend.h"
 #include "sw/driver/csim_backend.h"
+#include "sw/driver/mmio_backend.h"
 
 #include <functional>
 #include <stdexcept>
@@ -27,14 +28,15 @@ class GoldenBackend : public Backend {
 
 struct Entry {
   const char* name;
-  std::function<std::unique_ptr<Backend>()> make;
+  std::function<std::unique_ptr<Backend>(const BackendOptions&)> make;
 };
 
 // Every backend, in the order --help lists them. Adding one is one line here.
 const std::vector<Entry>& Registry() {
   static const std::vector<Entry> backends = {
-      {"golden", [] { return std::make_unique<GoldenBackend>(); }},
-      {"csim", [] { return MakeCsimBackend(); }},
+      {"golden", [](const BackendOptions&) { return std::make_unique<GoldenBackend>(); }},
+      {"csim", [](const BackendOptions&) { return MakeCsimBackend(); }},
+      {"mmio", [](const BackendOptions& o) { return MakeMmioBackend(o.device); }},
   };
   return backends;
 }
@@ -47,10 +49,10 @@ std::vector<std::string> BackendNames() {
   return names;
 }
 
-std::unique_ptr<Backend> MakeBackend(const std::string& name) {
+std::unique_ptr<Backend> MakeBackend(const std::string& name, const BackendOptions& options) {
   std::string available;
   for (const Entry& e : Registry()) {
-    if (name == e.name) return e.make();
+    if (name == e.name) return e.make(options);
     available += (available.empty() ? "" : ", ") + std::string(e.name);
   }
   throw std::invalid_argument("unknown backend '" + name + "'; available: " + available);

@@ -20,8 +20,8 @@ struct Detection {
   Params params;
   std::vector<golden::Keypoint> keypoints;  // canonical order (level, y, x)
   cv::Mat descriptors;                      // keypoints.size() x 32, CV_8U
-  int64_t dropped = 0;   // keypoints the output buffer had no room for (never silent)
-  uint32_t flags = 0;    // device status flags (0 on the golden backend)
+  int64_t dropped = 0;  // keypoints the output buffer had no room for (never silent)
+  uint32_t flags = 0;   // device status flags (0 on the golden backend)
 };
 
 class Backend {
@@ -36,7 +36,16 @@ class Backend {
 // The names MakeBackend accepts, in the order --help lists them.
 std::vector<std::string> BackendNames();
 
-// Throws std::invalid_argument naming the backends available when `name` is not one.
-std::unique_ptr<Backend> MakeBackend(const std::string& name);
+// What a backend may need beyond its name.
+struct BackendOptions {
+  // The device of the register-level backends (mmio): see OpenBus in sw/driver/mapped_bus.h.
+  // Empty: the environment variable KPA_DEVICE, if set.
+  std::string device;
+};
+
+// Throws std::invalid_argument naming the backends available when `name` is not one, or when
+// the backend needs an option it was not given; std::runtime_error when its device cannot be
+// opened.
+std::unique_ptr<Backend> MakeBackend(const std::string& name, const BackendOptions& options = {});
 
 }  // namespace kpa::driver

@@ -1,0 +1,250 @@
+#include "sw/driver/device.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "generated/kpa_regmap.h"
+#include "hls/kpa_top.h"
+#include "hls/kpa_types.h"
+
+namespace kpa::driver {
+namespace {
+
+std::string Hex(uint64_t v) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "0x%llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+constexpr uint64_t kAlign = 64;  // buffer alignment: one AXI burst line, and u64 records
+uint64_t AlignUp(uint64_t v) {
+  return (v + kAlign - 1) / kAlign * kAlign;
+}
+
+void Write64(Bus& bus, uint32_t lo, uint32_t hi, uint64_t v) {
+  bus.Write32(lo, uint32_t(v));
+  bus.Write32(hi, uint32_t(v >> 32));
+}
+
+}  // namespace
+
+int64_t FrameStatus::Dropped() const {
+  int64_t d = out_dropped;
+  for (int k = 0; k < kMaxLevels; ++k) d += cand_dropped[k];
+  return d;
+}
+
+std::string FrameStatus::Describe() const {
+  std::string words;
+  auto add = [&](uint32_t bit, const char* name) {
+    if (flags & bit) words += (words.empty() ? "" : ", ") + std::string(name);
+  };
+  add(hls::kFlagOutOverflow, "output buffer full");
+  add(hls::kFlagCandOverflow, "candidate buffer full");
+  add(hls::kFlagBadStream, "malformed input stream");
+  add(hls::kFlagBadRegs, "registers refused");
+  int64_t cand_dropped = Dropped() - out_dropped;
+  return "status " + Hex(flags) + (words.empty() ? "" : " (" + words + ")") + ", " +
+         std::to_string(out_count) + " keypoints written, " + std::to_string(out_dropped) +
+         " dropped for want of output room, " + std::to_string(cand_dropped) +
+         " candidates dropped, " + std::to_string(stream_errors) + " stream errors";
+}
+
+Device::Device(Bus& bus) : bus_(bus) {
+  info_.id = bus_.Read32(regmap::kId);
+  info_.version = bus_.Read32(regmap::kVersion);
+  if (info_.id != regmap::kAccelId)
+    throw std::runtime_error("no kpa_accel at this register window: ID reads " + Hex(info_.id) +
+                             ", expected " + Hex(regmap::kAccelId));
+  if ((info_.version >> 16) != regmap::kMapVersionMajor)
+    throw std::runtime_error("kpa_accel register map version " + Hex(info_.version) +
+                             " is not major version " + std::to_string(regmap::kMapVersionMajor) +
+                             " that this driver speaks");
+  const uint32_t max_frame = bus_.Read32(regmap::kMaxFrame);
+  info_.max_width = int(max_frame & regmap::kMaxFrameWidth);
+  info_.max_height = int((max_frame & regmap::kMaxFrameHeight) >> regmap::kMaxFrameHeightShift);
+  info_.max_levels = int(bus_.Read32(regmap::kMaxLevels));
+}
+
+void Device::Configure(int width, int height, const Params& params, const BufferOptions& options) {
+  if (busy_) throw std::logic_error("Configure while a frame is in progress");
+  if (const std::string e = params.Check(); !e.empty()) throw std::invalid_argument(e);
+  if (width < kMinWidth || height < kMinHeight || width > info_.max_width ||
+      height > info_.max_height)
+    throw std::invalid_argument(
+        "frame must be " + std::to_string(kMinWidth) + "x" + std::to_string(kMinHeight) + " to " +
+        std::to_string(info_.max_width) + "x" + std::to_string(info_.max_height) +
+        " (the device's synthesized maximum), got " + std::to_string(width) + "x" +
+        std::to_string(height));
+  if (params.levels > info_.max_levels || info_.max_levels > kMaxLevels)
+    throw std::invalid_argument("levels must be 1.." + std::to_string(info_.max_levels) +
+                                " on this device, got " + std::to_string(params.levels));
+
+  const hls::Regs r = hls::MakeRegs(width, height, params);
+  BufferPlan p;
+  p.frame_bytes = uint32_t(width) * uint32_t(height);
+  p.level_bytes = hls::LevelImagesBytes(r);
+  uint64_t all_kept = 0;
+  for (int k = 0; k < params.levels; ++k)
+    all_kept += hls::CandidateBound(r.level_width[k], r.level_height[k]);
+  p.cand_capacity = options.cand_capacity != 0
+                        ? options.cand_capacity
+                        : std::max<uint32_t>(1, hls::CandidateBound(width, height));
+  p.out_capacity =
+      options.out_capacity != 0 ? options.out_capacity : uint32_t(std::max<uint64_t>(1, all_kept));
+  uint64_t at = AlignUp(bus_.MemoryBase());
+  auto take = [&](uint64_t bytes) {
+    const uint64_t a = at;
+    at = AlignUp(at + bytes + options.guard_bytes);
+    return a;
+  };
+  p.frame = take(p.frame_bytes);
+  p.level = take(p.level_bytes);
+  p.blur = take(p.level_bytes);
+  p.cand = take(uint64_t(p.cand_capacity) * 4 * params.levels);
+  p.out = take(uint64_t(p.out_capacity) * hls::kRecordWords * 8);
+  p.end = at;
+  if (p.end > bus_.MemoryBase() + bus_.MemoryBytes())
+    throw std::invalid_argument("device memory too small for a " + std::to_string(width) + "x" +
+                                std::to_string(height) + " frame: needs " +
+                                std::to_string(p.end - bus_.MemoryBase()) + " bytes, has " +
+                                std::to_string(bus_.MemoryBytes()));
+
+  // The configuration registers, in map order. The device takes them at the accepted start.
+  bus_.Write32(regmap::kWidth, r.width);
+  bus_.Write32(regmap::kHeight, r.height);
+  bus_.Write32(regmap::kLevels, r.levels);
+  bus_.Write32(regmap::kThreshold, r.threshold);
+  bus_.Write32(regmap::kFeatures, uint32_t(params.features));
+  bus_.Write32(regmap::kBins, r.bins);
+  bus_.Write32(regmap::kInput, options.frame_from_memory ? regmap::kInputFromMemory : 0);
+  for (int k = 0; k < kMaxLevels; ++k) {
+    // Unused levels are written 0 so that no value of an earlier configuration lingers.
+    bus_.Write32(regmap::LevelWidth(k), r.level_width[k]);
+    bus_.Write32(regmap::LevelHeight(k), r.level_height[k]);
+    bus_.Write32(regmap::LevelFeatures(k), r.level_features[k]);
+  }
+  Write64(bus_, regmap::kFrameAddrLo, regmap::kFrameAddrHi, p.frame);
+  Write64(bus_, regmap::kLevelAddrLo, regmap::kLevelAddrHi, p.level);
+  Write64(bus_, regmap::kBlurAddrLo, regmap::kBlurAddrHi, p.blur);
+  Write64(bus_, regmap::kCandAddrLo, regmap::kCandAddrHi, p.cand);
+  Write64(bus_, regmap::kOutAddrLo, regmap::kOutAddrHi, p.out);
+  bus_.Write32(regmap::kLevelBytes, p.level_bytes);
+  bus_.Write32(regmap::kCandCapacity, p.cand_capacity);
+  bus_.Write32(regmap::kOutCapacity, p.out_capacity);
+  // Polled operation: no interrupt, and no auto-restart.
+  bus_.Write32(regmap::kGie, 0);
+  bus_.Write32(regmap::kIer, 0);
+
+  width_ = width;
+  height_ = height;
+  params_ = params;
+  options_ = options;
+  plan_ = p;
+  configured_ = true;
+}
+
+void Device::Submit(const cv::Mat& grey) {
+  if (!configured_) throw std::logic_error("Submit before Configure");
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw std::invalid_argument("the frame must be 8-bit single-channel grey");
+  if (grey.cols != width_ || grey.rows != height_)
+    throw std::invalid_argument("the frame is " + std::to_string(grey.cols) + "x" +
+                                std::to_string(grey.rows) + " but the device is configured for " +
+                                std::to_string(width_) + "x" + std::to_string(height_));
+  if (options_.frame_from_memory) {
+    for (int y = 0; y < grey.rows; ++y)
+      bus_.WriteMemory(plan_.frame + uint64_t(y) * uint64_t(width_), grey.ptr<uint8_t>(y),
+                       size_t(width_));
+  }
+  Start();
+}
+
+void Device::Start() {
+  if (!configured_) throw std::logic_error("Start before Configure");
+  if (busy_) throw std::logic_error("Start while a frame is in progress");
+  const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // also clears a stale ap_done
+  if (!(ctrl & regmap::kCtrlApIdle))
+    throw std::runtime_error("kpa_accel is not idle (CTRL " + Hex(ctrl) +
+                             "): a frame is still running");
+  bus_.Write32(regmap::kCtrl, regmap::kCtrlApStart);
+  busy_ = true;
+}
+
+FrameStatus Device::Wait(std::chrono::milliseconds timeout) {
+  if (!busy_) throw std::logic_error("Wait without a frame started");
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  uint32_t ctrl = 0;
+  for (;;) {
+    ctrl = bus_.Read32(regmap::kCtrl);  // the read clears ap_done
+    if (ctrl & regmap::kCtrlApDone) break;
+    if (std::chrono::steady_clock::now() >= deadline)
+      throw TimeoutError("kpa_accel did not signal done within " + std::to_string(timeout.count()) +
+                         " ms (CTRL " + Hex(ctrl) + ")");
+    bus_.Idle();
+  }
+  busy_ = false;
+  FrameStatus st;
+  st.flags = bus_.Read32(regmap::kStatus);
+  st.out_count = bus_.Read32(regmap::kOutCount);
+  st.out_dropped = bus_.Read32(regmap::kOutDropped);
+  st.stream_errors = bus_.Read32(regmap::kStreamErrors);
+  st.cycles = bus_.Read32(regmap::kCyclesLo);
+  st.cycles |= uint64_t(bus_.Read32(regmap::kCyclesHi)) << 32;
+  for (int k = 0; k < params_.levels; ++k) {
+    st.cand_count[k] = bus_.Read32(regmap::CandCount(k));
+    st.cand_dropped[k] = bus_.Read32(regmap::CandDropped(k));
+    st.cutoff[k] = bus_.Read32(regmap::Cutoff(k));
+    st.kept[k] = bus_.Read32(regmap::Kept(k));
+  }
+  // Acknowledge the interrupt status the event may have set (toggle-on-write).
+  if (const uint32_t isr = bus_.Read32(regmap::kIsr); isr != 0) bus_.Write32(regmap::kIsr, isr);
+  return st;
+}
+
+Detection Device::ReadResults(const FrameStatus& st) {
+  if (st.flags & hls::kFlagBadRegs)
+    throw std::runtime_error("kpa_accel refused its registers (STATUS.BAD_REGS): nothing was run");
+  if (st.out_count > plan_.out_capacity)
+    throw std::runtime_error("kpa_accel reports " + std::to_string(st.out_count) +
+                             " records in a buffer of " + std::to_string(plan_.out_capacity));
+  std::vector<uint64_t> words(size_t(st.out_count) * hls::kRecordWords);
+  if (!words.empty()) bus_.ReadMemory(plan_.out, words.data(), words.size() * 8);
+
+  Detection d;
+  d.width = width_;
+  d.height = height_;
+  d.params = params_;
+  d.flags = st.flags;
+  d.dropped = st.Dropped();
+  d.keypoints.reserve(st.out_count);
+  d.descriptors.create(int(st.out_count), kDescriptorBytes, CV_8U);
+  for (uint32_t i = 0; i < st.out_count; ++i) {
+    const hls::Record r = hls::UnpackRecord(&words[size_t(i) * hls::kRecordWords]);
+    if (r.level >= params_.levels)
+      throw std::runtime_error("kpa_accel record " + std::to_string(i) + " has level " +
+                               std::to_string(r.level) + " of " + std::to_string(params_.levels));
+    golden::Keypoint k;
+    k.level = r.level;
+    k.x = r.x;
+    k.y = r.y;
+    k.score = r.score;
+    k.m10 = r.m10;
+    k.m01 = r.m01;
+    k.bin = r.bin;
+    d.keypoints.push_back(k);
+    std::copy(r.desc, r.desc + kDescriptorBytes, d.descriptors.ptr<uint8_t>(int(i)));
+  }
+  return d;
+}
+
+Detection RunFrame(Device& device, const cv::Mat& grey, const Params& params,
+                   std::chrono::milliseconds timeout) {
+  device.Configure(grey.cols, grey.rows, params);
+  device.Submit(grey);
+  return device.ReadResults(device.Wait(timeout));
+}
+
+}  // namespace kpa::driver

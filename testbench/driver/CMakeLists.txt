@@ -1,0 +1,18 @@
+# The register-level driver (sw/driver/device.h) and the backends through it: bit-exact
+# against the golden model on the golden, csim and mmio (file-backed C-sim register model)
+# backends, back-to-back and reprogrammed frames, the failure cases, the register map table.
+add_executable(driver_test driver_test.cc)
+# kpa_hls for its compile options: the model's headers carry the kernels' loop labels.
+target_link_libraries(driver_test PRIVATE kpa_driver kpa_hls kpa_golden kpa_testutil
+                      GTest::gtest_main kpa_warnings)
+target_compile_definitions(driver_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
+add_dependencies(driver_test kpaccel)
+gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS driver TIMEOUT 120)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME regmap_doc_up_to_date
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/kpa_regmap.py
+                 --table ${PROJECT_SOURCE_DIR}/rtl/kpa_regmap.json
+                 --constants ${PROJECT_SOURCE_DIR}/golden/constants.h
+                 --check-markdown ${PROJECT_SOURCE_DIR}/docs/register-map.md)
+set_tests_properties(regmap_doc_up_to_date PROPERTIES LABELS driver)

@@ -1,0 +1,419 @@
+// The register-level driver through the golden, csim and mmio backends, bit for bit against
+// the golden model; the mmio backend on the file-backed C-sim register model (regs.bin and
+// mem.bin in a temporary folder). Frames are 97x131 crops of three sample images.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "generated/kpa_regmap.h"
+#include "golden/golden.h"
+#include "hls/kpa_types.h"
+#include "sw/driver/backend.h"
+#include "sw/driver/device.h"
+#include "sw/driver/mapped_bus.h"
+#include "sw/driver/register_model.h"
+#include "testbench/common/testutil.h"
+
+namespace kpa {
+namespace {
+
+namespace fs = std::filesystem;
+using driver::BufferOptions;
+using driver::Detection;
+using driver::Device;
+using driver::FrameStatus;
+using driver::ModelBus;
+using std::chrono::milliseconds;
+
+constexpr uint64_t kMemBase = 0x100000000ull;  // above 4 GiB: the _HI registers matter
+constexpr size_t kMemBytes = 8u << 20;
+constexpr milliseconds kTimeout{5000};
+
+// A fresh temporary folder, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("kpa_driver_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+// The centre crop of `grey`, width x height.
+cv::Mat Crop(const cv::Mat& grey, int width, int height) {
+  const cv::Rect r((grey.cols - width) / 2, (grey.rows - height) / 2, width, height);
+  return grey(r).clone();
+}
+
+std::vector<cv::Mat> Frames(int width = 97, int height = 131) {
+  std::vector<cv::Mat> out;
+  for (const char* name : {"graf1.png", "box_in_scene.png", "building.jpg"})
+    out.push_back(Crop(testutil::SampleGrey(name), width, height));
+  return out;
+}
+
+Params Make(int levels, int bins) {
+  Params p;
+  p.levels = levels;
+  p.bins = bins;
+  p.threshold = 12;
+  p.features = 300;
+  return p;
+}
+
+// Asserts keypoints and descriptors equal the golden model's, and returns how many there are.
+size_t ExpectExact(const Detection& d, const golden::Result& want, const std::string& what) {
+  EXPECT_EQ(d.width, want.width) << what;
+  EXPECT_EQ(d.height, want.height) << what;
+  EXPECT_EQ(d.dropped, 0) << what;
+  EXPECT_EQ(d.flags, 0u) << what;
+  EXPECT_EQ(d.keypoints.size(), want.kept.size()) << what;
+  for (size_t i = 0; i < std::min(d.keypoints.size(), want.kept.size()); ++i) {
+    if (d.keypoints[i] != want.kept[i]) {
+      ADD_FAILURE() << what << ": keypoint " << i << " differs (level " << d.keypoints[i].level
+                    << " x " << d.keypoints[i].x << " y " << d.keypoints[i].y << ")";
+      break;
+    }
+  }
+  EXPECT_EQ(d.descriptors.rows, want.descriptors.rows) << what;
+  if (d.descriptors.size() == want.descriptors.size() && !d.descriptors.empty()) {
+    EXPECT_EQ(cv::countNonZero(d.descriptors != want.descriptors), 0) << what;
+  }
+  return want.kept.size();
+}
+
+// A bus that records the register offsets written through it.
+class RecordingBus : public driver::Bus {
+ public:
+  explicit RecordingBus(driver::Bus& inner) : inner_(inner) {}
+  uint32_t Read32(uint32_t off) override { return inner_.Read32(off); }
+  void Write32(uint32_t off, uint32_t v) override {
+    writes.push_back(off);
+    inner_.Write32(off, v);
+  }
+  void ReadMemory(uint64_t a, void* d, size_t n) override { inner_.ReadMemory(a, d, n); }
+  void WriteMemory(uint64_t a, const void* s, size_t n) override { inner_.WriteMemory(a, s, n); }
+  uint64_t MemoryBase() const override { return inner_.MemoryBase(); }
+  uint64_t MemoryBytes() const override { return inner_.MemoryBytes(); }
+  std::vector<uint32_t> writes;
+
+ private:
+  driver::Bus& inner_;
+};
+
+struct ModelFixture {
+  TempDir dir;
+  ModelBus bus{(dir.path() / "regs.bin").string(), (dir.path() / "mem.bin").string(), kMemBytes,
+               kMemBase};
+};
+
+TEST(Driver, EveryBackendIsBitExact) {
+  TempDir dir;
+  driver::BackendOptions options;
+  options.device = "model:" + dir.path().string() + ":" + std::to_string(kMemBytes);
+  std::vector<std::unique_ptr<driver::Backend>> backends;
+  for (const char* name : {"golden", "csim", "mmio"})
+    backends.push_back(driver::MakeBackend(name, options));
+  const std::vector<cv::Mat> frames = Frames();
+  for (size_t f = 0; f < frames.size(); ++f) {
+    for (int levels : {1, 8}) {
+      for (int bins : {64, 32}) {
+        const Params p = Make(levels, bins);
+        const golden::Result want = golden::Run(frames[f], p);
+        EXPECT_GT(want.kept.size(), 0u) << "frame " << f << " has no keypoint to compare";
+        for (auto& b : backends) {
+          const std::string what = b->Name() + " frame " + std::to_string(f) + " levels " +
+                                   std::to_string(levels) + " bins " + std::to_string(bins);
+          ExpectExact(b->Detect(frames[f], p), want, what);
+        }
+      }
+    }
+  }
+}
+
+TEST(Driver, BackToBackFramesWithoutReprogramming) {
+  ModelFixture m;
+  RecordingBus bus(m.bus);
+  Device dev(bus);
+  const Params p = Make(8, 64);
+  dev.Configure(97, 131, p);
+  for (const cv::Mat& frame : Frames()) {
+    bus.writes.clear();
+    dev.Submit(frame);
+    const FrameStatus st = dev.Wait(kTimeout);
+    ExpectExact(dev.ReadResults(st), golden::Run(frame, p), "back-to-back");
+    // Between frames only CTRL is written (ap_start): the configuration stays.
+    for (uint32_t off : bus.writes) EXPECT_EQ(off, regmap::kCtrl);
+    EXPECT_EQ(bus.writes.size(), 1u);
+  }
+  EXPECT_EQ(m.bus.Model().FramesRun(), 3);
+}
+
+TEST(Driver, ReprogrammingBetweenFrames) {
+  ModelFixture m;
+  Device dev(m.bus);
+  const std::vector<cv::Mat> tall = Frames(97, 131), wide = Frames(131, 97);
+  struct Step {
+    const cv::Mat* frame;
+    Params p;
+  };
+  // Size, levels and bins change every frame; fewer levels after more leave no stale level.
+  const std::vector<Step> steps = {{&tall[0], Make(8, 64)},
+                                   {&wide[1], Make(1, 32)},
+                                   {&tall[2], Make(3, 32)},
+                                   {&wide[0], Make(8, 64)},
+                                   {&tall[1], Make(1, 64)}};
+  for (const Step& s : steps) {
+    dev.Configure(s.frame->cols, s.frame->rows, s.p);
+    dev.Submit(*s.frame);
+    ExpectExact(dev.ReadResults(dev.Wait(kTimeout)), golden::Run(*s.frame, s.p), "reprogrammed");
+  }
+}
+
+TEST(Driver, BufferAddressesAreProgrammedAndAbove4GiB) {
+  ModelFixture m;
+  Device dev(m.bus);
+  dev.Configure(97, 131, Make(8, 64));
+  const driver::BufferPlan& plan = dev.Plan();
+  auto addr = [&](uint32_t lo, uint32_t hi) {
+    return uint64_t(m.bus.Read32(lo)) | uint64_t(m.bus.Read32(hi)) << 32;
+  };
+  EXPECT_EQ(addr(regmap::kFrameAddrLo, regmap::kFrameAddrHi), plan.frame);
+  EXPECT_EQ(addr(regmap::kOutAddrLo, regmap::kOutAddrHi), plan.out);
+  EXPECT_EQ(addr(regmap::kCandAddrLo, regmap::kCandAddrHi), plan.cand);
+  EXPECT_GE(plan.frame, kMemBase);
+  EXPECT_EQ(m.bus.Read32(regmap::kOutAddrHi), 1u);
+  EXPECT_EQ(m.bus.Read32(regmap::kOutCapacity), plan.out_capacity);
+}
+
+// Output buffer too small: exact prefix, count and dropped reported, guard bytes untouched.
+TEST(Driver, OutputOverflowIsCountedAndNothingIsWrittenPastTheBuffer) {
+  ModelFixture m;
+  Device dev(m.bus);
+  const cv::Mat frame = Frames()[0];
+  const Params p = Make(8, 64);
+  const golden::Result want = golden::Run(frame, p);
+  ASSERT_GT(want.kept.size(), 4u);
+  BufferOptions o;
+  o.out_capacity = uint32_t(want.kept.size() / 2);
+  o.guard_bytes = 4096;
+  dev.Configure(97, 131, p, o);
+  std::vector<uint8_t> fill(kMemBytes, 0xA5);
+  m.bus.WriteMemory(kMemBase, fill.data(), fill.size());
+  dev.Submit(frame);
+  const FrameStatus st = dev.Wait(kTimeout);
+  EXPECT_EQ(st.flags, hls::kFlagOutOverflow) << st.Describe();
+  EXPECT_EQ(st.out_count, o.out_capacity);
+  EXPECT_EQ(st.out_dropped, want.kept.size() - o.out_capacity);
+  EXPECT_NE(st.Describe().find("output buffer full"), std::string::npos) << st.Describe();
+  const Detection d = dev.ReadResults(st);
+  EXPECT_EQ(d.dropped, int64_t(want.kept.size() - o.out_capacity));
+  ASSERT_EQ(d.keypoints.size(), o.out_capacity);
+  for (size_t i = 0; i < d.keypoints.size(); ++i) {
+    EXPECT_EQ(d.keypoints[i], want.kept[i]) << i;
+    EXPECT_EQ(cv::countNonZero(d.descriptors.row(int(i)) != want.descriptors.row(int(i))), 0);
+  }
+  const uint64_t out_end = dev.Plan().out + uint64_t(o.out_capacity) * hls::kRecordWords * 8;
+  std::vector<uint8_t> guard(4096);
+  m.bus.ReadMemory(out_end, guard.data(), guard.size());
+  EXPECT_EQ(std::count(guard.begin(), guard.end(), 0xA5), 4096) << "write past out_mem";
+}
+
+TEST(Driver, CandidateOverflowIsCountedAndStaysInItsRegion) {
+  ModelFixture m;
+  Device dev(m.bus);
+  const cv::Mat frame = Frames()[0];
+  const Params p = Make(1, 64);
+  const golden::Result want = golden::Run(frame, p);
+  ASSERT_GT(want.candidates[0].size(), 4u);
+  BufferOptions o;
+  o.cand_capacity = 3;
+  o.guard_bytes = 4096;
+  dev.Configure(97, 131, p, o);
+  std::vector<uint8_t> fill(kMemBytes, 0x5A);
+  m.bus.WriteMemory(kMemBase, fill.data(), fill.size());
+  dev.Submit(frame);
+  const FrameStatus st = dev.Wait(kTimeout);
+  EXPECT_TRUE(st.flags & hls::kFlagCandOverflow) << st.Describe();
+  EXPECT_EQ(st.cand_count[0], want.candidates[0].size());
+  EXPECT_EQ(st.cand_dropped[0], want.candidates[0].size() - 3);
+  EXPECT_GE(st.Dropped(), int64_t(want.candidates[0].size() - 3));
+  std::vector<uint8_t> guard(4096);
+  m.bus.ReadMemory(dev.Plan().cand + 3 * 4, guard.data(), guard.size());
+  EXPECT_EQ(std::count(guard.begin(), guard.end(), 0x5A), 4096) << "write past cand_mem";
+}
+
+TEST(Driver, OversizeFrameIsRefusedByTheDriverAndBadRegistersByTheDevice) {
+  ModelFixture m;
+  {
+    Device dev(m.bus);
+    try {
+      dev.Configure(kMaxWidth + 1, 100, Make(8, 64));
+      ADD_FAILURE() << "no error for an oversize frame";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("synthesized maximum"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(dev.Configure(97, 131, Make(9, 64)), std::invalid_argument);
+  }
+  // A device synthesized for 96x128 (the model's MAX_FRAME patched in the window) refuses
+  // the 97x131 frame although the software maximum would take it.
+  m.bus.Mapped().Write32(regmap::kMaxFrame, 96u | (128u << 16));
+  Device small(m.bus);
+  EXPECT_EQ(small.Info().max_width, 96);
+  EXPECT_THROW(small.Configure(97, 131, Make(8, 64)), std::invalid_argument);
+  small.Configure(96, 128, Make(8, 64));
+  // Registers outside the contract written behind the driver's back: the device refuses them.
+  m.bus.Write32(regmap::kBins, 48);
+  small.Submit(Crop(testutil::SampleGrey("graf1.png"), 96, 128));
+  const FrameStatus st = small.Wait(kTimeout);
+  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
+  EXPECT_THROW(small.ReadResults(st), std::runtime_error);
+}
+
+TEST(Driver, TimeoutWhenTheDeviceNeverSignalsDone) {
+  ModelFixture m;
+  Device dev(m.bus);
+  dev.Configure(97, 131, Make(8, 64));
+  m.bus.Model().SetHang(true);
+  dev.Submit(Frames()[0]);
+  try {
+    dev.Wait(milliseconds(50));
+    ADD_FAILURE() << "no timeout";
+  } catch (const driver::TimeoutError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not signal done within 50 ms"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(m.bus.Model().FramesRun(), 0);
+}
+
+std::vector<hls::AxisPixel> Beats(const cv::Mat& frame) {
+  std::vector<hls::AxisPixel> beats;
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x)
+      beats.push_back({frame.at<uint8_t>(y, x), x == 0 && y == 0, x == frame.cols - 1});
+  return beats;
+}
+
+TEST(Driver, StreamInputAndMalformedStream) {
+  ModelFixture m;
+  Device dev(m.bus);
+  const cv::Mat frame = Frames()[1];
+  const Params p = Make(8, 64);
+  const golden::Result want = golden::Run(frame, p);
+  BufferOptions o;
+  o.frame_from_memory = false;
+  dev.Configure(97, 131, p, o);
+
+  // A well-formed stream: exact.
+  m.bus.Model().SetStreamInput(Beats(frame));
+  dev.Start();
+  ExpectExact(dev.ReadResults(dev.Wait(kTimeout)), want, "stream input");
+
+  // tlast missing at the end of line 5 and a stray tuser on line 9: two bad beats, flagged
+  // and counted; the pixels are still all there.
+  std::vector<hls::AxisPixel> bad = Beats(frame);
+  bad[size_t(5 * 97 + 96)].last = false;
+  bad[size_t(9 * 97 + 10)].user = true;
+  m.bus.Model().SetStreamInput(bad);
+  dev.Start();
+  const FrameStatus st = dev.Wait(kTimeout);
+  EXPECT_EQ(st.flags, hls::kFlagBadStream);
+  EXPECT_EQ(st.stream_errors, 2u);
+  EXPECT_NE(st.Describe().find("malformed input stream"), std::string::npos) << st.Describe();
+  const Detection d = dev.ReadResults(st);
+  EXPECT_EQ(d.flags, hls::kFlagBadStream);
+  EXPECT_EQ(d.keypoints, want.kept);
+
+  // A stream that ends early: the device waits for the rest, the driver times out.
+  std::vector<hls::AxisPixel> short_stream = Beats(frame);
+  short_stream.resize(short_stream.size() - 97);
+  m.bus.Model().SetStreamInput(short_stream);
+  dev.Start();
+  EXPECT_THROW(dev.Wait(milliseconds(50)), driver::TimeoutError);
+}
+
+TEST(Driver, InterruptStatusTogglesOnWrite) {
+  ModelFixture m;
+  Device dev(m.bus);
+  dev.Configure(97, 131, Make(1, 64));
+  m.bus.Write32(regmap::kIer, regmap::kIerDone);
+  m.bus.Write32(regmap::kGie, regmap::kGieEnable);
+  dev.Submit(Frames()[0]);
+  dev.Wait(kTimeout);  // acknowledges ISR by writing back what it read
+  EXPECT_EQ(m.bus.Read32(regmap::kIsr), 0u);
+  m.bus.Write32(regmap::kIsr, regmap::kIsrDone);  // toggle: sets it
+  EXPECT_EQ(m.bus.Read32(regmap::kIsr), regmap::kIsrDone);
+  m.bus.Write32(regmap::kIsr, regmap::kIsrDone);
+  EXPECT_EQ(m.bus.Read32(regmap::kIsr), 0u);
+  // Read-only registers ignore writes; ap_done is cleared by the read of CTRL.
+  m.bus.Write32(regmap::kId, 0);
+  EXPECT_EQ(m.bus.Read32(regmap::kId), regmap::kAccelId);
+  EXPECT_EQ(m.bus.Read32(regmap::kCtrl) & regmap::kCtrlApDone, 0u);
+  EXPECT_TRUE(m.bus.Read32(regmap::kCtrl) & regmap::kCtrlApIdle);
+}
+
+TEST(Driver, NoAcceleratorBehindTheWindow) {
+  TempDir dir;
+  const std::string regs = (dir.path() / "regs.bin").string();
+  driver::MappedBus bus(std::make_unique<driver::MappedWindow>(regs, 0, 4096, true),
+                        std::make_unique<driver::MappedWindow>(regs + ".mem", 0, 4096, true), 0);
+  try {
+    Device dev(bus);
+    ADD_FAILURE() << "a zero ID was taken for a kpa_accel";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no kpa_accel"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(driver::OpenBus("/dev/nothing:1"), std::invalid_argument);
+  EXPECT_THROW(driver::MakeBackend("mmio", {}), std::invalid_argument);  // no device named
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// kpaccel detect --backend mmio on the file-backed model writes the golden backend's file.
+TEST(Driver, CliMmioWritesTheGoldenYaml) {
+  TempDir dir;
+  const fs::path image = dir.path() / "frame.png";
+  ASSERT_TRUE(cv::imwrite(image.string(), Frames()[2]));
+  const std::string base = std::string(KPACCEL_BINARY) + " detect " + image.string() +
+                           " --levels 8 --bins 32 --threshold 12 --features 300";
+  ASSERT_EQ(
+      std::system((base + " --out " + (dir.path() / "g.yml").string() + " >/dev/null").c_str()), 0);
+  fs::create_directories(dir.path() / "dev");
+  ASSERT_EQ(std::system((base + " --backend mmio --device model:" + (dir.path() / "dev").string() +
+                         " --out " + (dir.path() / "m.yml").string() + " >/dev/null")
+                            .c_str()),
+            0);
+  const std::string g = ReadFile(dir.path() / "g.yml");
+  EXPECT_GT(g.size(), 100u);
+  EXPECT_EQ(ReadFile(dir.path() / "m.yml"), g);
+  // Without a device the mmio backend is a usage error (exit 2).
+  EXPECT_EQ(std::system(("env -u KPA_DEVICE " + base + " --backend mmio --out " +
+                         (dir.path() / "x.yml").string() + " 2>/dev/null")
+                            .c_str()),
+            2 << 8);
+}
+
+}  // namespace
+}  // namespace kpa
