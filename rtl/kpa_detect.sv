@@ -15,9 +15,9 @@
 // the level sizes (kpa_resize_dda); after a size change the next frame waits ~22 cycles.
 //
 // Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
-// pixel: a flush of FlushCycles, the 257-cycle histogram scan, then one cycle per stored
-// candidate of the enabled levels plus one per level while the records leave (longer only
-// when the output is back-pressured). The next start of frame waits (tready low) until then.
+// pixel: a flush of FlushCycles, the 257-cycle histogram scan, MaxLevels cycles to sum the
+// record count, then one cycle per stored candidate of the enabled levels plus one per level
+// while the records leave (longer only when the output is back-pressured). The next start of frame waits (tready low) until then.
 // A malformed frame (short or long line, early start of frame) sets a sticky error bit, is
 // aborted and cleared (flush and scan, no output), and the block takes the next frame.
 module kpa_detect #(
@@ -109,11 +109,15 @@ module kpa_detect #(
     StRun,
     StFlush,
     StScan,
+    StSum,
     StEmit,
     StDone
   } state_e;
 
   state_e state_q, state_d;
+  // The frame's record count is summed one level a cycle in StSum (an eight-operand adder in
+  // one cycle would set the clock).
+  logic [2:0] sum_idx_q;
 
   logic       v_start, v_pix_valid, v_last, v_abort, v_short, v_long, v_sof, v_drop;
   logic       v_in_frame;
@@ -271,7 +275,8 @@ module kpa_detect #(
         state_d    = StScan;
         scan_pulse = 1'b1;
       end
-      StScan:  if (!scan_wait_q && scan_busy == '0) state_d = good_q ? StEmit : StIdle;
+      StScan:  if (!scan_wait_q && scan_busy == '0) state_d = good_q ? StSum : StIdle;
+      StSum:   if (sum_idx_q == 3'(MaxLevels - 1)) state_d = StEmit;
       StEmit:  if (em_done) state_d = StDone;
       StDone:  state_d = StIdle;
       default: state_d = StIdle;
@@ -331,7 +336,7 @@ module kpa_detect #(
   logic                  rd_valid_q;
   logic [2:0]            rd_lvl_q;
   logic [UsageWidth-1:0] fifo_usage;
-  logic [31:0]           total_kept_q, total_kept;
+  logic [31:0]           total_kept_q;
   logic [31:0]           pushed_q;
   logic                  push, push_ready;
   logic [RecWidth-1:0]   rd_rec;
@@ -339,12 +344,6 @@ module kpa_detect #(
   logic                  fifo_max_en;
   logic [UsageWidth-1:0] fifo_max_q;
 
-  always_comb begin
-    total_kept = '0;
-    for (int k = 0; k < MaxLevels; k++) begin
-      if (lvl_on[k]) total_kept = total_kept + 32'(sel_kept[k]);
-    end
-  end
 
   assign em_issue = (state_q == StEmit) && !em_end_q &&
                     (em_idx_q < sel_count[em_lvl_q]) &&
@@ -363,6 +362,7 @@ module kpa_detect #(
       rd_lvl_q     <= '0;
       total_kept_q <= '0;
       pushed_q     <= '0;
+      sum_idx_q    <= '0;
     end else begin
       rd_valid_q <= em_issue;
       rd_lvl_q   <= em_lvl_q;
@@ -370,8 +370,12 @@ module kpa_detect #(
         em_lvl_q <= '0;
         em_idx_q <= '0;
         em_end_q <= 1'b0;
-        pushed_q <= '0;
-        total_kept_q <= total_kept;
+        pushed_q     <= '0;
+        total_kept_q <= '0;
+        sum_idx_q    <= '0;
+      end else if (state_q == StSum) begin
+        if (lvl_on[sum_idx_q]) total_kept_q <= total_kept_q + 32'(sel_kept[sum_idx_q]);
+        sum_idx_q <= sum_idx_q + 1'b1;
       end else if (state_q == StEmit) begin
         if (em_issue) begin
           em_idx_q <= em_idx_q + 1'b1;
