@@ -166,7 +166,7 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
   size_t next = 0;
   bool offering = false;
   bool frame_open = false;
-  uint64_t frame_start = 0, frame_accepted = 0, last_accept = 0;
+  uint64_t frame_start = 0, frame_accepted = 0;
   bool finalize = false;
   uint64_t idle_run = 0;
 
@@ -215,7 +215,6 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
         frame_accepted = 0;
       }
       ++frame_accepted;
-      last_accept = cycle;
     }
     if (top_->frame_start_o) {
       // The frame starts inside the block; what an aborted frame left is not part of it.
@@ -242,7 +241,6 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
     if (top_->done_o) {
       run.done = true;
       run.cycles = cycle - frame_start + 1;
-      run.input_cycles = last_accept - frame_start + 1;
       frame_open = false;
       finalize = true;
     }

@@ -55,7 +55,6 @@ struct FrameRun {
   std::vector<std::vector<uint8_t>> level_pixels;  // per level, in stream order
   std::vector<std::vector<Candidate>> candidates;  // per level, in stream order
   uint64_t cycles = 0;        // from the start-of-frame beat's handshake to done, inclusive
-  uint64_t input_cycles = 0;  // from the start-of-frame beat to the last beat accepted
   uint64_t input_stalls = 0;  // cycles inside the frame where a beat was offered, not taken
   uint32_t err = 0;           // sticky error bits after the frame
   uint32_t kept_count = 0;
