@@ -23,7 +23,7 @@ std::string Join(const std::vector<std::string>& names) {
 
 CommandSpec DetectSpec() {
   const Params defaults;
-  const std::string backends = Join(driver::BackendNames());
+  const std::string backends = Join(driver::BackendNames(/*with_device=*/true));
   CommandSpec spec;
   spec.name = "detect";
   spec.positional = "IMAGE";

@@ -28,24 +28,26 @@ class GoldenBackend : public Backend {
 
 struct Entry {
   const char* name;
+  bool needs_device;
   std::function<std::unique_ptr<Backend>(const BackendOptions&)> make;
 };
 
 // Every backend, in the order --help lists them. Adding one is one line here.
 const std::vector<Entry>& Registry() {
   static const std::vector<Entry> backends = {
-      {"golden", [](const BackendOptions&) { return std::make_unique<GoldenBackend>(); }},
-      {"csim", [](const BackendOptions&) { return MakeCsimBackend(); }},
-      {"mmio", [](const BackendOptions& o) { return MakeMmioBackend(o.device); }},
+      {"golden", false, [](const BackendOptions&) { return std::make_unique<GoldenBackend>(); }},
+      {"csim", false, [](const BackendOptions&) { return MakeCsimBackend(); }},
+      {"mmio", true, [](const BackendOptions& o) { return MakeMmioBackend(o.device); }},
   };
   return backends;
 }
 
 }  // namespace
 
-std::vector<std::string> BackendNames() {
+std::vector<std::string> BackendNames(bool with_device) {
   std::vector<std::string> names;
-  for (const Entry& e : Registry()) names.push_back(e.name);
+  for (const Entry& e : Registry())
+    if (with_device || !e.needs_device) names.push_back(e.name);
   return names;
 }
 

@@ -33,8 +33,10 @@ class Backend {
   virtual Detection Detect(const cv::Mat& grey, const Params& params) = 0;
 };
 
-// The names MakeBackend accepts, in the order --help lists them.
-std::vector<std::string> BackendNames();
+// The names MakeBackend accepts, in the order --help lists them: by default those that need
+// no BackendOptions::device (golden, csim); with `with_device` also those that do (mmio), for
+// commands that take --device.
+std::vector<std::string> BackendNames(bool with_device = false);
 
 // What a backend may need beyond its name.
 struct BackendOptions {

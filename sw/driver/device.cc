@@ -66,6 +66,13 @@ Device::Device(Bus& bus) : bus_(bus) {
   info_.max_width = int(max_frame & regmap::kMaxFrameWidth);
   info_.max_height = int((max_frame & regmap::kMaxFrameHeight) >> regmap::kMaxFrameHeightShift);
   info_.max_levels = int(bus_.Read32(regmap::kMaxLevels));
+  if (info_.max_levels < 1 || info_.max_levels > kMaxLevels || info_.max_width < kMinWidth ||
+      info_.max_height < kMinHeight)
+    throw std::runtime_error("kpa_accel reports MAX_LEVELS " + std::to_string(info_.max_levels) +
+                             " and MAX_FRAME " + std::to_string(info_.max_width) + "x" +
+                             std::to_string(info_.max_height) + "; the map allows 1.." +
+                             std::to_string(kMaxLevels) + " levels and at least " +
+                             std::to_string(kMinWidth) + "x" + std::to_string(kMinHeight));
 }
 
 void Device::Configure(int width, int height, const Params& params, const BufferOptions& options) {
@@ -78,7 +85,7 @@ void Device::Configure(int width, int height, const Params& params, const Buffer
         std::to_string(info_.max_width) + "x" + std::to_string(info_.max_height) +
         " (the device's synthesized maximum), got " + std::to_string(width) + "x" +
         std::to_string(height));
-  if (params.levels > info_.max_levels || info_.max_levels > kMaxLevels)
+  if (params.levels > info_.max_levels)
     throw std::invalid_argument("levels must be 1.." + std::to_string(info_.max_levels) +
                                 " on this device, got " + std::to_string(params.levels));
 

@@ -1,6 +1,7 @@
 #include "sw/driver/mmio_backend.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -19,11 +20,13 @@ class MmioBackend : public Backend {
     if (grey.empty() || grey.type() != CV_8UC1)
       throw std::invalid_argument("mmio backend: the frame must be 8-bit single-channel grey");
     Detection d = RunFrame(device_, grey, params, std::chrono::seconds(10));
-    if (d.dropped != 0 || d.flags != 0)
+    if (d.dropped != 0 || d.flags != 0) {
+      char flags[16];
+      std::snprintf(flags, sizeof flags, "0x%x", unsigned(d.flags));
       throw std::runtime_error("mmio backend: the device dropped " + std::to_string(d.dropped) +
-                               " keypoints or flagged the frame (status flags " +
-                               std::to_string(d.flags) +
+                               " keypoints (status flags " + flags +
                                ") although its buffers were sized for every candidate");
+    }
     return d;
   }
 

@@ -16,3 +16,14 @@ add_test(NAME regmap_doc_up_to_date
                  --constants ${PROJECT_SOURCE_DIR}/golden/constants.h
                  --check-markdown ${PROJECT_SOURCE_DIR}/docs/register-map.md)
 set_tests_properties(regmap_doc_up_to_date PROPERTIES LABELS driver)
+
+# The generated RTL package lints clean (-Wno-UNUSEDPARAM: the harness decodes only a few of
+# the package's many constants; the RTL top will use them all).
+find_program(KPA_VERILATOR_BIN verilator)
+if(KPA_VERILATOR_BIN)
+  add_test(NAME regmap_sv_package_lints
+           COMMAND ${KPA_VERILATOR_BIN} --lint-only -Wall -Wno-UNUSEDPARAM
+                   ${PROJECT_BINARY_DIR}/generated/kpa_regmap_pkg.sv
+                   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_regmap_lint_top.sv)
+  set_tests_properties(regmap_sv_package_lints PROPERTIES LABELS driver)
+endif()

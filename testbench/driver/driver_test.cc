@@ -382,6 +382,9 @@ TEST(Driver, NoAcceleratorBehindTheWindow) {
   }
   EXPECT_THROW(driver::OpenBus("/dev/nothing:1"), std::invalid_argument);
   EXPECT_THROW(driver::MakeBackend("mmio", {}), std::invalid_argument);  // no device named
+  // Commands without --device are not offered the mmio backend; detect is.
+  EXPECT_EQ(driver::BackendNames(), (std::vector<std::string>{"golden", "csim"}));
+  EXPECT_EQ(driver::BackendNames(true), (std::vector<std::string>{"golden", "csim", "mmio"}));
 }
 
 std::string ReadFile(const fs::path& p) {
