@@ -54,8 +54,12 @@ std::vector<std::string> BackendNames(bool with_device) {
 std::unique_ptr<Backend> MakeBackend(const std::string& name, const BackendOptions& options) {
   std::string available;
   for (const Entry& e : Registry()) {
-    if (name == e.name) return e.make(options);
     available += (available.empty() ? "" : ", ") + std::string(e.name);
+    if (name != e.name) continue;
+    if (!e.needs_device && !options.device.empty())
+      throw std::invalid_argument("--device applies to a backend with a device (mmio), not to " +
+                                  name);
+    return e.make(options);
   }
   throw std::invalid_argument("unknown backend '" + name + "'; available: " + available);
 }

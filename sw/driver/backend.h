@@ -46,8 +46,8 @@ struct BackendOptions {
 };
 
 // Throws std::invalid_argument naming the backends available when `name` is not one, or when
-// the backend needs an option it was not given; std::runtime_error when its device cannot be
-// opened.
+// the backend needs an option it was not given or is given one it does not use (a device for
+// golden or csim); std::runtime_error when its device cannot be opened.
 std::unique_ptr<Backend> MakeBackend(const std::string& name, const BackendOptions& options = {});
 
 }  // namespace kpa::driver

@@ -87,7 +87,8 @@ class Device {
   void Start();
 
   // Polls CTRL until ap_done; throws TimeoutError when it does not come within `timeout`
-  // (the device is then still busy: reset it before the next frame).
+  // (the device is then still busy, and this Device refuses further frames: the map has no
+  // soft reset, so only a reset of the device itself recovers it).
   FrameStatus Wait(std::chrono::milliseconds timeout);
 
   // The records the device wrote (FrameStatus::out_count of them), in canonical order, with

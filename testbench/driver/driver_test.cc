@@ -129,8 +129,9 @@ TEST(Driver, EveryBackendIsBitExact) {
   driver::BackendOptions options;
   options.device = "model:" + dir.path().string() + ":" + std::to_string(kMemBytes);
   std::vector<std::unique_ptr<driver::Backend>> backends;
-  for (const char* name : {"golden", "csim", "mmio"})
-    backends.push_back(driver::MakeBackend(name, options));
+  backends.push_back(driver::MakeBackend("golden"));
+  backends.push_back(driver::MakeBackend("csim"));
+  backends.push_back(driver::MakeBackend("mmio", options));
   const std::vector<cv::Mat> frames = Frames();
   for (size_t f = 0; f < frames.size(); ++f) {
     for (int levels : {1, 8}) {
@@ -382,6 +383,7 @@ TEST(Driver, NoAcceleratorBehindTheWindow) {
   }
   EXPECT_THROW(driver::OpenBus("/dev/nothing:1"), std::invalid_argument);
   EXPECT_THROW(driver::MakeBackend("mmio", {}), std::invalid_argument);  // no device named
+  EXPECT_THROW(driver::MakeBackend("csim", {"model:/tmp"}), std::invalid_argument);
   // Commands without --device are not offered the mmio backend; detect is.
   EXPECT_EQ(driver::BackendNames(), (std::vector<std::string>{"golden", "csim"}));
   EXPECT_EQ(driver::BackendNames(true), (std::vector<std::string>{"golden", "csim", "mmio"}));
