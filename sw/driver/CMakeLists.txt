@@ -22,7 +22,7 @@ add_custom_command(
 add_custom_target(kpa_regmap DEPENDS ${KPA_REGMAP_HEADER} ${KPA_REGMAP_SV})
 
 add_library(kpa_driver backend.cc csim_backend.cc device.cc mapped_bus.cc register_model.cc
-                       mmio_backend.cc ${KPA_REGMAP_HEADER})
+                       mmio_backend.cc records.cc ${KPA_REGMAP_HEADER})
 add_dependencies(kpa_driver kpa_regmap)
 target_link_libraries(kpa_driver PRIVATE kpa_hls)
 target_link_libraries(kpa_driver PUBLIC kpa_golden kpa_root PRIVATE kpa_warnings)

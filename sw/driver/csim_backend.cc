@@ -8,6 +8,7 @@
 
 #include "hls/kpa_top.h"
 #include "hls/kpa_types.h"
+#include "sw/driver/records.h"
 
 namespace kpa::driver {
 namespace {
@@ -55,21 +56,7 @@ class CsimBackend : public Backend {
     d.flags = st.flags;
     d.dropped = st.out_dropped;
     for (int k = 0; k < params.levels; ++k) d.dropped += st.cand_dropped[k];
-    d.keypoints.reserve(st.out_count);
-    d.descriptors.create(int(st.out_count), kDescriptorBytes, CV_8U);
-    for (uint32_t i = 0; i < st.out_count; ++i) {
-      const hls::Record r = hls::UnpackRecord(&out_mem[size_t(i) * hls::kRecordWords]);
-      golden::Keypoint k;
-      k.level = r.level;
-      k.x = r.x;
-      k.y = r.y;
-      k.score = r.score;
-      k.m10 = r.m10;
-      k.m01 = r.m01;
-      k.bin = r.bin;
-      d.keypoints.push_back(k);
-      std::copy(r.desc, r.desc + kDescriptorBytes, d.descriptors.ptr<uint8_t>(int(i)));
-    }
+    ReadRecords(out_mem.get(), st.out_count, &d);
     if (d.dropped != 0 || (st.flags & hls::kFlagBadStream)) {
       char flags[16];
       std::snprintf(flags, sizeof flags, "0x%x", unsigned(st.flags));

@@ -8,6 +8,7 @@
 #include "generated/kpa_regmap.h"
 #include "hls/kpa_top.h"
 #include "hls/kpa_types.h"
+#include "sw/driver/records.h"
 
 namespace kpa::driver {
 namespace {
@@ -226,24 +227,7 @@ Detection Device::ReadResults(const FrameStatus& st) {
   d.params = params_;
   d.flags = st.flags;
   d.dropped = st.Dropped();
-  d.keypoints.reserve(st.out_count);
-  d.descriptors.create(int(st.out_count), kDescriptorBytes, CV_8U);
-  for (uint32_t i = 0; i < st.out_count; ++i) {
-    const hls::Record r = hls::UnpackRecord(&words[size_t(i) * hls::kRecordWords]);
-    if (r.level >= params_.levels)
-      throw std::runtime_error("kpa_accel record " + std::to_string(i) + " has level " +
-                               std::to_string(r.level) + " of " + std::to_string(params_.levels));
-    golden::Keypoint k;
-    k.level = r.level;
-    k.x = r.x;
-    k.y = r.y;
-    k.score = r.score;
-    k.m10 = r.m10;
-    k.m01 = r.m01;
-    k.bin = r.bin;
-    d.keypoints.push_back(k);
-    std::copy(r.desc, r.desc + kDescriptorBytes, d.descriptors.ptr<uint8_t>(int(i)));
-  }
+  ReadRecords(words.data(), st.out_count, &d);
   return d;
 }
 
