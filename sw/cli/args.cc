@@ -82,6 +82,12 @@ int Args::Int(const std::string& flag, int fallback) const {
   return static_cast<int>(value);
 }
 
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 std::string HelpText(const CommandSpec& spec) {
   std::string text = "usage: kpaccel " + spec.name;
   if (!spec.positional.empty()) text += " " + spec.positional;

@@ -57,4 +57,7 @@ class Args {
 // Usage line, description, flags and footer of a command, as --help prints them.
 std::string HelpText(const CommandSpec& spec);
 
+// "a, b, c": a list of names as help texts print it.
+std::string Join(const std::vector<std::string>& names);
+
 }  // namespace kpa::cli

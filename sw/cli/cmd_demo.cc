@@ -18,12 +18,6 @@
 namespace kpa::cli {
 namespace {
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 CommandSpec DemoSpec() {
   CommandSpec spec;
   spec.name = "demo";

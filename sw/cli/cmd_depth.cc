@@ -25,12 +25,6 @@
 namespace kpa::cli {
 namespace {
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 CommandSpec DepthSpec() {
   const depth::Options d;
   CommandSpec spec;

@@ -15,12 +15,6 @@
 namespace kpa::cli {
 namespace {
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 CommandSpec DetectSpec() {
   const Params defaults;
   const std::string backends = Join(driver::BackendNames(/*with_device=*/true));

@@ -54,12 +54,6 @@ bool IsVideo(const std::string& path) {
          e == ".mpeg";
 }
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 CommandSpec LocalizeSpec() {
   const map::LocalizeOptions d;
   CommandSpec spec;

@@ -32,12 +32,6 @@ double Double(const Args& args, const std::string& flag, double fallback) {
   throw UsageError("--" + flag + " must be a number, got '" + text + "'");
 }
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
