@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 
 namespace kpa::cli {
@@ -80,6 +81,17 @@ int Args::Int(const std::string& flag, int fallback) const {
   if (text.empty() || *end != '\0' || errno == ERANGE || value < INT_MIN || value > INT_MAX)
     throw UsageError("--" + flag + " must be an integer, got '" + text + "'");
   return static_cast<int>(value);
+}
+
+double Args::Double(const std::string& flag, double fallback) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return fallback;
+  const std::string& text = it->second;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value))
+    throw UsageError("--" + flag + " must be a number, got '" + text + "'");
+  return value;
 }
 
 std::string Join(const std::vector<std::string>& names) {

@@ -47,6 +47,9 @@ class Args {
   // The flag's value as a decimal integer, or `fallback`; throws UsageError when the value is
   // not an integer ("--levels must be an integer, got 'x'"). Ranges are the caller's to check.
   int Int(const std::string& flag, int fallback) const;
+  // The flag's value as a finite decimal number, or `fallback`; throws UsageError otherwise
+  // ("--baseline must be a number, got 'x'"). Ranges are the caller's to check.
+  double Double(const std::string& flag, double fallback) const;
 
  private:
   bool help_ = false;

@@ -82,16 +82,6 @@ CommandSpec DepthSpec() {
   return spec;
 }
 
-double ParseDouble(const Args& args, const std::string& flag, double fallback) {
-  if (!args.Has(flag)) return fallback;
-  const std::string text = args.String(flag, "");
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v))
-    throw UsageError("--" + flag + " must be a number, got '" + text + "'");
-  return v;
-}
-
 geometry::RelativePose ReadPose(const std::string& path) {
   cv::FileStorage fs;
   try {
@@ -285,7 +275,7 @@ int RunDepth(const std::vector<std::string>& raw) {
     throw UsageError("--baseline METERS is required (or --pose FILE / --poses FILE)");
 
   Setup s;
-  s.options.baseline = ParseDouble(args, "baseline", 0);
+  s.options.baseline = args.Double("baseline", 0);
   if (s.options.baseline < 0) throw UsageError("--baseline must be >= 0 metres");
   const std::string method = args.String("method", "essential");
   if (method == "essential")
@@ -306,7 +296,7 @@ int RunDepth(const std::vector<std::string>& raw) {
   s.options.subpixel.enabled = on_off("subpixel");
   s.options.match.cross_check = on_off("cross-check");
   s.options.match.one_to_one = on_off("one-to-one");
-  s.options.match.ratio = ParseDouble(args, "ratio", 0);
+  s.options.match.ratio = args.Double("ratio", 0);
   s.options.match.max_distance = args.Int("max-distance", 256);
   const std::string mbad = s.options.match.Check();
   if (!mbad.empty()) throw UsageError(mbad);

@@ -31,18 +31,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Double(const Args& args, const std::string& flag, double fallback) {
-  if (!args.Has(flag)) return fallback;
-  const std::string text = args.String(flag, "");
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw UsageError("--" + flag + " must be a number, got '" + text + "'");
-}
-
 std::string Lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -200,7 +188,7 @@ int RunLocalize(const std::vector<std::string>& raw) {
   o.tracking = mode == "auto";
   if (!map::ParsePnpSolver(args.String("solver", "p3p"), &o.pnp.solver))
     throw UsageError("--solver must be p3p or epnp, got '" + args.String("solver", "") + "'");
-  o.pnp.threshold = Double(args, "reprojection", 1.5);
+  o.pnp.threshold = args.Double("reprojection", 1.5);
   o.min_inliers = args.Int("min-inliers", o.min_inliers);
   o.max_invalid = args.Int("max-invalid", o.max_invalid);
   const std::string bad = o.Check();
@@ -250,7 +238,7 @@ int RunLocalize(const std::vector<std::string>& raw) {
       throw UsageError("--anchor must be x,y,z in metres, got '" + a + "'");
     object.anchor = Eigen::Vector3d(x, y, z);
   }
-  object.size = Double(args, "size", object.size);
+  object.size = args.Double("size", object.size);
   if (!(object.size > 0)) throw UsageError("--size must be > 0 metres");
 
   const std::string tmp = out + ".tmp";

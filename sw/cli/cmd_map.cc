@@ -20,18 +20,6 @@
 namespace kpa::cli {
 namespace {
 
-double Double(const Args& args, const std::string& flag, double fallback) {
-  if (!args.Has(flag)) return fallback;
-  const std::string text = args.String(flag, "");
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw UsageError("--" + flag + " must be a number, got '" + text + "'");
-}
-
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -109,7 +97,7 @@ int MapBuild(const std::vector<std::string>& raw) {
   if (!args.Has("calib")) throw UsageError("--calib camera.yml is required");
   if (!args.Has("baseline")) throw UsageError("--baseline B (metres) is required");
   map::BuildOptions options;
-  options.baseline = Double(args, "baseline", 0);
+  options.baseline = args.Double("baseline", 0);
   if (!(options.baseline > 0))
     throw UsageError("--baseline must be > 0 metres, got " + args.String("baseline", ""));
   const std::string out = RequireYamlOut(args);
@@ -167,7 +155,7 @@ int MapFilter(const std::vector<std::string>& raw) {
   }
   map::FilterOptions o;
   o.max_descriptor_distance = args.Int("max-descriptor-distance", o.max_descriptor_distance);
-  o.max_distance = Double(args, "max-distance", o.max_distance);
+  o.max_distance = args.Double("max-distance", o.max_distance);
   const std::string bad = o.Check();
   if (!bad.empty()) throw UsageError(bad);
   const std::string out = RequireYamlOut(args);
