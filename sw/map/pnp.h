@@ -33,43 +33,40 @@ struct Correspondences {
 double Residual(const Pose& pose, const Eigen::Matrix3d& K, const Eigen::Vector3d& X,
                 const Eigen::Vector2d& x, double scale);
 
-// P3P: the up to four poses of a calibrated camera that project three known points onto three
-// image points (T. Ke, S. Roumeliotis, "An efficient algebraic solution to the
-// perspective-three-point problem", CVPR 2017, as cv::solveP3P(SOLVEPNP_AP3P) implements it).
-// Precondition: the three points are not collinear.
-class P3PEstimator {
+// What the PnP estimators share: the correspondences, the camera, the residual.
+class PnpEstimatorBase {
  public:
   using Model = Pose;
-  static constexpr int kSampleSize = 3;
-  P3PEstimator(const Correspondences& c, const Eigen::Matrix3d& K) : c_(c), K_(K) {}
+  PnpEstimatorBase(const Correspondences& c, const Eigen::Matrix3d& K) : c_(c), K_(K) {}
   int NumData() const { return c_.size(); }
-  void Solve(const int* sample, std::vector<Model>* models) const;
   double Residual(const Model& m, int i) const {
     return map::Residual(m, K_, c_.X[i], c_.x[i], c_.scale[i]);
   }
 
- private:
+ protected:
   const Correspondences& c_;
   Eigen::Matrix3d K_;
+};
+
+// P3P: the up to four poses of a calibrated camera that project three known points onto three
+// image points (T. Ke, S. Roumeliotis, "An efficient algebraic solution to the
+// perspective-three-point problem", CVPR 2017, as cv::solveP3P(SOLVEPNP_AP3P) implements it).
+// Precondition: the three points are not collinear.
+class P3PEstimator : public PnpEstimatorBase {
+ public:
+  static constexpr int kSampleSize = 3;
+  using PnpEstimatorBase::PnpEstimatorBase;
+  void Solve(const int* sample, std::vector<Model>* models) const;
 };
 
 // EPnP on six points: the pose from four virtual control points (V. Lepetit, F. Moreno-Noguer,
 // P. Fua, "EPnP: an accurate O(n) solution to the PnP problem", IJCV 2009, as
 // cv::solvePnP(SOLVEPNP_EPNP) implements it). Precondition: the six points are not collinear.
-class EPnPEstimator {
+class EPnPEstimator : public PnpEstimatorBase {
  public:
-  using Model = Pose;
   static constexpr int kSampleSize = 6;
-  EPnPEstimator(const Correspondences& c, const Eigen::Matrix3d& K) : c_(c), K_(K) {}
-  int NumData() const { return c_.size(); }
+  using PnpEstimatorBase::PnpEstimatorBase;
   void Solve(const int* sample, std::vector<Model>* models) const;
-  double Residual(const Model& m, int i) const {
-    return map::Residual(m, K_, c_.X[i], c_.x[i], c_.scale[i]);
-  }
-
- private:
-  const Correspondences& c_;
-  Eigen::Matrix3d K_;
 };
 
 // Levenberg-Marquardt on the 6 degrees of freedom of the pose minimizing the Huber-weighted
