@@ -44,3 +44,7 @@ add_test(NAME rtl_lint
           "-DSOURCES=${KPA_RTL_SOURCES};${CMAKE_CURRENT_SOURCE_DIR}/kpa_synth_top.sv"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/lint.cmake)
 set_tests_properties(rtl_lint PROPERTIES LABELS rtl)
+
+# The description half and the kpa_accel top: their sources, the Verilator model of kpa_accel
+# and its lint live in rtl/accel.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/accel.cmake OPTIONAL)

@@ -12,3 +12,8 @@ gtest_discover_tests(rtl_detect_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl 
 add_executable(rtl_detect_bench rtl_detect_bench.cc)
 target_link_libraries(rtl_detect_bench PRIVATE kpa_rtl_harness kpa_testutil kpa_warnings)
 add_dependencies(benchmarks rtl_detect_bench)
+
+# Unit co-simulations of the description half (blur, describe) and of the kpa_accel top.
+foreach(_kpa_part blur describe accel)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${_kpa_part}.cmake OPTIONAL)
+endforeach()
