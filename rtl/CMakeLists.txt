@@ -45,6 +45,39 @@ add_test(NAME rtl_lint
           -P ${CMAKE_CURRENT_SOURCE_DIR}/lint.cmake)
 set_tests_properties(rtl_lint PROPERTIES LABELS rtl)
 
+# The generated tables for the RTL (kpa_tables_pkg.sv, kpa_pattern{64,32}.memh) must exist when
+# verilate() runs, which is at configure time, before kpa_gen_tables is built: compile and run
+# the same generator now, with the project's floating-point flags, into generated-rtl/. The
+# test rtl_tables_match checks that these files equal the build-time ones.
+set(KPA_RTL_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated-rtl)
+set(_kpa_gen_srcs ${PROJECT_SOURCE_DIR}/hls/tools/kpa_gen_tables.cc
+                  ${PROJECT_SOURCE_DIR}/golden/orb_pattern.cc)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_kpa_gen_srcs}
+             ${PROJECT_SOURCE_DIR}/golden/constants.h ${PROJECT_SOURCE_DIR}/golden/orb_pattern.h)
+file(MAKE_DIRECTORY ${KPA_RTL_GENERATED_DIR})
+execute_process(
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O2 -ffp-contract=off -I${PROJECT_SOURCE_DIR}
+          ${_kpa_gen_srcs} -o ${KPA_RTL_GENERATED_DIR}/kpa_gen_tables
+  RESULT_VARIABLE _kpa_gen_rc)
+if(NOT _kpa_gen_rc EQUAL 0)
+  message(FATAL_ERROR "compiling kpa_gen_tables for the RTL tables failed")
+endif()
+execute_process(
+  COMMAND ${KPA_RTL_GENERATED_DIR}/kpa_gen_tables --header ${KPA_RTL_GENERATED_DIR}/kpa_tables.h
+          --sv ${KPA_RTL_GENERATED_DIR}/kpa_tables_pkg.sv --memh ${KPA_RTL_GENERATED_DIR}
+  RESULT_VARIABLE _kpa_gen_rc)
+if(NOT _kpa_gen_rc EQUAL 0)
+  message(FATAL_ERROR "kpa_gen_tables failed to write the RTL tables")
+endif()
+set(KPA_RTL_TABLES_PKG ${KPA_RTL_GENERATED_DIR}/kpa_tables_pkg.sv
+    CACHE INTERNAL "The generated table package, for verilate() SOURCES (list it first)")
+foreach(_f kpa_tables.h kpa_tables_pkg.sv kpa_pattern64.memh kpa_pattern32.memh)
+  add_test(NAME rtl_tables_match_${_f}
+    COMMAND ${CMAKE_COMMAND} -E compare_files ${KPA_RTL_GENERATED_DIR}/${_f}
+            ${PROJECT_BINARY_DIR}/generated/${_f})
+  set_tests_properties(rtl_tables_match_${_f} PROPERTIES LABELS rtl)
+endforeach()
+
 # The description half and the kpa_accel top: their sources, the Verilator model of kpa_accel
 # and its lint live in rtl/accel.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/accel.cmake OPTIONAL)
