@@ -23,6 +23,7 @@
 #include "sw/driver/mapped_bus.h"
 #include "sw/driver/register_model.h"
 #include "testbench/common/testutil.h"
+#include "testbench/driver/driver_check.h"
 
 namespace kpa {
 namespace {
@@ -34,6 +35,10 @@ using driver::Device;
 using driver::FrameStatus;
 using driver::ModelBus;
 using std::chrono::milliseconds;
+using testdriver::Beats;
+using testdriver::Crop;
+using testdriver::ExpectExact;
+using testdriver::RecordingBus;
 
 constexpr uint64_t kMemBase = 0x100000000ull;  // above 4 GiB: the _HI registers matter
 constexpr size_t kMemBytes = 8u << 20;
@@ -56,12 +61,6 @@ class TempDir {
   fs::path path_;
 };
 
-// The centre crop of `grey`, width x height.
-cv::Mat Crop(const cv::Mat& grey, int width, int height) {
-  const cv::Rect r((grey.cols - width) / 2, (grey.rows - height) / 2, width, height);
-  return grey(r).clone();
-}
-
 std::vector<cv::Mat> Frames(int width = 97, int height = 131) {
   std::vector<cv::Mat> out;
   for (const char* name : {"graf1.png", "box_in_scene.png", "building.jpg"})
@@ -77,46 +76,6 @@ Params Make(int levels, int bins) {
   p.features = 300;
   return p;
 }
-
-// Asserts keypoints and descriptors equal the golden model's, and returns how many there are.
-size_t ExpectExact(const Detection& d, const golden::Result& want, const std::string& what) {
-  EXPECT_EQ(d.width, want.width) << what;
-  EXPECT_EQ(d.height, want.height) << what;
-  EXPECT_EQ(d.dropped, 0) << what;
-  EXPECT_EQ(d.flags, 0u) << what;
-  EXPECT_EQ(d.keypoints.size(), want.kept.size()) << what;
-  for (size_t i = 0; i < std::min(d.keypoints.size(), want.kept.size()); ++i) {
-    if (d.keypoints[i] != want.kept[i]) {
-      ADD_FAILURE() << what << ": keypoint " << i << " differs (level " << d.keypoints[i].level
-                    << " x " << d.keypoints[i].x << " y " << d.keypoints[i].y << ")";
-      break;
-    }
-  }
-  EXPECT_EQ(d.descriptors.rows, want.descriptors.rows) << what;
-  if (d.descriptors.size() == want.descriptors.size() && !d.descriptors.empty()) {
-    EXPECT_EQ(cv::countNonZero(d.descriptors != want.descriptors), 0) << what;
-  }
-  return want.kept.size();
-}
-
-// A bus that records the register offsets written through it.
-class RecordingBus : public driver::Bus {
- public:
-  explicit RecordingBus(driver::Bus& inner) : inner_(inner) {}
-  uint32_t Read32(uint32_t off) override { return inner_.Read32(off); }
-  void Write32(uint32_t off, uint32_t v) override {
-    writes.push_back(off);
-    inner_.Write32(off, v);
-  }
-  void ReadMemory(uint64_t a, void* d, size_t n) override { inner_.ReadMemory(a, d, n); }
-  void WriteMemory(uint64_t a, const void* s, size_t n) override { inner_.WriteMemory(a, s, n); }
-  uint64_t MemoryBase() const override { return inner_.MemoryBase(); }
-  uint64_t MemoryBytes() const override { return inner_.MemoryBytes(); }
-  std::vector<uint32_t> writes;
-
- private:
-  driver::Bus& inner_;
-};
 
 struct ModelFixture {
   TempDir dir;
@@ -304,14 +263,6 @@ TEST(Driver, TimeoutWhenTheDeviceNeverSignalsDone) {
   EXPECT_EQ(m.bus.Model().FramesRun(), 0);
 }
 
-std::vector<hls::AxisPixel> Beats(const cv::Mat& frame) {
-  std::vector<hls::AxisPixel> beats;
-  for (int y = 0; y < frame.rows; ++y)
-    for (int x = 0; x < frame.cols; ++x)
-      beats.push_back({frame.at<uint8_t>(y, x), x == 0 && y == 0, x == frame.cols - 1});
-  return beats;
-}
-
 TEST(Driver, StreamInputAndMalformedStream) {
   ModelFixture m;
   Device dev(m.bus);
@@ -386,7 +337,12 @@ TEST(Driver, NoAcceleratorBehindTheWindow) {
   EXPECT_THROW(driver::MakeBackend("csim", {"model:/tmp"}), std::invalid_argument);
   // Commands without --device are not offered the mmio backend; detect is.
   EXPECT_EQ(driver::BackendNames(), (std::vector<std::string>{"golden", "csim"}));
+#ifdef KPA_HAVE_RTL_BACKEND  // the Verilator model of kpa_accel was built: detect offers rtl
+  EXPECT_EQ(driver::BackendNames(true),
+            (std::vector<std::string>{"golden", "csim", "mmio", "rtl"}));
+#else
   EXPECT_EQ(driver::BackendNames(true), (std::vector<std::string>{"golden", "csim", "mmio"}));
+#endif
 }
 
 std::string ReadFile(const fs::path& p) {
