@@ -2,7 +2,7 @@
 //
 // The RTL twin of hls/kpa_blur.h: ORB's float separable filter done exactly in integers on
 // fixed grids. fl() (round to IEEE single, nearest-even) of a non-negative value on a grid
-// finer than its ulp is "keep the 24 leading bits, round half to even" (round_single below).
+// finer than its ulp is "keep the 24 leading bits, round half to even" (round_keep/round_inc).
 //   row:    r = 0; for i = 0..6: r = fl(r + p[x+i-3] * F_i)           grid 2^-27, r < 2^35
 //   column: s = fl(r_0 * F_3); for k = 1..3: s = fl(s + fl(r_k + r_-k) * F_(3+k))
 //                                                                      grid 2^-54, s < 2^62
@@ -20,7 +20,7 @@
 //
 // Output: exactly the pixels 3 <= x < W-3, 3 <= y < H-3 (those whose 7x7 window needs no
 // border reflection), each once, in raster order, at most one a cycle. Latency: the blurred
-// pixel (x, y) leaves OutLatency = 28 cycles after the cycle in which pixel (x+3, y+3) was on
+// pixel (x, y) leaves OutLatency = 39 cycles after the cycle in which pixel (x+3, y+3) was on
 // pix_i. No flush is needed at the end of a level: the pipeline runs every cycle.
 //
 // frame_start_i resets the position and flushes the pipeline (a frame may end early). The
@@ -28,10 +28,12 @@
 // its last pixel, or its last outputs would be flushed (asserted). Pixels after the level's
 // W x H are an error (asserted; kpa_fast flags them as overrun).
 //
-// Critical stage, by construction: round_single on the 62-bit column sums (a prefix-OR
-// leading-one smear, AND/OR reductions for the round-half-even decision and a 62-bit
-// increment by one unit, in one stage). Every product has its own register stage; every sum
-// is registered before it is rounded.
+// Timing: every product has its own register stage, every sum is registered before it is
+// rounded, and every rounding takes two stages (leading-one smear and round-half-even
+// decision; then the add of one unit). The critical stage is the first rounding stage of the
+// 62-bit column sums (a 62-bit prefix-OR smear, then 62-bit AND/OR reductions), next to the
+// column products (35/36 x 25 bits, built by synthesis from 18x18 multipliers and adders in
+// one stage).
 module kpa_blur #(
   parameter int unsigned MaxWidth = 1920
 ) (
@@ -55,9 +57,9 @@ module kpa_blur #(
   localparam int unsigned PackWidth  = 28;  // a row value as 4-bit shift + 24-bit mantissa
   localparam int unsigned PairWidth  = 36;  // r_k + r_-k
   localparam int unsigned ColWidth   = 62;  // column products and sums, grid 2^-54
-  localparam int unsigned RowStages  = 14;  // window (stage 0) to r_6 (stage 14)
-  localparam int unsigned ColStages  = 12;  // after the RAM read to the output register
-  localparam int unsigned OutLatency = 28;  // pixel on pix_i to its output on out_*_o
+  localparam int unsigned RowStages  = 21;  // window (stage 0) to r_6 (stage 21)
+  localparam int unsigned ColStages  = 16;  // after the RAM read to the output register
+  localparam int unsigned OutLatency = 39;  // pixel on pix_i to its output on out_*_o
 
   // The Gaussian kernel on the grid 2^-27, from the generated table package.
   localparam logic [CoefWidth-1:0] Coef0 = CoefWidth'(kpa_tables_pkg::BlurFloatGrid27[0]);
@@ -69,26 +71,36 @@ module kpa_blur #(
   localparam logic [CoefWidth-1:0] Coef6 = CoefWidth'(kpa_tables_pkg::BlurFloatGrid27[6]);
   localparam logic [7*CoefWidth-1:0] Coefs = {Coef6, Coef5, Coef4, Coef3, Coef2, Coef1, Coef0};
 
-  // fl(v) for v >= 0 on a fixed grid: keep the 24 leading bits of v, round half to even.
-  // smear has every bit set from the leading one of v down; low marks the bits below the 24
-  // kept ones, half the highest of them, unit the lowest kept bit. No shifter: the masks come
-  // from the smear, and rounding up adds one unit (a carry out of the top keeps the value
-  // exact: it is then 2^len).
-  function automatic logic [63:0] round_single(input logic [63:0] v);
+  // fl(v) for v >= 0 on a fixed grid: keep the 24 leading bits of v, round half to even, in
+  // two pipeline stages: round_keep and round_inc (the kept bits, and one unit of the lowest
+  // kept bit when rounding up, else 0), registered; then their sum. smear has every bit set
+  // from the leading one of v down; low marks the bits below the 24 kept ones, half the
+  // highest of them, unit the lowest kept bit. No shifter: the masks come from the smear. A
+  // carry out of the top in the sum keeps the value exact (it is then 2^len).
+  function automatic logic [63:0] smear_of(input logic [63:0] v);
+    logic [63:0] m;
+    m = v;
+    m = m | (m >> 1);
+    m = m | (m >> 2);
+    m = m | (m >> 4);
+    m = m | (m >> 8);
+    m = m | (m >> 16);
+    m = m | (m >> 32);
+    smear_of = m;
+  endfunction
+
+  function automatic logic [63:0] round_keep(input logic [63:0] v);
+    round_keep = v & ~(smear_of(v) >> 24);
+  endfunction
+
+  function automatic logic [63:0] round_inc(input logic [63:0] v);
     logic [63:0] smear, low, half, unit;
-    logic        up;
-    smear = v;
-    smear = smear | (smear >> 1);
-    smear = smear | (smear >> 2);
-    smear = smear | (smear >> 4);
-    smear = smear | (smear >> 8);
-    smear = smear | (smear >> 16);
-    smear = smear | (smear >> 32);
-    low  = smear >> 24;
-    half = low & ~(low >> 1);
-    unit = (smear >> 23) & ~low;
-    up   = (|(v & half)) && ((|(v & (low >> 1))) || (|(v & unit)));
-    round_single = (v & ~low) + (up ? unit : 64'd0);
+    smear = smear_of(v);
+    low   = smear >> 24;
+    half  = low & ~(low >> 1);
+    unit  = (smear >> 23) & ~low;
+    if ((|(v & half)) && ((|(v & (low >> 1))) || (|(v & unit)))) round_inc = unit;
+    else round_inc = '0;
   endfunction
 
   // A row value (at most 24 significant bits, below 2^35) as {shift, mantissa}, exactly.
@@ -137,7 +149,7 @@ module kpa_blur #(
   end
 
   // win_q[0][8i +: 8] is pixel x-6+i of the newest pixel x: the taps of row value x-3.
-  logic [55:0]          win_q [12];  // win_q[k]: the window of stage k
+  logic [55:0]          win_q [18];  // win_q[k]: the window of stage k
   logic [RowStages:0]   rv_q;        // rv_q[k]: stage k holds a row value to compute
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -148,31 +160,36 @@ module kpa_blur #(
 
   always_ff @(posedge clk_i) begin
     if (pix_take) win_q[0] <= {pix_i, win_q[0][55:8]};
-    for (int k = 1; k < 12; k++) win_q[k] <= win_q[k-1];
+    for (int k = 1; k < 18; k++) win_q[k] <= win_q[k-1];
   end
 
   // ------------------------------------------------------------------------------------------
-  // Row pass (stages 1..14). Tap 0: product at stage 1, r_0 = fl(product) at stage 2. Tap
-  // i >= 1: product at stage 2i, sum r_(i-1) + product at 2i+1, r_i = fl(sum) at 2i+2.
+  // Row pass (stages 1..21). Tap 0: product at stage 1, rounding at 2 and 3 (r_0). Tap
+  // i >= 1: product at stage 3i, sum r_(i-1) + product at 3i+1, rounding at 3i+2 and 3i+3.
   // ------------------------------------------------------------------------------------------
-  logic [32:0]         prod_q [7];  // pixel i * F_i (8 x 25 bits)
+  logic [32:0]         prod_q [7];    // pixel i * F_i (8 x 25 bits)
   logic [RowWidth:0]   sum_q  [1:6];  // r_(i-1) + product, one carry bit (asserted 0)
-  logic [RowWidth-1:0] row_q  [7];  // r_i
+  logic [RowWidth-1:0] keep_q [7];    // first rounding stage: kept bits
+  logic [RowWidth-1:0] inc_q  [7];    // first rounding stage: increment
+  logic [RowWidth-1:0] row_q  [7];    // r_i
 
   always_ff @(posedge clk_i) begin
     prod_q[0] <= 33'(win_q[0][7:0]) * 33'(Coef0);
-    row_q[0]  <= RowWidth'(round_single(64'(prod_q[0])));
+    keep_q[0] <= RowWidth'(round_keep(64'(prod_q[0])));
+    inc_q[0]  <= RowWidth'(round_inc(64'(prod_q[0])));
     for (int i = 1; i < 7; i++) begin
-      prod_q[i] <= 33'(win_q[2*i-1][8*i +: 8]) * 33'(Coefs[CoefWidth*i +: CoefWidth]);
+      prod_q[i] <= 33'(win_q[3*i-1][8*i +: 8]) * 33'(Coefs[CoefWidth*i +: CoefWidth]);
       sum_q[i]  <= (RowWidth + 1)'(row_q[i-1]) + (RowWidth + 1)'(prod_q[i]);
-      row_q[i]  <= RowWidth'(round_single(64'(sum_q[i][RowWidth-1:0])));
+      keep_q[i] <= RowWidth'(round_keep(64'(sum_q[i][RowWidth-1:0])));
+      inc_q[i]  <= RowWidth'(round_inc(64'(sum_q[i][RowWidth-1:0])));
     end
+    for (int i = 0; i < 7; i++) row_q[i] <= keep_q[i] + inc_q[i];
   end
 
   // ------------------------------------------------------------------------------------------
-  // Six lines of row values (stage 14 reads, stage 15 writes back shifted).
+  // Six lines of row values (stage 21 reads, stage 22 writes back shifted).
   // ------------------------------------------------------------------------------------------
-  logic [CoordWidth-1:0] cx_q, ry_q;  // column and row of the row value at stage 14
+  logic [CoordWidth-1:0] cx_q, ry_q;  // column and row of the row value at stage 21
   logic                  l_valid_q, l_col_q;
   logic [AddrWidth-1:0]  l_addr_q;
   logic [RowWidth-1:0]   l_new_q;
@@ -209,7 +226,7 @@ module kpa_blur #(
     l_new_q  <= row_q[6];
   end
 
-  // Read at stage 14, write at stage 15: the next access to a column is a line (>= 7 row
+  // Read at stage 21, write at stage 22: the next access to a column is a line (>= 7 row
   // values) later, so the read-modify-write needs no bypass.
   kpa_ram #(.Width(6 * PackWidth), .Depth(MaxWidth)) u_row_lines (
     .clk_i,
@@ -222,15 +239,15 @@ module kpa_blur #(
   );
 
   // ------------------------------------------------------------------------------------------
-  // Column pass, stages c1..c12 (cv_q[k] valid at stage ck).
+  // Column pass, stages c1..c16 (cv_q[k] valid at stage ck). Every rounding takes two stages.
   //   c1  the RAM word and the new row value registered
   //   c2  the six stored row values unpacked: col_q[0..6] = r_-3 .. r_3
   //   c3  centre product r_0 * F_3; pair sums r_k + r_-k
-  //   c4  s = fl(centre product); pairs rounded
-  //   c5  product pair_1 * F_4        c6  sum     c7  s = fl(sum), product pair_2 * F_5
-  //   c8  sum                         c9  s = fl(sum), product pair_3 * F_6
-  //   c10 sum                         c11 s = fl(sum)
-  //   c12 round half to even to u8, saturate
+  //   c4, c5  s = fl(centre product); pairs rounded
+  //   c6  product pair_1 * F_4    c7  sum    c8, c9    s = fl(sum); c9 product pair_2 * F_5
+  //   c10 sum                     c11, c12   s = fl(sum); c12 product pair_3 * F_6
+  //   c13 sum                     c14, c15   s = fl(sum)
+  //   c16 round half to even to u8, saturate
   // ------------------------------------------------------------------------------------------
   logic [ColStages:1]     cv_q;
   logic [6*PackWidth-1:0] c1_word_q;
@@ -238,12 +255,16 @@ module kpa_blur #(
   logic [RowWidth-1:0]    col_q [7];
   logic [ColWidth-1:0]    c3_centre_q;
   logic [PairWidth-1:0]   c3_pair_q [1:3];
-  logic [ColWidth-1:0]    c4_s_q, c5_s_q, c7_s_q, c9_s_q, c11_s_q;  // the running value
-  logic [PairWidth-1:0]   c4_pair_q [1:3];                         // rounded pairs
-  logic [PairWidth-1:0]   c5_pair2_q, c6_pair2_q, c5_pair3_q, c6_pair3_q, c7_pair3_q,
-                          c8_pair3_q;                             // carried to their product
-  logic [ColWidth-1:0]    c5_prod_q, c7_prod_q, c9_prod_q;
-  logic [ColWidth:0]      c6_sum_q, c8_sum_q, c10_sum_q;  // one carry bit (asserted 0)
+  logic [ColWidth-1:0]    c4_keep_q, c4_inc_q;
+  logic [PairWidth-1:0]   c4_pkeep_q [1:3], c4_pinc_q [1:3];
+  logic [ColWidth-1:0]    c5_s_q, c6_s_q;       // the running value
+  logic [PairWidth-1:0]   c5_pair_q [1:3];      // rounded pairs
+  logic [PairWidth-1:0]   pair2_q [6:8];        // pair_2 carried to its product at c9
+  logic [PairWidth-1:0]   pair3_q [6:11];       // pair_3 carried to its product at c12
+  logic [ColWidth-1:0]    c6_prod_q, c9_prod_q, c12_prod_q;
+  logic [ColWidth:0]      c7_sum_q, c10_sum_q, c13_sum_q;  // one carry bit (asserted 0)
+  logic [ColWidth-1:0]    c8_keep_q, c8_inc_q, c11_keep_q, c11_inc_q, c14_keep_q, c14_inc_q;
+  logic [ColWidth-1:0]    c9_s_q, c12_s_q, c15_s_q;
   logic [7:0]             pix_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -263,28 +284,41 @@ module kpa_blur #(
     c3_centre_q <= ColWidth'(col_q[3]) * ColWidth'(Coef3);
     for (int k = 1; k <= 3; k++)
       c3_pair_q[k] <= PairWidth'(col_q[3+k]) + PairWidth'(col_q[3-k]);
-    // c4
-    c4_s_q <= ColWidth'(round_single(64'(c3_centre_q)));
-    for (int k = 1; k <= 3; k++) c4_pair_q[k] <= PairWidth'(round_single(64'(c3_pair_q[k])));
-    // c5 .. c11
-    c5_s_q     <= c4_s_q;
-    c5_prod_q  <= ColWidth'(c4_pair_q[1]) * ColWidth'(Coef4);
-    c5_pair2_q <= c4_pair_q[2];
-    c5_pair3_q <= c4_pair_q[3];
-    c6_sum_q   <= (ColWidth + 1)'(c5_s_q) + (ColWidth + 1)'(c5_prod_q);
-    c6_pair2_q <= c5_pair2_q;
-    c6_pair3_q <= c5_pair3_q;
-    c7_s_q     <= ColWidth'(round_single(64'(c6_sum_q[ColWidth-1:0])));
-    c7_prod_q  <= ColWidth'(c6_pair2_q) * ColWidth'(Coef5);
-    c7_pair3_q <= c6_pair3_q;
-    c8_sum_q   <= (ColWidth + 1)'(c7_s_q) + (ColWidth + 1)'(c7_prod_q);
-    c8_pair3_q <= c7_pair3_q;
-    c9_s_q     <= ColWidth'(round_single(64'(c8_sum_q[ColWidth-1:0])));
-    c9_prod_q  <= ColWidth'(c8_pair3_q) * ColWidth'(Coef6);
+    // c4, c5
+    c4_keep_q <= ColWidth'(round_keep(64'(c3_centre_q)));
+    c4_inc_q  <= ColWidth'(round_inc(64'(c3_centre_q)));
+    for (int k = 1; k <= 3; k++) begin
+      c4_pkeep_q[k] <= PairWidth'(round_keep(64'(c3_pair_q[k])));
+      c4_pinc_q[k]  <= PairWidth'(round_inc(64'(c3_pair_q[k])));
+      c5_pair_q[k]  <= c4_pkeep_q[k] + c4_pinc_q[k];
+    end
+    c5_s_q <= c4_keep_q + c4_inc_q;
+    // pairs 2 and 3 wait for their products
+    pair2_q[6] <= c5_pair_q[2];
+    pair3_q[6] <= c5_pair_q[3];
+    for (int t = 7; t <= 8; t++) pair2_q[t] <= pair2_q[t-1];
+    for (int t = 7; t <= 11; t++) pair3_q[t] <= pair3_q[t-1];
+    // c6 .. c9: tap pair_1
+    c6_s_q     <= c5_s_q;
+    c6_prod_q  <= ColWidth'(c5_pair_q[1]) * ColWidth'(Coef4);
+    c7_sum_q   <= (ColWidth + 1)'(c6_s_q) + (ColWidth + 1)'(c6_prod_q);
+    c8_keep_q  <= ColWidth'(round_keep(64'(c7_sum_q[ColWidth-1:0])));
+    c8_inc_q   <= ColWidth'(round_inc(64'(c7_sum_q[ColWidth-1:0])));
+    c9_s_q     <= c8_keep_q + c8_inc_q;
+    c9_prod_q  <= ColWidth'(pair2_q[8]) * ColWidth'(Coef5);
+    // c10 .. c12: tap pair_2
     c10_sum_q  <= (ColWidth + 1)'(c9_s_q) + (ColWidth + 1)'(c9_prod_q);
-    c11_s_q    <= ColWidth'(round_single(64'(c10_sum_q[ColWidth-1:0])));
-    // c12: q = s >> 54 rounded half to even; s < 2^62 so q <= 256
-    pix_q <= round_u8(c11_s_q);
+    c11_keep_q <= ColWidth'(round_keep(64'(c10_sum_q[ColWidth-1:0])));
+    c11_inc_q  <= ColWidth'(round_inc(64'(c10_sum_q[ColWidth-1:0])));
+    c12_s_q    <= c11_keep_q + c11_inc_q;
+    c12_prod_q <= ColWidth'(pair3_q[11]) * ColWidth'(Coef6);
+    // c13 .. c15: tap pair_3
+    c13_sum_q  <= (ColWidth + 1)'(c12_s_q) + (ColWidth + 1)'(c12_prod_q);
+    c14_keep_q <= ColWidth'(round_keep(64'(c13_sum_q[ColWidth-1:0])));
+    c14_inc_q  <= ColWidth'(round_inc(64'(c13_sum_q[ColWidth-1:0])));
+    c15_s_q    <= c14_keep_q + c14_inc_q;
+    // c16: q = s >> 54 rounded half to even; s < 2^62 so q <= 256
+    pix_q <= round_u8(c15_s_q);
   end
 
   function automatic logic [7:0] round_u8(input logic [ColWidth-1:0] s);
@@ -341,7 +375,7 @@ module kpa_blur #(
   end
   a_row_sum_bound: assert property (@(posedge clk_i) disable iff (!rst_ni) row_carry == '0);
   a_col_sum_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      !c6_sum_q[ColWidth] && !c8_sum_q[ColWidth] && !c10_sum_q[ColWidth]);
+      !c7_sum_q[ColWidth] && !c10_sum_q[ColWidth] && !c13_sum_q[ColWidth]);
   // Storing a row value as 28 bits is exact.
   a_pack_exact: assert property (@(posedge clk_i) disable iff (!rst_ni)
       l_valid_q |-> unpack_row(pack_row(l_new_q)) == l_new_q);
