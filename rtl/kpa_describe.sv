@@ -1,0 +1,278 @@
+// kpa_describe: the describe engine of the accelerator (pass 2 of hls/kpa_describe.h). For one
+// kept keypoint a job, it reads the 31x31 orientation patch of the unblurred level image and
+// the 37x37 descriptor window of the blurred level image from memory, computes ORB's
+// intensity-centroid moments m10, m01 over the radius-15 circular patch, the angle bin by the
+// exact rule kpa::AngleBin with the Q1.14 boundary tables, the 256-bit rotated BRIEF
+// descriptor from the generated pattern table, and emits the 48-byte output record
+// (hls::PackRecord): word 0 x[15:0] y[31:16] level[39:32] score[47:40] bin[55:48]; word 1 m10
+// (s32) [31:0], m01 (s32) [63:32]; words 2..5 the descriptor, test t at bit t of bits 383:128.
+// Records leave in job order.
+//
+// Three units work on two window banks, one job a bank:
+//   kpa_describe_fetch: 68 read requests a job (one a patch or window row), moments summed
+//     8 bytes a clock as the words arrive, window words into the bank;
+//   kpa_describe_bin:   the angle bin, one boundary a clock (Bins + 6 cycles), as soon as the
+//     job's moments are in (while its window words still arrive);
+//   kpa_describe_brief: 256 tests, one a clock (256 + 7 cycles), once bin and window are in.
+// The reads of job j+1 overlap the bin and BRIEF of job j; job j+2 waits for bank j mod 2,
+// which is free once job j's descriptor has moved to the record register.
+//
+// Cycles a keypoint: fetch needs one clock a word plus 4 of set-up; a job reads 99..155 patch
+// words and 185..222 window words (by alignment; about 320 on average), so with a memory that
+// answers at one word a clock the engine takes one keypoint every ~325 cycles (fetch-bound;
+// BRIEF's 263 cycles and the bin's 70 are hidden). The engine never back-pressures read data
+// (rd_data_ready_o is always 1); back-pressure on the record output stops it only once both
+// banks are full. docs/rtl.md ("Describe engine") has the measured figures.
+module kpa_describe #(
+  parameter string PatternFile64 = "kpa_pattern64.memh",
+  parameter string PatternFile32 = "kpa_pattern32.memh"
+) (
+  input  logic         clk_i,
+  input  logic         rst_ni,
+  // One job a keypoint.
+  input  logic         job_valid_i,
+  output logic         job_ready_o,
+  input  logic [10:0]  job_x_i,          // level coordinates; >= 31 from every level border
+  input  logic [10:0]  job_y_i,
+  input  logic [3:0]   job_level_i,      // copied into the record
+  input  logic [7:0]   job_score_i,      // copied into the record
+  input  logic         job_bins64_i,     // 1: 64 angle bins, 0: 32
+  input  logic [10:0]  job_stride_i,     // the level's width = row stride in bytes
+  input  logic [63:0]  job_image_addr_i, // byte address of the level's pixel (0,0), unblurred
+  input  logic [63:0]  job_blur_addr_i,  // byte address of the level's pixel (0,0), blurred
+  // Memory reads: 1..8 consecutive aligned 64-bit words a request, words back in order.
+  output logic         rd_req_valid_o,
+  input  logic         rd_req_ready_i,
+  output logic [63:0]  rd_req_addr_o,    // 8-byte aligned
+  output logic [3:0]   rd_req_beats_o,   // 1..8
+  input  logic         rd_data_valid_i,
+  output logic         rd_data_ready_o,
+  input  logic [63:0]  rd_data_i,        // byte at address a+i in bits 8i+7:8i
+  // The record, hls::PackRecord layout: word j at bits [64j+63:64j], j = 0..5.
+  output logic         rec_valid_o,
+  input  logic         rec_ready_i,
+  output logic [383:0] rec_data_o
+);
+
+  // ------------------------------------------------------------------------------------------
+  // Banks: the job fields, moments and bin of the job each bank holds, and its progress.
+  // ------------------------------------------------------------------------------------------
+  logic [10:0] x_q [2], y_q [2];
+  logic [3:0]  level_q [2];
+  logic [7:0]  score_q [2];
+  logic        bins64_q [2];
+  logic [2:0]  align_q [2], stride_q [2];
+  logic [21:0] m10_q [2], m01_q [2];
+  logic [5:0]  bin_q [2];
+
+  logic [1:0]  busy_q;     // holds a job whose record has not left
+  logic [1:0]  mom_q;      // moments in, bin not started
+  logic [1:0]  win_q;      // window in, BRIEF not started
+  logic [1:0]  binned_q;   // bin known, BRIEF not started
+  logic        fill_bank_q, bin_bank_q, brief_bank_q;
+
+  logic        fetch_job_ready, fetch_job_valid, accept;
+  logic        mom_valid, mom_bank, win_valid, win_bank;
+  logic [21:0] m10, m01;
+  logic        bin_busy, bin_done, bin_start;
+  logic [5:0]  bin;
+  logic        brief_busy, brief_done, brief_start;
+  logic [255:0] desc;
+  logic        pending_q, pending_bank_q;  // a descriptor waits for the record register
+  logic        rec_valid_q;
+  logic [383:0] rec_q;
+  logic        rec_load;
+
+  assign fetch_job_valid = job_valid_i && !busy_q[fill_bank_q];
+  assign job_ready_o     = fetch_job_ready && !busy_q[fill_bank_q];
+  assign accept          = job_valid_i && job_ready_o;
+  assign bin_start       = mom_q[bin_bank_q] && !bin_busy;
+  assign brief_start     = binned_q[brief_bank_q] && win_q[brief_bank_q] && !brief_busy &&
+                           !pending_q;
+  assign rec_load        = pending_q && (!rec_valid_q || rec_ready_i);
+
+  // Byte offset of window row 0 (line y - 18, column x - 18) in its first word:
+  // (blur + (y - 18) * stride + x - 18) mod 8.
+  logic [2:0] job_align, job_ymul;
+  assign job_ymul  = 3'((job_y_i[2:0] - 3'd2) * job_stride_i[2:0]);
+  assign job_align = job_blur_addr_i[2:0] + job_ymul + job_x_i[2:0] - 3'd2;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      busy_q         <= '0;
+      mom_q          <= '0;
+      win_q          <= '0;
+      binned_q       <= '0;
+      fill_bank_q    <= 1'b0;
+      bin_bank_q     <= 1'b0;
+      brief_bank_q   <= 1'b0;
+      pending_q      <= 1'b0;
+      pending_bank_q <= 1'b0;
+      rec_valid_q    <= 1'b0;
+    end else begin
+      if (accept) begin
+        busy_q[fill_bank_q] <= 1'b1;
+        fill_bank_q         <= !fill_bank_q;
+      end
+      if (mom_valid) mom_q[mom_bank] <= 1'b1;
+      if (win_valid) win_q[win_bank] <= 1'b1;
+      if (bin_start) begin
+        mom_q[bin_bank_q] <= 1'b0;
+        bin_bank_q        <= !bin_bank_q;
+      end
+      // The bin unit finishes in order: its job is in the bank before bin_bank_q.
+      if (bin_done) binned_q[!bin_bank_q] <= 1'b1;
+      if (brief_start) begin
+        binned_q[brief_bank_q] <= 1'b0;
+        win_q[brief_bank_q]    <= 1'b0;
+        brief_bank_q           <= !brief_bank_q;
+      end
+      if (brief_done) begin
+        pending_q      <= 1'b1;
+        pending_bank_q <= !brief_bank_q;
+      end else if (rec_load) begin
+        pending_q <= 1'b0;
+      end
+      if (rec_load) begin
+        busy_q[pending_bank_q] <= 1'b0;
+        rec_valid_q            <= 1'b1;
+      end else if (rec_ready_i) begin
+        rec_valid_q <= 1'b0;
+      end
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (accept) begin
+      x_q[fill_bank_q]      <= job_x_i;
+      y_q[fill_bank_q]      <= job_y_i;
+      level_q[fill_bank_q]  <= job_level_i;
+      score_q[fill_bank_q]  <= job_score_i;
+      bins64_q[fill_bank_q] <= job_bins64_i;
+      align_q[fill_bank_q]  <= job_align;
+      stride_q[fill_bank_q] <= job_stride_i[2:0];
+    end
+    if (mom_valid) begin
+      m10_q[mom_bank] <= m10;
+      m01_q[mom_bank] <= m01;
+    end
+    if (bin_done) bin_q[!bin_bank_q] <= bin;
+    if (rec_load) begin
+      rec_q <= {desc,
+                {{10{m01_q[pending_bank_q][21]}}, m01_q[pending_bank_q]},
+                {{10{m10_q[pending_bank_q][21]}}, m10_q[pending_bank_q]},
+                8'd0, 2'd0, bin_q[pending_bank_q], score_q[pending_bank_q],
+                4'd0, level_q[pending_bank_q], 5'd0, y_q[pending_bank_q],
+                5'd0, x_q[pending_bank_q]};
+    end
+  end
+
+  assign rec_valid_o = rec_valid_q;
+  assign rec_data_o  = rec_q;
+
+  // ------------------------------------------------------------------------------------------
+  // Units.
+  // ------------------------------------------------------------------------------------------
+  logic        win_we, win_re;
+  logic [8:0]  win_waddr, win_raddr0, win_raddr1;
+  logic [63:0] win_wdata, win_rdata0, win_rdata1;
+
+  kpa_describe_fetch u_fetch (
+    .clk_i,
+    .rst_ni,
+    .job_valid_i     (fetch_job_valid),
+    .job_ready_o     (fetch_job_ready),
+    .job_x_i,
+    .job_y_i,
+    .job_stride_i,
+    .job_image_addr_i,
+    .job_blur_addr_i,
+    .job_bank_i      (fill_bank_q),
+    .rd_req_valid_o,
+    .rd_req_ready_i,
+    .rd_req_addr_o,
+    .rd_req_beats_o,
+    .rd_data_valid_i,
+    .rd_data_ready_o,
+    .rd_data_i,
+    .win_we_o        (win_we),
+    .win_waddr_o     (win_waddr),
+    .win_wdata_o     (win_wdata),
+    .moments_valid_o (mom_valid),
+    .moments_bank_o  (mom_bank),
+    .m10_o           (m10),
+    .m01_o           (m01),
+    .window_valid_o  (win_valid),
+    .window_bank_o   (win_bank)
+  );
+
+  kpa_describe_bin u_bin (
+    .clk_i,
+    .rst_ni,
+    .start_i  (bin_start),
+    .bins64_i (bins64_q[bin_bank_q]),
+    .m10_i    (m10_q[bin_bank_q]),
+    .m01_i    (m01_q[bin_bank_q]),
+    .busy_o   (bin_busy),
+    .done_o   (bin_done),
+    .bin_o    (bin)
+  );
+
+  kpa_describe_brief #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_brief (
+    .clk_i,
+    .rst_ni,
+    .start_i      (brief_start),
+    .bins64_i     (bins64_q[brief_bank_q]),
+    .bin_i        (bin_q[brief_bank_q]),
+    .bank_i       (brief_bank_q),
+    .align_i      (align_q[brief_bank_q]),
+    .stride_i     (stride_q[brief_bank_q]),
+    .busy_o       (brief_busy),
+    .done_o       (brief_done),
+    .desc_o       (desc),
+    .win_re_o     (win_re),
+    .win_raddr0_o (win_raddr0),
+    .win_raddr1_o (win_raddr1),
+    .win_rdata0_i (win_rdata0),
+    .win_rdata1_i (win_rdata1)
+  );
+
+  // The window banks, twice (one read port per pattern point of a test).
+  kpa_ram #(.Width(64), .Depth(512)) u_win0 (
+    .clk_i,
+    .we_i   (win_we),
+    .waddr_i(win_waddr),
+    .wdata_i(win_wdata),
+    .re_i   (win_re),
+    .raddr_i(win_raddr0),
+    .rdata_o(win_rdata0)
+  );
+
+  kpa_ram #(.Width(64), .Depth(512)) u_win1 (
+    .clk_i,
+    .we_i   (win_we),
+    .waddr_i(win_waddr),
+    .wdata_i(win_wdata),
+    .re_i   (win_re),
+    .raddr_i(win_raddr1),
+    .rdata_o(win_rdata1)
+  );
+
+`ifndef SYNTHESIS
+  // Results come back to a bank that holds a job, and in order.
+  a_mom_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      mom_valid |-> busy_q[mom_bank] && !mom_q[mom_bank]);
+  a_win_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      win_valid |-> busy_q[win_bank] && !win_q[win_bank]);
+  // The window of a bank is not rewritten while its BRIEF may read it.
+  a_no_overwrite: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      win_we |-> busy_q[win_waddr[8]] && !(brief_busy && win_waddr[8] == !brief_bank_q));
+  a_bin_in_order: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      bin_done |-> busy_q[!bin_bank_q] && !binned_q[!bin_bank_q]);
+  a_rec_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rec_valid_o && !rec_ready_i |=> rec_valid_o && $stable(rec_data_o));
+  a_job_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      job_valid_i && !job_ready_o |=> job_valid_i);
+`endif
+
+endmodule

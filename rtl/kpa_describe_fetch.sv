@@ -1,0 +1,453 @@
+// kpa_describe_fetch: the memory side of the describe engine. For one job it requests the
+// rows of the 31x31 orientation patch (unblurred level image) and of the 37x37 descriptor
+// window (blurred level image), sums ORB's intensity-centroid moments over the circular patch
+// as the words arrive, and writes the window words into the window memory.
+//
+// Requests: one a row, 1..8 aligned 64-bit words covering exactly the row's bytes: patch row v
+// (v = -15..15) the bytes x-h..x+h, h = PatchHalfWidth[|v|] (up to 5 words), window row r
+// (r = 0..36) the bytes x-18..x+18 of line y-18+r (up to 6 words): 68 requests a job. The row
+// addresses walk by the stride from one product y * stride a job.
+//
+// The data are never back-pressured (rd_data_ready_o is always 1): every word is consumed the
+// cycle it arrives, so there is room for any number of outstanding words. A FIFO of MetaDepth
+// entries remembers what each outstanding request is for (patch or window row, alignment);
+// it bounds the requests in flight.
+//
+// Moments: word k of a patch row holds the bytes at positions p = 8k + i (i = 0..7) from the
+// word-aligned row start; byte p is inside the patch iff a <= p <= a + 2h (a = row start mod
+// 8) and sits at column u = p - a - h. With S = the sum of the word's inside bytes and
+// T = sum of i * I_i over them, the word adds (8k - a - h) * S + T to m10 and v * S to m01:
+// two small products a word, pipelined over 6 stages (mask, two adder levels, products, sum,
+// accumulate).
+//
+// Window: the words of row r go to window memory word bank * 256 + 6r + k as they are (the
+// BRIEF unit addresses the row's bytes from its alignment, see kpa_describe_brief).
+module kpa_describe_fetch #(
+  parameter int unsigned MetaDepth = 32
+) (
+  input  logic         clk_i,
+  input  logic         rst_ni,
+  // Job (x, y at least 31 from every level border).
+  input  logic         job_valid_i,
+  output logic         job_ready_o,
+  input  logic [10:0]  job_x_i,
+  input  logic [10:0]  job_y_i,
+  input  logic [10:0]  job_stride_i,
+  input  logic [63:0]  job_image_addr_i,
+  input  logic [63:0]  job_blur_addr_i,
+  input  logic         job_bank_i,
+  // Memory reads.
+  output logic         rd_req_valid_o,
+  input  logic         rd_req_ready_i,
+  output logic [63:0]  rd_req_addr_o,
+  output logic [3:0]   rd_req_beats_o,
+  input  logic         rd_data_valid_i,
+  output logic         rd_data_ready_o,
+  input  logic [63:0]  rd_data_i,
+  // Window memory writes.
+  output logic         win_we_o,
+  output logic [8:0]   win_waddr_o,
+  output logic [63:0]  win_wdata_o,
+  // Results: one pulse each a job, in job order.
+  output logic         moments_valid_o,
+  output logic         moments_bank_o,
+  output logic [21:0]  m10_o,  // s22
+  output logic [21:0]  m01_o,
+  output logic         window_valid_o,  // the job's last window word is written this cycle
+  output logic         window_bank_o
+);
+
+  import kpa_tables_pkg::*;
+
+  localparam int unsigned HalfPatch = 15;
+  localparam int unsigned Radius = 18;
+
+  // ------------------------------------------------------------------------------------------
+  // Request side.
+  // ------------------------------------------------------------------------------------------
+  typedef enum logic [2:0] {RIdle, RMul, ROff, RAddr, RReq} rstate_e;
+
+  // What an outstanding request is for.
+  typedef struct packed {
+    logic       win;    // window row (else patch row)
+    logic       last;   // last patch row / last window row of the job
+    logic       bank;
+    logic [2:0] beats;  // 1..6
+    logic [2:0] align;  // first byte's address mod 8
+    logic [3:0] half;   // patch row half-width h
+    logic [5:0] row;    // patch: v + 15, window: r
+  } meta_t;
+
+  rstate_e     rstate_q;
+  logic [10:0] x_q, y_q, stride_q;
+  logic [63:0] image_q, blur_q;
+  logic        bank_q;
+  logic [21:0] prod_q;         // y * stride
+  logic [15:0] s15_q, s18_q;   // 15 * stride, 18 * stride
+  logic [10:0] xw_q;           // x - 18
+  logic [23:0] offp_q, offw_q;  // byte offsets of the first patch row's centre, window row 0
+  logic [63:0] cen_q;          // address of the current patch row's centre pixel
+  logic [63:0] wst_q;          // address of the current window row's first pixel
+  logic        win_q;          // requesting window rows
+  logic [5:0]  row_q;
+  logic        req_valid_q;
+  logic [63:0] req_addr_q;
+  logic [3:0]  req_beats_q;
+
+  logic        meta_in_ready, meta_valid, meta_pop;
+  meta_t       meta_in, meta;
+  logic        load;
+  logic [3:0]  half;
+  logic [3:0]  absv;  // |v| of a patch row
+  logic [63:0] pstart;
+  logic [5:0]  span;  // align + bytes - 1
+
+  assign absv   = (row_q < 6'(HalfPatch)) ? 4'(6'(HalfPatch) - row_q) : 4'(row_q - 6'(HalfPatch));
+  assign half   = 4'(PatchHalfWidth[absv]);
+  assign pstart = cen_q - 64'(half);
+  assign load   = (rstate_q == RReq) && (!req_valid_q || rd_req_ready_i) && meta_in_ready;
+
+  always_comb begin
+    meta_in      = '0;
+    meta_in.win  = win_q;
+    meta_in.bank = bank_q;
+    meta_in.row  = row_q;
+    if (win_q) begin
+      meta_in.align = wst_q[2:0];
+      meta_in.last  = (row_q == 6'(2 * Radius));
+      span          = 6'(wst_q[2:0]) + 6'(2 * Radius);
+    end else begin
+      meta_in.align = pstart[2:0];
+      meta_in.half  = half;
+      meta_in.last  = (row_q == 6'(2 * HalfPatch));
+      span          = 6'(pstart[2:0]) + 6'({half, 1'b0});
+    end
+    meta_in.beats = 3'(span >> 3) + 3'd1;
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      rstate_q    <= RIdle;
+      req_valid_q <= 1'b0;
+      win_q       <= 1'b0;
+      row_q       <= '0;
+    end else begin
+      if (load) req_valid_q <= 1'b1;
+      else if (rd_req_ready_i) req_valid_q <= 1'b0;
+      unique case (rstate_q)
+        RIdle: if (job_valid_i) rstate_q <= RMul;
+        RMul:  rstate_q <= ROff;
+        ROff:  rstate_q <= RAddr;
+        RAddr: begin
+          rstate_q <= RReq;
+          win_q    <= 1'b0;
+          row_q    <= '0;
+        end
+        RReq: if (load) begin
+          if (!win_q && row_q == 6'(2 * HalfPatch)) begin
+            win_q <= 1'b1;
+            row_q <= '0;
+          end else if (win_q && row_q == 6'(2 * Radius)) begin
+            rstate_q <= RIdle;
+          end else begin
+            row_q <= row_q + 1'b1;
+          end
+        end
+        default: rstate_q <= RIdle;
+      endcase
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (rstate_q == RIdle && job_valid_i) begin
+      x_q      <= job_x_i;
+      y_q      <= job_y_i;
+      stride_q <= job_stride_i;
+      image_q  <= job_image_addr_i;
+      blur_q   <= job_blur_addr_i;
+      bank_q   <= job_bank_i;
+    end
+    // RMul: y * stride, 15 * stride = 16s - s, 18 * stride = 16s + 2s, x - 18.
+    prod_q <= y_q * stride_q;
+    s15_q  <= {1'b0, stride_q, 4'b0} - 16'(stride_q);
+    s18_q  <= {1'b0, stride_q, 4'b0} + 16'({stride_q, 1'b0});
+    xw_q   <= x_q - 11'(Radius);
+    // ROff: (y - 15) * stride + x and (y - 18) * stride + x - 18.
+    offp_q <= 24'(prod_q) + 24'(x_q) - 24'(s15_q);
+    offw_q <= 24'(prod_q) + 24'(xw_q) - 24'(s18_q);
+    if (rstate_q == RAddr) begin
+      cen_q <= image_q + 64'(offp_q);
+      wst_q <= blur_q + 64'(offw_q);
+    end else if (load) begin
+      if (win_q) wst_q <= wst_q + 64'(stride_q);
+      else cen_q <= cen_q + 64'(stride_q);
+    end
+    if (load) begin
+      req_addr_q  <= win_q ? {wst_q[63:3], 3'b0} : {pstart[63:3], 3'b0};
+      req_beats_q <= 4'(meta_in.beats);
+    end
+  end
+
+  assign job_ready_o    = (rstate_q == RIdle);
+  assign rd_req_valid_o = req_valid_q;
+  assign rd_req_addr_o  = req_addr_q;
+  assign rd_req_beats_o = req_beats_q;
+
+  // The metadata enters the FIFO when the request is loaded, before its handshake: its words
+  // cannot arrive earlier, and the FIFO then also counts the request on the port.
+  kpa_fifo #(.Width($bits(meta_t)), .Depth(MetaDepth)) u_meta (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (load),
+    .in_ready_o (meta_in_ready),
+    .in_data_i  (meta_in),
+    .out_valid_o(meta_valid),
+    .out_ready_i(meta_pop),
+    .out_data_o (meta),
+    /* verilator lint_off PINCONNECTEMPTY */
+    .usage_o    ()
+    /* verilator lint_on PINCONNECTEMPTY */
+  );
+
+  // ------------------------------------------------------------------------------------------
+  // Data side.
+  // ------------------------------------------------------------------------------------------
+  logic [2:0] beat_q;
+  logic       last_beat;
+
+  assign rd_data_ready_o = 1'b1;
+  assign last_beat       = (beat_q == meta.beats - 3'd1);
+  assign meta_pop        = rd_data_valid_i && last_beat;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) beat_q <= '0;
+    else if (rd_data_valid_i) beat_q <= last_beat ? 3'd0 : beat_q + 1'b1;
+  end
+
+  // Stage 1: the word and what it is.
+  logic        d1_patch_q, d1_win_q, d1_pend_q, d1_wend_q;
+  logic [63:0] d1_data_q;
+  logic [2:0]  d1_beat_q;
+  logic        d1_bank_q;
+  logic [2:0]  d1_align_q;
+  logic [3:0]  d1_half_q;
+  logic [5:0]  d1_row_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      d1_patch_q <= 1'b0;
+      d1_win_q   <= 1'b0;
+      d1_pend_q  <= 1'b0;
+      d1_wend_q  <= 1'b0;
+    end else begin
+      d1_patch_q <= rd_data_valid_i && !meta.win;
+      d1_win_q   <= rd_data_valid_i && meta.win;
+      d1_pend_q  <= rd_data_valid_i && !meta.win && meta.last && last_beat;
+      d1_wend_q  <= rd_data_valid_i && meta.win && meta.last && last_beat;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    d1_data_q <= rd_data_i;
+    d1_beat_q <= beat_q;
+    d1_bank_q  <= meta.bank;
+    d1_align_q <= meta.align;
+    d1_half_q  <= meta.half;
+    d1_row_q   <= meta.row;
+  end
+
+  assign win_we_o       = d1_win_q;
+  assign win_waddr_o    = {d1_bank_q, 8'(d1_row_q * 3'd6) + 8'(d1_beat_q)};
+  assign win_wdata_o    = d1_data_q;
+  assign window_valid_o = d1_wend_q;
+  assign window_bank_o  = d1_bank_q;
+
+  // Stage 2: the bytes inside the patch, the column of byte 0, the row.
+  logic              d2_v_q, d2_end_q, d2_bank_q;
+  logic [7:0]        d2_byte_q [8];
+  logic signed [7:0] d2_u0_q;  // 8k - a - h
+  logic signed [5:0] d2_v0_q;  // v
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      d2_v_q   <= 1'b0;
+      d2_end_q <= 1'b0;
+    end else begin
+      d2_v_q   <= d1_patch_q;
+      d2_end_q <= d1_pend_q;
+    end
+  end
+
+  logic [5:0] lo_pos, hi_pos;
+  assign lo_pos = 6'(d1_align_q);
+  assign hi_pos = 6'(d1_align_q) + 6'({d1_half_q, 1'b0});
+
+  for (genvar i = 0; i < 8; i++) begin : g_mask
+    logic [5:0] p;
+    assign p = {d1_beat_q, 3'(i)};
+    always_ff @(posedge clk_i) begin
+      d2_byte_q[i] <= (p >= lo_pos && p <= hi_pos) ? d1_data_q[8 * i +: 8] : 8'd0;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    d2_bank_q <= d1_bank_q;
+    d2_u0_q   <= $signed({2'b0, d1_beat_q, 3'b0}) - $signed(8'(d1_align_q)) -
+                 $signed(8'(d1_half_q));
+    d2_v0_q   <= $signed(d1_row_q) - 6'sd15;
+  end
+
+  // Stage 3: half sums. S = sum I_i, T = sum i * I_i = tA + tB + 4 * sB with
+  // tA = b1 + 2 b2 + 3 b3, tB = b5 + 2 b6 + 3 b7 (relative to byte 4), sB = b4 + .. + b7.
+  logic              d3_v_q, d3_end_q, d3_bank_q;
+  logic [9:0]        d3_sa_q, d3_sb_q;
+  logic [10:0]       d3_ta_q, d3_tb_q;
+  logic signed [7:0] d3_u0_q;
+  logic signed [5:0] d3_v0_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      d3_v_q   <= 1'b0;
+      d3_end_q <= 1'b0;
+    end else begin
+      d3_v_q   <= d2_v_q;
+      d3_end_q <= d2_end_q;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    d3_sa_q <= (10'(d2_byte_q[0]) + 10'(d2_byte_q[1])) + (10'(d2_byte_q[2]) + 10'(d2_byte_q[3]));
+    d3_sb_q <= (10'(d2_byte_q[4]) + 10'(d2_byte_q[5])) + (10'(d2_byte_q[6]) + 10'(d2_byte_q[7]));
+    d3_ta_q <= (11'(d2_byte_q[1]) + 11'(d2_byte_q[3])) +
+               ((11'(d2_byte_q[2]) + 11'(d2_byte_q[3])) << 1);
+    d3_tb_q <= (11'(d2_byte_q[5]) + 11'(d2_byte_q[7])) +
+               ((11'(d2_byte_q[6]) + 11'(d2_byte_q[7])) << 1);
+    d3_bank_q <= d2_bank_q;
+    d3_u0_q   <= d2_u0_q;
+    d3_v0_q   <= d2_v0_q;
+  end
+
+  // Stage 4: S and T.
+  logic              d4_v_q, d4_end_q, d4_bank_q;
+  logic [10:0]       d4_s_q;
+  logic [12:0]       d4_t_q;
+  logic signed [7:0] d4_u0_q;
+  logic signed [5:0] d4_v0_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      d4_v_q   <= 1'b0;
+      d4_end_q <= 1'b0;
+    end else begin
+      d4_v_q   <= d3_v_q;
+      d4_end_q <= d3_end_q;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    d4_s_q    <= 11'(d3_sa_q) + 11'(d3_sb_q);
+    d4_t_q    <= 13'(d3_ta_q) + 13'(d3_tb_q) + {1'b0, d3_sb_q, 2'b0};
+    d4_bank_q <= d3_bank_q;
+    d4_u0_q   <= d3_u0_q;
+    d4_v0_q   <= d3_v0_q;
+  end
+
+  // Stage 5: the products (registered multiplier outputs).
+  logic               d5_v_q, d5_end_q, d5_bank_q;
+  logic signed [19:0] d5_p10_q;
+  logic signed [16:0] d5_p01_q;
+  logic [12:0]        d5_t_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      d5_v_q   <= 1'b0;
+      d5_end_q <= 1'b0;
+    end else begin
+      d5_v_q   <= d4_v_q;
+      d5_end_q <= d4_end_q;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    d5_p10_q  <= 20'(d4_u0_q * $signed({1'b0, d4_s_q}));
+    d5_p01_q  <= 17'(d4_v0_q * $signed({1'b0, d4_s_q}));
+    d5_t_q    <= d4_t_q;
+    d5_bank_q <= d4_bank_q;
+  end
+
+  // Stage 6: the word's contributions.
+  logic               d6_v_q, d6_end_q, d6_bank_q;
+  logic signed [20:0] d6_q10_q;
+  logic signed [16:0] d6_q01_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      d6_v_q   <= 1'b0;
+      d6_end_q <= 1'b0;
+    end else begin
+      d6_v_q   <= d5_v_q;
+      d6_end_q <= d5_end_q;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    d6_q10_q  <= 21'(d5_p10_q) + $signed({8'b0, d5_t_q});
+    d6_q01_q  <= d5_p01_q;
+    d6_bank_q <= d5_bank_q;
+  end
+
+  // Stage 7: accumulate; the job's last patch word hands the sums out and clears them.
+  logic signed [23:0] acc10_q, acc01_q, sum10, sum01;
+  logic               mom_valid_q, mom_bank_q;
+  logic [21:0]        m10_q, m01_q;
+
+  assign sum10 = acc10_q + 24'(d6_q10_q);
+  assign sum01 = acc01_q + 24'(d6_q01_q);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      acc10_q     <= '0;
+      acc01_q     <= '0;
+      mom_valid_q <= 1'b0;
+    end else begin
+      mom_valid_q <= d6_v_q && d6_end_q;
+      if (d6_v_q) begin
+        acc10_q <= d6_end_q ? '0 : sum10;
+        acc01_q <= d6_end_q ? '0 : sum01;
+      end
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (d6_v_q && d6_end_q) begin
+      m10_q      <= sum10[21:0];
+      m01_q      <= sum01[21:0];
+      mom_bank_q <= d6_bank_q;
+    end
+  end
+
+  assign moments_valid_o = mom_valid_q;
+  assign moments_bank_o  = mom_bank_q;
+  assign m10_o           = m10_q;
+  assign m01_o           = m01_q;
+
+`ifndef SYNTHESIS
+  // Only words that were asked for arrive.
+  a_data_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rd_data_valid_i |-> meta_valid);
+  a_req_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rd_req_valid_o && !rd_req_ready_i |=> rd_req_valid_o && $stable(rd_req_addr_o) &&
+      $stable(rd_req_beats_o));
+  a_beats_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rd_req_valid_o |-> (rd_req_beats_o >= 4'd1 && rd_req_beats_o <= 4'd6));
+  // |m10|, |m01| < 2^21 (the contract bound the bin unit's products are sized for).
+  a_moment_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      d6_v_q && d6_end_q |-> (sum10 > -24'sd2097152 && sum10 < 24'sd2097152 &&
+                              sum01 > -24'sd2097152 && sum01 < 24'sd2097152));
+  // The keypoint is at least 31 pixels from the level's top and left borders.
+  a_job_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rstate_q == RIdle && job_valid_i |-> (job_x_i >= 11'd31 && job_y_i >= 11'd31 &&
+                                             job_x_i + 11'd32 <= job_stride_i));
+`endif
+
+endmodule
