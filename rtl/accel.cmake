@@ -1,0 +1,89 @@
+# The kpa_accel top (docs/rtl.md, "The kpa_accel top"): the register map package made at
+# configure time, the source list of the whole accelerator, its Verilator model
+# (kpa_rtl_accel, Vkpa_accel) and its lint. Included by rtl/CMakeLists.txt.
+if(NOT KPA_WIP_ACCEL)
+  return()
+endif()
+
+# The register map package (kpa_regmap_pkg) must exist when verilate() runs, at configure time,
+# before the build-time target kpa_regmap (sw/driver) has made it: run the same generator now
+# into generated-rtl/. The test rtl_regmap_pkg_match checks it equals the build-time one.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(_kpa_regmap_inputs ${PROJECT_SOURCE_DIR}/rtl/kpa_regmap.json
+    ${PROJECT_SOURCE_DIR}/scripts/kpa_regmap.py ${PROJECT_SOURCE_DIR}/golden/constants.h)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_kpa_regmap_inputs})
+set(KPA_RTL_REGMAP_PKG ${KPA_RTL_GENERATED_DIR}/kpa_regmap_pkg.sv)
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/kpa_regmap.py
+          --table ${PROJECT_SOURCE_DIR}/rtl/kpa_regmap.json
+          --constants ${PROJECT_SOURCE_DIR}/golden/constants.h --sv-package ${KPA_RTL_REGMAP_PKG}
+  RESULT_VARIABLE _kpa_regmap_rc)
+if(NOT _kpa_regmap_rc EQUAL 0)
+  message(FATAL_ERROR "scripts/kpa_regmap.py failed to write ${KPA_RTL_REGMAP_PKG}")
+endif()
+add_test(NAME rtl_regmap_pkg_match
+  COMMAND ${CMAKE_COMMAND} -E compare_files ${KPA_RTL_REGMAP_PKG}
+          ${PROJECT_BINARY_DIR}/generated/kpa_regmap_pkg.sv)
+set_tests_properties(rtl_regmap_pkg_match PROPERTIES LABELS rtl)
+
+# The sources of the whole accelerator, packages first. The blur unit and the describe engine
+# come from their own files; while one is not in the tree the model is built without it
+# (a warning says so; then no blurred images, or records of word 0 only, are produced).
+set(_kpa_accel_defines "")
+set(_kpa_accel_units "")
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpa_blur.sv)
+  list(APPEND _kpa_accel_units ${CMAKE_CURRENT_SOURCE_DIR}/kpa_blur.sv)
+else()
+  message(WARNING "rtl/kpa_blur.sv is not in the tree: kpa_accel is built without blur")
+  list(APPEND _kpa_accel_defines -DKPA_ACCEL_NO_BLUR -Wno-UNUSEDPARAM)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe.sv AND NOT KPA_ACCEL_NO_DESCRIBE)
+  file(GLOB _kpa_describe_parts ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_*.sv)
+  list(APPEND _kpa_accel_units ${_kpa_describe_parts} ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe.sv)
+else()
+  message(WARNING "rtl/kpa_describe.sv is not in the tree: kpa_accel is built without it")
+  list(APPEND _kpa_accel_defines -DKPA_ACCEL_NO_DESCRIBE -Wno-UNUSEDPARAM)
+endif()
+set(_kpa_accel_waivers ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_waivers.vlt)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_waivers.vlt)
+  list(APPEND _kpa_accel_waivers ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_waivers.vlt)
+endif()
+set(KPA_RTL_ACCEL_SOURCES
+  ${_kpa_accel_waivers}
+  ${KPA_RTL_TABLES_PKG}
+  ${KPA_RTL_REGMAP_PKG}
+  ${KPA_RTL_SOURCES}
+  ${_kpa_accel_units}
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_packer.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_burst.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mem_writer.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_frame_reader.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_regs.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel.sv
+  CACHE INTERNAL "SystemVerilog sources of the kpa_accel top, waivers and packages first")
+
+# The model: MaxWidth 1920, MaxHeight 1080 (the rtl backend serves 1080p frames), the
+# candidate depth of the detect model, the generated pattern files by absolute path.
+add_library(kpa_rtl_accel STATIC)
+verilate(kpa_rtl_accel
+  SOURCES ${KPA_RTL_ACCEL_SOURCES}
+  TOP_MODULE kpa_accel
+  PREFIX Vkpa_accel
+  TRACE
+  VERILATOR_ARGS --assert -Wall -GMaxWidth=1920 -GMaxHeight=1080
+                 -GCandDepth=${KPA_RTL_CAND_DEPTH}
+                 -GPatternFile64=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern64.memh\"
+                 -GPatternFile32=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern32.memh\"
+                 ${_kpa_accel_defines}
+  OPT_FAST -O2)
+target_compile_definitions(kpa_rtl_accel PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
+# Verilator's headers are not held to the project's warning flags.
+get_target_property(_kpa_rtl_accel_inc kpa_rtl_accel INCLUDE_DIRECTORIES)
+set_target_properties(kpa_rtl_accel PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
+                      "${_kpa_rtl_accel_inc}")
+
+# Lint of the top with everything it instantiates, at the synthesized parameters.
+add_test(NAME rtl_lint_accel
+  COMMAND ${VERILATOR_BIN} --lint-only -Wall ${_kpa_accel_defines} --top-module kpa_accel
+          ${KPA_RTL_ACCEL_SOURCES})
+set_tests_properties(rtl_lint_accel PROPERTIES LABELS rtl)

@@ -1,0 +1,975 @@
+// kpa_accel: the top of the keypoint accelerator, the RTL twin of hls/kpa_top.cc.
+//
+// AXI4-Lite registers (kpa_regs, docs/register-map.md), AXI4-Stream video in, one AXI4 memory
+// master (64-bit, INCR bursts, no IDs) shared by the frame reader, the image writers, the
+// describe engine's reads and the record writer, and an interrupt line.
+//
+// A frame, from the accepted AP_START (the configuration registers are taken then):
+//   Check   RegsValid of hls/kpa_top.cc, the frame within MaxWidth x MaxHeight, OUT_ADDR
+//           8-aligned and CAND_ADDR 4-aligned (as the register model), then the level offsets
+//           (sum of the areas of the levels below, one multiplier, three cycles a level) and
+//           LEVEL_BYTES >= their sum. Refused: STATUS.BAD_REGS, done, nothing read or written.
+//   Pass 1  the frame streams into kpa_detect, from the AXI4-Stream input (INPUT.FROM_MEMORY
+//           = 0; s_axis_tready is low outside this pass) or from memory (kpa_frame_reader).
+//           Each level's pixel stream is written unblurred to LEVEL_ADDR + offset_k + y*w_k +
+//           x and through its kpa_blur to BLUR_ADDR + offset_k + y*w_k + x (the interior
+//           pixels 3 <= x < w_k-3, 3 <= y < h_k-3 only) by kpa_mem_writer. Candidates stay on
+//           chip in kpa_detect (capacity min(CAND_CAPACITY, CandDepth)); CAND_ADDR is not
+//           used. The pass ends when every enabled stream is complete and every write has its
+//           B response.
+//   Pass 2  kpa_detect's kept candidates become jobs of kpa_describe (image and blur base
+//           of the level, stride w_k, bins); its reads go out on AR/R (split at 4 KiB pages);
+//           record i goes to OUT_ADDR + 48 i (6-beat bursts, split at a 4 KiB page) while i <
+//           OUT_CAPACITY, else OUT_DROPPED counts it and STATUS.OUT_OVERFLOW is set. done
+//           after the last record's B response.
+// A malformed input frame is aborted by kpa_detect (err_o): the top waits for it to recover,
+// flushes what the writers hold, and finishes the frame with done, STATUS.BAD_STREAM and no
+// records. STREAM_ERRORS = the beats kpa_detect took outside a frame while this frame ran
+// (before its start of frame, and between the abort and the closing of the input) + one for
+// each malformation kpa_detect reported (short line, long line, start of frame inside the
+// frame; at most one a frame, as it aborts). hls counts every beat whose tuser/tlast is wrong
+// and still describes the frame. A level that did not receive its programmed size (err_o[3]:
+// LEVEL_WIDTH/HEIGHT that are not ORB's pyramid) is also aborted and reported as BAD_REGS
+// (then, unlike a refusal, the frame was read and level images were written).
+//
+// Status (valid at done): STATUS flags as hls::kFlag*, OUT_COUNT, OUT_DROPPED, STREAM_ERRORS,
+// CYCLES (cycles after the accepted start up to done), CAND_COUNT[k] (kpa_detect's candidate
+// observation stream: after the border drop, stored or not), CAND_DROPPED[k] (those minus the
+// stored count), CUTOFF[k], KEPT[k] (records of level k on the kept stream, written or
+// dropped); levels >= LEVELS read 0.
+module kpa_accel #(
+  parameter int unsigned MaxWidth  = 1920,
+  parameter int unsigned MaxHeight = 1080,
+  parameter int unsigned MaxLevels = 8,
+  parameter int unsigned CandDepth = 4096,
+  parameter string PatternFile64 = "kpa_pattern64.memh",
+  parameter string PatternFile32 = "kpa_pattern32.memh"
+) (
+  input  logic        clk_i,
+  input  logic        rst_ni,
+  // AXI4-Lite slave, registers (10-bit byte address, 32-bit data).
+  input  logic        s_axil_awvalid_i, output logic s_axil_awready_o, input logic [9:0] s_axil_awaddr_i,
+  input  logic        s_axil_wvalid_i,  output logic s_axil_wready_o,  input logic [31:0] s_axil_wdata_i,
+  input  logic [3:0]  s_axil_wstrb_i,
+  output logic        s_axil_bvalid_o,  input  logic s_axil_bready_i,  output logic [1:0] s_axil_bresp_o,
+  input  logic        s_axil_arvalid_i, output logic s_axil_arready_o, input logic [9:0] s_axil_araddr_i,
+  output logic        s_axil_rvalid_o,  input  logic s_axil_rready_i,  output logic [31:0] s_axil_rdata_o,
+  output logic [1:0]  s_axil_rresp_o,
+  // AXI4-Stream video in.
+  input  logic        s_axis_tvalid_i, output logic s_axis_tready_o, input logic [7:0] s_axis_tdata_i,
+  input  logic        s_axis_tuser_i,  input  logic s_axis_tlast_i,
+  // AXI4 memory master: 64-bit address, 64-bit data, INCR bursts, no IDs (responses in order).
+  output logic        m_axi_awvalid_o, input logic m_axi_awready_i, output logic [63:0] m_axi_awaddr_o,
+  output logic [7:0]  m_axi_awlen_o,   output logic [2:0] m_axi_awsize_o, output logic [1:0] m_axi_awburst_o,
+  output logic        m_axi_wvalid_o,  input logic m_axi_wready_i,  output logic [63:0] m_axi_wdata_o,
+  output logic [7:0]  m_axi_wstrb_o,   output logic m_axi_wlast_o,
+  input  logic        m_axi_bvalid_i,  output logic m_axi_bready_o, input logic [1:0] m_axi_bresp_i,
+  output logic        m_axi_arvalid_o, input logic m_axi_arready_i, output logic [63:0] m_axi_araddr_o,
+  output logic [7:0]  m_axi_arlen_o,   output logic [2:0] m_axi_arsize_o, output logic [1:0] m_axi_arburst_o,
+  input  logic        m_axi_rvalid_i,  output logic m_axi_rready_o, input logic [63:0] m_axi_rdata_i,
+  input  logic [1:0]  m_axi_rresp_i,   input logic m_axi_rlast_i,
+  output logic        interrupt_o
+);
+
+  localparam int unsigned CoordWidth = 11;
+  localparam int unsigned CountWidth = $clog2(CandDepth + 1);
+  localparam int unsigned RecWidth   = 2 * CoordWidth + 8;
+  localparam int unsigned NumStreams = 2 * MaxLevels;  // level k: stream k; blur k: MaxLevels+k
+  localparam int unsigned MinSize    = 32;             // kpa::kMinWidth, kpa::kMinHeight
+  localparam int unsigned FastWindow = 7;              // kpa::kFastWindow
+  localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (28)
+
+  // Largest size of level k, as kpa_detect sizes its level units.
+  function automatic int unsigned level_max(int unsigned extent, int unsigned k);
+    longint unsigned num, den;
+    num = longint'(extent);
+    den = 1;
+    for (int unsigned i = 0; i < k; i++) begin
+      num = num * 5;
+      den = den * 6;
+    end
+    level_max = int'(num / den) + 2;
+  endfunction
+
+  // ------------------------------------------------------------------------------------------
+  // Register file.
+  // ------------------------------------------------------------------------------------------
+  logic                    core_idle, start, done;
+  logic [31:0]             r_width, r_height, r_levels, r_threshold, r_bins, r_input;
+  logic [MaxLevels*32-1:0] r_lw, r_lh, r_lf;
+  logic [63:0]             r_frame_addr, r_level_addr, r_blur_addr, r_cand_addr, r_out_addr;
+  logic [31:0]             r_level_bytes, r_cand_capacity, r_out_capacity;
+  logic [31:0]             st_flags_q, st_out_count_q, st_out_dropped_q, st_stream_err_q;
+  logic [63:0]             st_cycles_q;
+  logic [MaxLevels*32-1:0] st_cand_count, st_cand_dropped, st_cutoff, st_kept;
+
+  kpa_regs #(.MaxWidth(MaxWidth), .MaxHeight(MaxHeight), .MaxLevels(MaxLevels)) u_regs (
+    .clk_i,
+    .rst_ni,
+    .awvalid_i       (s_axil_awvalid_i),
+    .awready_o       (s_axil_awready_o),
+    .awaddr_i        (s_axil_awaddr_i),
+    .wvalid_i        (s_axil_wvalid_i),
+    .wready_o        (s_axil_wready_o),
+    .wdata_i         (s_axil_wdata_i),
+    .wstrb_i         (s_axil_wstrb_i),
+    .bvalid_o        (s_axil_bvalid_o),
+    .bready_i        (s_axil_bready_i),
+    .bresp_o         (s_axil_bresp_o),
+    .arvalid_i       (s_axil_arvalid_i),
+    .arready_o       (s_axil_arready_o),
+    .araddr_i        (s_axil_araddr_i),
+    .rvalid_o        (s_axil_rvalid_o),
+    .rready_i        (s_axil_rready_i),
+    .rdata_o         (s_axil_rdata_o),
+    .rresp_o         (s_axil_rresp_o),
+    .interrupt_o,
+    .core_idle_i     (core_idle),
+    .start_o         (start),
+    .done_i          (done),
+    .width_o         (r_width),
+    .height_o        (r_height),
+    .levels_o        (r_levels),
+    .threshold_o     (r_threshold),
+    .bins_o          (r_bins),
+    .input_o         (r_input),
+    .level_width_o   (r_lw),
+    .level_height_o  (r_lh),
+    .level_features_o(r_lf),
+    .frame_addr_o    (r_frame_addr),
+    .level_addr_o    (r_level_addr),
+    .blur_addr_o     (r_blur_addr),
+    .cand_addr_o     (r_cand_addr),
+    .out_addr_o      (r_out_addr),
+    .level_bytes_o   (r_level_bytes),
+    .cand_capacity_o (r_cand_capacity),
+    .out_capacity_o  (r_out_capacity),
+    .status_i        (st_flags_q),
+    .out_count_i     (st_out_count_q),
+    .out_dropped_i   (st_out_dropped_q),
+    .stream_errors_i (st_stream_err_q),
+    .cycles_i        (st_cycles_q),
+    .cand_count_i    (st_cand_count),
+    .cand_dropped_i  (st_cand_dropped),
+    .cutoff_i        (st_cutoff),
+    .kept_i          (st_kept)
+  );
+
+  // ------------------------------------------------------------------------------------------
+  // The configuration of the frame, taken at the accepted start.
+  // ------------------------------------------------------------------------------------------
+  logic [31:0] c_width_q, c_height_q, c_levels_q, c_level_bytes_q, c_cand_cap_q, c_out_cap_q;
+  logic [7:0]  c_threshold_q, c_bins_q;
+  logic        c_from_mem_q;
+  logic [15:0] c_lw_q [MaxLevels];
+  logic [15:0] c_lh_q [MaxLevels];
+  logic [15:0] c_lf_q [MaxLevels];
+  logic [63:0] c_frame_addr_q, c_level_addr_q, c_blur_addr_q, c_out_addr_q;
+  logic [1:0]  c_cand_align_q;
+
+  // What kpa_detect and the units see (stable while a frame runs).
+  logic [3:0]                      d_levels;
+  logic [MaxLevels*CoordWidth-1:0] d_lw, d_lh;
+  logic [MaxLevels*16-1:0]         d_lf;
+  logic [CountWidth-1:0]           d_capacity;
+  logic [MaxLevels-1:0]            lvl_on;
+
+  assign d_levels   = c_levels_q[3:0];
+  assign d_capacity = (c_cand_cap_q > 32'(CandDepth)) ? CountWidth'(CandDepth)
+                                                      : CountWidth'(c_cand_cap_q);
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_cfg
+    assign d_lw[CoordWidth*k +: CoordWidth] = c_lw_q[k][CoordWidth-1:0];
+    assign d_lh[CoordWidth*k +: CoordWidth] = c_lh_q[k][CoordWidth-1:0];
+    assign d_lf[16*k +: 16]                 = c_lf_q[k];
+    assign lvl_on[k]                        = (32'(k) < c_levels_q);
+  end
+
+  // hls::RegsValid and the frame limits, on the taken configuration (registered in StCheck).
+  logic regs_ok;
+  always_comb begin
+    regs_ok = (c_width_q >= 32'(MinSize)) && (c_width_q <= 32'(MaxWidth)) &&
+              (c_height_q >= 32'(MinSize)) && (c_height_q <= 32'(MaxHeight)) &&
+              (c_levels_q >= 32'd1) && (c_levels_q <= 32'(MaxLevels)) &&
+              (c_threshold_q != 8'd0) && (c_bins_q == 8'd32 || c_bins_q == 8'd64) &&
+              (32'(c_lw_q[0]) == c_width_q) && (32'(c_lh_q[0]) == c_height_q) &&
+              (c_out_addr_q[2:0] == 3'd0) && (c_cand_align_q == 2'd0);
+    for (int k = 1; k < MaxLevels; k++) begin
+      if (32'(k) < c_levels_q) begin
+        if (c_lw_q[k] >= c_lw_q[k-1] || c_lw_q[k] < 16'(FastWindow)) regs_ok = 1'b0;
+        if (c_lh_q[k] >= c_lh_q[k-1] || c_lh_q[k] < 16'(FastWindow)) regs_ok = 1'b0;
+      end
+    end
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Sequencer.
+  // ------------------------------------------------------------------------------------------
+  typedef enum logic [3:0] {
+    StIdle,
+    StCheck,   // validity registered
+    StArea,    // area of level k (the multiplier, registered)
+    StOffset,  // offset_k, level stream pointer, running sum
+    StBlurPtr, // blur stream pointer of level k
+    StDecide,
+    StPass1,
+    StDrain,   // an aborted frame: let the units run dry, then flush the writers
+    StFlush,
+    StPass2,
+    StFinish,
+    StDone
+  } state_e;
+
+  state_e state_q;
+  logic [2:0]  chk_k_q;
+  logic        valid_q;
+  logic [21:0] area_q;
+  logic [12:0] w3_q;              // 3 w_k + 3: offset of the first blurred pixel
+  logic [31:0] sum_q;             // sum of the areas of the levels below chk_k_q
+  logic [63:0] lvl_tmp_q, blur_tmp_q, blur_ptr0;
+  logic [31:0] off_q [MaxLevels];
+  logic [21:0] lvl_area_q [MaxLevels];
+  logic [5:0]  drain_q;
+  logic        pass1_done, pass2_done, det_aborted, writer_idle, reader_busy;
+  logic        det_started_q, det_done_q, det_err_clear;
+  logic [3:0]  det_err;
+  logic        det_idle, det_done;
+
+  assign core_idle     = (state_q == StIdle);
+  assign done          = (state_q == StDone);
+  assign det_err_clear = (state_q == StCheck);
+  // kpa_detect went back to idle without done: the frame was aborted.
+  assign det_aborted   = det_started_q && det_idle && !det_done_q && (det_err != '0);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      state_q        <= StIdle;
+      chk_k_q        <= '0;
+      valid_q        <= 1'b0;
+      area_q         <= '0;
+      w3_q           <= '0;
+      sum_q          <= '0;
+      lvl_tmp_q      <= '0;
+      blur_tmp_q     <= '0;
+      drain_q        <= '0;
+      c_width_q      <= '0;
+      c_height_q     <= '0;
+      c_levels_q     <= '0;
+      c_level_bytes_q <= '0;
+      c_cand_cap_q   <= '0;
+      c_out_cap_q    <= '0;
+      c_threshold_q  <= '0;
+      c_bins_q       <= '0;
+      c_from_mem_q   <= 1'b0;
+      c_frame_addr_q <= '0;
+      c_level_addr_q <= '0;
+      c_blur_addr_q  <= '0;
+      c_out_addr_q   <= '0;
+      c_cand_align_q <= '0;
+      for (int k = 0; k < MaxLevels; k++) begin
+        c_lw_q[k]       <= '0;
+        c_lh_q[k]       <= '0;
+        c_lf_q[k]       <= '0;
+        off_q[k]        <= '0;
+        lvl_area_q[k]   <= '0;
+      end
+    end else begin
+      unique case (state_q)
+        StIdle: if (start) begin
+          c_width_q       <= r_width;
+          c_height_q      <= r_height;
+          c_levels_q      <= r_levels;
+          c_threshold_q   <= r_threshold[7:0];
+          c_bins_q        <= r_bins[7:0];
+          c_from_mem_q    <= r_input[kpa_regmap_pkg::InputFromMemoryBit];
+          c_level_bytes_q <= r_level_bytes;
+          c_cand_cap_q    <= r_cand_capacity;
+          c_out_cap_q     <= r_out_capacity;
+          c_frame_addr_q  <= r_frame_addr;
+          c_level_addr_q  <= r_level_addr;
+          c_blur_addr_q   <= r_blur_addr;
+          c_out_addr_q    <= r_out_addr;
+          c_cand_align_q  <= r_cand_addr[1:0];
+          for (int k = 0; k < MaxLevels; k++) begin
+            c_lw_q[k] <= r_lw[32*k +: 16];
+            c_lh_q[k] <= r_lh[32*k +: 16];
+            c_lf_q[k] <= r_lf[32*k +: 16];
+          end
+          state_q <= StCheck;
+        end
+        StCheck: begin
+          valid_q <= regs_ok;
+          chk_k_q <= '0;
+          sum_q   <= '0;
+          state_q <= StArea;
+        end
+        StArea: begin
+          // Only levels in use add to the sum (unused sizes may be anything).
+          area_q  <= lvl_on[chk_k_q] ? 22'(c_lw_q[chk_k_q][10:0]) * 22'(c_lh_q[chk_k_q][10:0])
+                                     : '0;
+          w3_q    <= 13'(c_lw_q[chk_k_q][10:0]) * 13'd3 + 13'd3;
+          state_q <= StOffset;
+        end
+        StOffset: begin
+          off_q[chk_k_q]      <= sum_q;
+          lvl_area_q[chk_k_q] <= area_q;
+          lvl_tmp_q           <= c_level_addr_q + 64'(sum_q);
+          blur_tmp_q          <= c_blur_addr_q + 64'(sum_q);
+          sum_q               <= sum_q + 32'(area_q);
+          state_q             <= StBlurPtr;
+        end
+        StBlurPtr: begin
+          chk_k_q <= chk_k_q + 1'b1;
+          state_q <= (chk_k_q == 3'(MaxLevels - 1)) ? StDecide : StArea;
+        end
+        StDecide: begin
+          state_q <= (valid_q && c_level_bytes_q >= sum_q) ? StPass1 : StFinish;
+        end
+        StPass1: begin
+          if (det_aborted) state_q <= StDrain;
+          else if (pass1_done) state_q <= StPass2;
+          drain_q <= '0;
+        end
+        StDrain: begin
+          drain_q <= drain_q + 1'b1;
+          if (drain_q == 6'(DrainCycles)) state_q <= StFlush;
+        end
+        StFlush: if (writer_idle && !reader_busy) state_q <= StFinish;
+        StPass2: begin
+          if (det_aborted) state_q <= StFlush;
+          else if (pass2_done) state_q <= StFinish;
+        end
+        StFinish: state_q <= StDone;
+        StDone:   state_q <= StIdle;
+        default:  state_q <= StIdle;
+      endcase
+    end
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Input: the AXI4-Stream video or the frame reader.
+  // ------------------------------------------------------------------------------------------
+  logic        det_s_valid, det_s_ready, det_s_user, det_s_last;
+  logic [7:0]  det_s_data;
+  logic        in_gate, in_sof_seen_q, in_closed_q;
+  logic [31:0] in_beats_q;
+  logic        rd_start, rd_valid, rd_ready, rd_user, rd_last;
+  logic [7:0]  rd_data;
+  logic        rd_arvalid, rd_rready;
+  logic [63:0] rd_araddr;
+  logic [7:0]  rd_arlen;
+
+  assign rd_start = (state_q == StDecide) && valid_q && (c_level_bytes_q >= sum_q) &&
+                    c_from_mem_q;
+
+  kpa_frame_reader u_reader (
+    .clk_i,
+    .rst_ni,
+    .start_i  (rd_start),
+    .addr_i   (c_frame_addr_q),
+    .width_i  (c_lw_q[0][CoordWidth-1:0]),
+    .bytes_i  (32'(lvl_area_q[0])),
+    .arvalid_o(rd_arvalid),
+    .arready_i(m_axi_arready_i && (state_q != StPass2)),
+    .araddr_o (rd_araddr),
+    .arlen_o  (rd_arlen),
+    .rvalid_i (m_axi_rvalid_i && (state_q != StPass2)),
+    .rready_o (rd_rready),
+    .rdata_i  (m_axi_rdata_i),
+    .m_valid_o(rd_valid),
+    .m_ready_i(rd_ready),
+    .m_data_o (rd_data),
+    .m_user_o (rd_user),
+    .m_last_o (rd_last),
+    .busy_o   (reader_busy)
+  );
+
+  // The camera input is open during pass 1 from the start until the frame's last beat (counted
+  // from its start of frame) or an abort.
+  assign in_gate         = (state_q == StPass1) && !c_from_mem_q && !in_closed_q;
+  assign det_s_valid     = c_from_mem_q ? rd_valid : (s_axis_tvalid_i && in_gate);
+  assign det_s_data      = c_from_mem_q ? rd_data : s_axis_tdata_i;
+  assign det_s_user      = c_from_mem_q ? rd_user : s_axis_tuser_i;
+  assign det_s_last      = c_from_mem_q ? rd_last : s_axis_tlast_i;
+  assign s_axis_tready_o = in_gate && det_s_ready;
+  assign rd_ready        = c_from_mem_q && det_s_ready;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      in_sof_seen_q <= 1'b0;
+      in_closed_q   <= 1'b0;
+      in_beats_q    <= '0;
+    end else if (state_q == StCheck) begin
+      in_sof_seen_q <= 1'b0;
+      in_closed_q   <= 1'b0;
+      in_beats_q    <= '0;
+    end else if (s_axis_tvalid_i && s_axis_tready_o) begin
+      if (s_axis_tuser_i || in_sof_seen_q) begin
+        in_sof_seen_q <= 1'b1;
+        in_beats_q    <= in_beats_q + 1'b1;
+        if (in_beats_q + 1 == 32'(lvl_area_q[0])) in_closed_q <= 1'b1;
+      end
+    end else if (det_err != '0) begin
+      in_closed_q <= 1'b1;
+    end
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Detection front end.
+  // ------------------------------------------------------------------------------------------
+  logic                            det_m_valid, det_m_ready, det_m_last;
+  logic [63:0]                     det_m_data;
+  logic [31:0]                     det_drop_count, det_cand_dropped, det_kept_count;
+  logic [MaxLevels-1:0]            det_overflow;
+  logic [MaxLevels*CountWidth-1:0] det_cand_count;
+  logic [MaxLevels*9-1:0]          det_cutoff;
+  logic                            det_frame_start;
+  logic [MaxLevels-1:0]            det_lvl_valid, det_cand_valid;
+  logic [MaxLevels*8-1:0]          det_lvl_pix;
+  logic [MaxLevels*RecWidth-1:0]   det_cand_data;
+  logic [$clog2(4 + 1)-1:0]        det_fifo_max;
+
+  kpa_detect #(
+    .MaxWidth (MaxWidth),
+    .MaxHeight(MaxHeight),
+    .MaxLevels(MaxLevels),
+    .CandDepth(CandDepth)
+  ) u_detect (
+    .clk_i,
+    .rst_ni,
+    .s_axis_tvalid_i(det_s_valid),
+    .s_axis_tready_o(det_s_ready),
+    .s_axis_tdata_i (det_s_data),
+    .s_axis_tuser_i (det_s_user),
+    .s_axis_tlast_i (det_s_last),
+    .m_axis_tvalid_o(det_m_valid),
+    .m_axis_tready_i(det_m_ready),
+    .m_axis_tdata_o (det_m_data),
+    .m_axis_tlast_o (det_m_last),
+    .levels_i       (d_levels),
+    .threshold_i    (c_threshold_q),
+    .level_width_i  (d_lw),
+    .level_height_i (d_lh),
+    .features_i     (d_lf),
+    .capacity_i     (d_capacity),
+    .err_clear_i    (det_err_clear),
+    .idle_o         (det_idle),
+    .done_o         (det_done),
+    .err_o          (det_err),
+    .drop_count_o   (det_drop_count),
+    .overflow_o     (det_overflow),
+    .cand_dropped_o (det_cand_dropped),
+    .cand_count_o   (det_cand_count),
+    .kept_count_o   (det_kept_count),
+    .cutoff_o       (det_cutoff),
+    .out_fifo_max_o (det_fifo_max),
+    .frame_start_o  (det_frame_start),
+    .lvl_valid_o    (det_lvl_valid),
+    .lvl_pix_o      (det_lvl_pix),
+    .cand_valid_o   (det_cand_valid),
+    .cand_data_o    (det_cand_data)
+  );
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      det_started_q <= 1'b0;
+      det_done_q    <= 1'b0;
+    end else if (state_q == StCheck) begin
+      det_started_q <= 1'b0;
+      det_done_q    <= 1'b0;
+    end else begin
+      if (det_frame_start) det_started_q <= 1'b1;
+      if (det_done) det_done_q <= 1'b1;
+    end
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Level and blur streams to memory.
+  // ------------------------------------------------------------------------------------------
+  logic [NumStreams-1:0]    s_valid, s_flush;
+  logic [NumStreams*64-1:0] s_addr;
+  logic [NumStreams*8-1:0]  s_data;
+  logic [NumStreams-1:0]    s_done_q, s_flush_q;
+  logic [63:0]              ptr_q [NumStreams];
+  logic [21:0]              lcnt_q [MaxLevels];
+  logic [MaxLevels-1:0]     b_valid;
+  logic [CoordWidth-1:0]    b_x [MaxLevels];
+  logic [CoordWidth-1:0]    b_y [MaxLevels];
+  logic [7:0]               b_pix [MaxLevels];
+  logic                     force_flush;
+
+  // An aborted frame: every stream not complete is flushed once the units ran dry.
+  assign force_flush = (state_q == StDrain) && (drain_q == 6'(DrainCycles));
+  assign blur_ptr0   = blur_tmp_q + 64'(w3_q);
+
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_stream
+    localparam int unsigned LvlWidth = level_max(MaxWidth, k);
+    logic [CoordWidth-1:0] w, h;
+    logic                  lv, bv, b_last_col, b_last;
+    logic [CoordWidth-1:0] bx, by;  // the blurred pixel's position
+
+    assign w = c_lw_q[k][CoordWidth-1:0];
+    assign h = c_lh_q[k][CoordWidth-1:0];
+
+`ifndef KPA_ACCEL_NO_BLUR
+    kpa_blur #(.MaxWidth(LvlWidth)) u_blur (
+      .clk_i,
+      .rst_ni,
+      .frame_start_i(det_frame_start && lvl_on[k]),
+      .width_i      (w),
+      .height_i     (h),
+      .pix_valid_i  (det_lvl_valid[k]),
+      .pix_i        (det_lvl_pix[8*k +: 8]),
+      .out_valid_o  (b_valid[k]),
+      .out_x_o      (b_x[k]),
+      .out_y_o      (b_y[k]),
+      .out_pix_o    (b_pix[k])
+    );
+`else
+    // Built without kpa_blur (rtl/accel.cmake says so): no blurred images are written.
+    assign b_valid[k] = 1'b0;
+    assign b_x[k]     = '0;
+    assign b_y[k]     = '0;
+    assign b_pix[k]   = '0;
+`endif
+
+    // Unblurred level: contiguous bytes from LEVEL_ADDR + offset_k, at most w_k * h_k.
+    assign lv = det_lvl_valid[k] && !s_done_q[k] && (state_q == StPass1 || state_q == StDrain);
+    assign s_valid[k]          = lv;
+    assign s_addr[64*k +: 64]  = ptr_q[k];
+    assign s_data[8*k +: 8]    = det_lvl_pix[8*k +: 8];
+    assign s_flush[k]          = s_flush_q[k] || (force_flush && !s_done_q[k] && lvl_on[k]);
+
+    // Blurred level: the interior, from BLUR_ADDR + offset_k + 3 w_k + 3; the next row's
+    // first pixel is 7 bytes after a row's last.
+    assign bx         = b_x[k];
+    assign by         = b_y[k];
+    assign b_last_col = (bx == w - 11'd4);
+    assign b_last     = b_last_col && (by == h - 11'd4);
+    assign bv = b_valid[k] && !s_done_q[MaxLevels+k] &&
+                (state_q == StPass1 || state_q == StDrain) &&
+                (bx < w - 11'd3) && (by < h - 11'd3);
+    assign s_valid[MaxLevels+k]          = bv;
+    assign s_addr[64*(MaxLevels+k) +: 64] = ptr_q[MaxLevels+k];
+    assign s_data[8*(MaxLevels+k) +: 8]   = b_pix[k];
+    assign s_flush[MaxLevels+k] = s_flush_q[MaxLevels+k] ||
+                                  (force_flush && !s_done_q[MaxLevels+k] && lvl_on[k]);
+
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        ptr_q[k]               <= '0;
+        ptr_q[MaxLevels+k]     <= '0;
+        lcnt_q[k]              <= '0;
+        s_done_q[k]            <= 1'b0;
+        s_done_q[MaxLevels+k]  <= 1'b0;
+        s_flush_q[k]           <= 1'b0;
+        s_flush_q[MaxLevels+k] <= 1'b0;
+      end else begin
+        s_flush_q[k]           <= 1'b0;
+        s_flush_q[MaxLevels+k] <= 1'b0;
+        if (state_q == StBlurPtr && chk_k_q == 3'(k)) begin
+          ptr_q[k]           <= lvl_tmp_q;
+          ptr_q[MaxLevels+k] <= blur_ptr0;
+          lcnt_q[k]          <= '0;
+          // Levels not in use are complete from the start.
+          s_done_q[k]           <= !lvl_on[k];
+          s_done_q[MaxLevels+k] <= !lvl_on[k];
+        end
+        if (lv) begin
+          ptr_q[k]  <= ptr_q[k] + 1'b1;
+          lcnt_q[k] <= lcnt_q[k] + 1'b1;
+          if (lcnt_q[k] + 1 == lvl_area_q[k]) begin
+            s_done_q[k]  <= 1'b1;
+            s_flush_q[k] <= 1'b1;
+          end
+        end
+        if (bv) begin
+          ptr_q[MaxLevels+k] <= ptr_q[MaxLevels+k] + (b_last_col ? 64'd7 : 64'd1);
+          if (b_last) begin
+            s_done_q[MaxLevels+k]  <= 1'b1;
+            s_flush_q[MaxLevels+k] <= 1'b1;
+          end
+        end
+        if (force_flush) begin
+          s_done_q[k]           <= 1'b1;
+          s_done_q[MaxLevels+k] <= 1'b1;
+        end
+      end
+    end
+
+`ifndef SYNTHESIS
+    // The blurred pixels come in raster order over the interior, as kpa_blur promises.
+    logic [CoordWidth-1:0] bx_q, by_q;
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        bx_q <= 11'd3;
+        by_q <= 11'd3;
+      end else if (det_frame_start) begin
+        bx_q <= 11'd3;
+        by_q <= 11'd3;
+      end else if (bv) begin
+        bx_q <= b_last_col ? 11'd3 : bx_q + 1'b1;
+        if (b_last_col) by_q <= by_q + 1'b1;
+      end
+    end
+    a_blur_raster: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        bv |-> bx == bx_q && by == by_q);
+    a_blur_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        b_valid[k] && lvl_on[k] && state_q == StPass1 |->
+        bx >= 11'd3 && by >= 11'd3 && bx < w - 11'd3 && by < h - 11'd3);
+    a_level_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        det_lvl_valid[k] && state_q == StPass1 |-> !s_done_q[k]);
+`endif
+  end
+
+`ifdef KPA_ACCEL_NO_BLUR
+  logic unused_blur;
+  assign unused_blur = &{1'b0, c_blur_addr_q};
+`endif
+
+  // ------------------------------------------------------------------------------------------
+  // Pass 2: jobs, describe, records.
+  // ------------------------------------------------------------------------------------------
+  logic        job_valid_q, job_fire, job_ready, job_load, job_drop, m_fire;
+  logic [10:0] job_x_q, job_y_q, job_stride_q;
+  logic [3:0]  job_level_q;
+  logic [7:0]  job_score_q;
+  logic [63:0] job_image_q, job_blur_q;
+  logic [31:0] jobs_q, recs_q, dropped_q;
+  logic [31:0] kept_q [MaxLevels];
+  logic [2:0]  m_level;
+
+  assign m_level     = det_m_data[34:32];
+  assign job_fire    = job_valid_q && job_ready;
+  // A record is taken when the job register is free (or frees now); it becomes a job while
+  // out_mem has room, else it is dropped and counted.
+  assign det_m_ready = (state_q == StPass2) && (!job_valid_q || job_fire);
+  assign m_fire      = det_m_valid && det_m_ready;
+  assign job_load    = m_fire && (jobs_q < c_out_cap_q);
+  assign job_drop    = m_fire && !(jobs_q < c_out_cap_q);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      job_valid_q  <= 1'b0;
+      job_x_q      <= '0;
+      job_y_q      <= '0;
+      job_stride_q <= '0;
+      job_level_q  <= '0;
+      job_score_q  <= '0;
+      job_image_q  <= '0;
+      job_blur_q   <= '0;
+      jobs_q       <= '0;
+      dropped_q    <= '0;
+      for (int k = 0; k < MaxLevels; k++) kept_q[k] <= '0;
+    end else if (state_q == StCheck) begin
+      jobs_q    <= '0;
+      dropped_q <= '0;
+      for (int k = 0; k < MaxLevels; k++) kept_q[k] <= '0;
+    end else begin
+      if (job_fire) job_valid_q <= 1'b0;
+      if (m_fire) kept_q[m_level] <= kept_q[m_level] + 1'b1;
+      if (job_drop) dropped_q <= dropped_q + 1'b1;
+      if (job_load) begin
+        job_valid_q  <= 1'b1;
+        jobs_q       <= jobs_q + 1'b1;
+        job_x_q      <= det_m_data[10:0];
+        job_y_q      <= det_m_data[26:16];
+        job_level_q  <= {1'b0, m_level};
+        job_score_q  <= det_m_data[47:40];
+        job_stride_q <= c_lw_q[m_level][CoordWidth-1:0];
+        job_image_q  <= c_level_addr_q + 64'(off_q[m_level]);
+        job_blur_q   <= c_blur_addr_q + 64'(off_q[m_level]);
+      end
+    end
+  end
+
+  // The describe engine.
+  logic         dr_req_valid, dr_req_ready, dr_data_valid, dr_data_ready;
+  logic [63:0]  dr_req_addr;
+  logic [3:0]   dr_req_beats;
+  logic         rec_valid, rec_ready;
+  logic [383:0] rec_data;
+
+`ifndef KPA_ACCEL_NO_DESCRIBE
+  kpa_describe #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_describe (
+    .clk_i,
+    .rst_ni,
+    .job_valid_i      (job_valid_q),
+    .job_ready_o      (job_ready),
+    .job_x_i          (job_x_q),
+    .job_y_i          (job_y_q),
+    .job_level_i      (job_level_q),
+    .job_score_i      (job_score_q),
+    .job_bins64_i     (c_bins_q == 8'd64),
+    .job_stride_i     (job_stride_q),
+    .job_image_addr_i (job_image_q),
+    .job_blur_addr_i  (job_blur_q),
+    .rd_req_valid_o   (dr_req_valid),
+    .rd_req_ready_i   (dr_req_ready),
+    .rd_req_addr_o    (dr_req_addr),
+    .rd_req_beats_o   (dr_req_beats),
+    .rd_data_valid_i  (dr_data_valid),
+    .rd_data_ready_o  (dr_data_ready),
+    .rd_data_i        (m_axi_rdata_i),
+    .rec_valid_o      (rec_valid),
+    .rec_ready_i      (rec_ready),
+    .rec_data_o       (rec_data)
+  );
+`else
+  // Built without kpa_describe (rtl/accel.cmake says so): a record carries word 0 (x, y,
+  // level, score; bin 0) and zeros; nothing is read.
+  logic         nd_valid_q;
+  logic [383:0] nd_rec_q;
+  assign job_ready     = !nd_valid_q || rec_ready;
+  assign rec_valid     = nd_valid_q;
+  assign rec_data      = nd_rec_q;
+  assign dr_req_valid  = 1'b0;
+  assign dr_req_addr   = '0;
+  assign dr_req_beats  = '0;
+  assign dr_data_ready = 1'b0;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      nd_valid_q <= 1'b0;
+      nd_rec_q   <= '0;
+    end else begin
+      if (rec_valid && rec_ready) nd_valid_q <= 1'b0;
+      if (job_fire) begin
+        nd_valid_q <= 1'b1;
+        nd_rec_q   <= {320'd0, 16'd0, job_score_q, 4'd0, job_level_q, 5'd0, job_y_q, 5'd0,
+                       job_x_q};
+      end
+    end
+  end
+  logic unused_nd;
+  assign unused_nd = &{1'b0, job_image_q, job_blur_q, job_stride_q, dr_req_ready,
+                       dr_data_valid};
+`endif
+
+  // Describe reads -> AR, split where a request crosses a 4 KiB page (data returns in order,
+  // so the two bursts' beats follow each other).
+  logic        dr_pend_q, dr_second_q;
+  logic [63:0] dr_addr_q, dr_addr2_q;
+  logic [7:0]  dr_len_q, dr_len2_q;
+  logic [9:0]  dr_to_page;
+
+  assign dr_to_page   = 10'd512 - 10'(dr_req_addr[11:3]);
+  assign dr_req_ready = (state_q == StPass2) && !dr_pend_q && !dr_second_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      dr_pend_q   <= 1'b0;
+      dr_second_q <= 1'b0;
+      dr_addr_q   <= '0;
+      dr_addr2_q  <= '0;
+      dr_len_q    <= '0;
+      dr_len2_q   <= '0;
+    end else begin
+      if (dr_req_valid && dr_req_ready) begin
+        dr_pend_q <= 1'b1;
+        dr_addr_q <= dr_req_addr;
+        if (10'(dr_req_beats) > dr_to_page) begin
+          dr_len_q    <= 8'(dr_to_page - 1'b1);
+          dr_second_q <= 1'b1;
+          dr_addr2_q  <= {dr_req_addr[63:12] + 1'b1, 12'd0};
+          dr_len2_q   <= 8'(10'(dr_req_beats) - dr_to_page - 1'b1);
+        end else begin
+          dr_len_q <= 8'(dr_req_beats) - 8'd1;
+        end
+      end else if (dr_pend_q && m_axi_arready_i) begin
+        if (dr_second_q) begin
+          dr_addr_q   <= dr_addr2_q;
+          dr_len_q    <= dr_len2_q;
+          dr_second_q <= 1'b0;
+        end else begin
+          dr_pend_q <= 1'b0;
+        end
+      end
+    end
+  end
+
+  assign dr_data_valid = m_axi_rvalid_i && (state_q == StPass2);
+
+  // AR and R: the frame reader in pass 1, the describe engine in pass 2.
+  assign m_axi_arvalid_o = (state_q == StPass2) ? dr_pend_q : rd_arvalid;
+  assign m_axi_araddr_o  = (state_q == StPass2) ? dr_addr_q : rd_araddr;
+  assign m_axi_arlen_o   = (state_q == StPass2) ? dr_len_q : rd_arlen;
+  assign m_axi_arsize_o  = 3'd3;
+  assign m_axi_arburst_o = 2'b01;
+  assign m_axi_rready_o  = (state_q == StPass2) ? dr_data_ready : rd_rready;
+
+  // Records -> words: record i at OUT_ADDR + 48 i, one burst of 6 words (split at a page).
+  logic        ser_busy_q, word_valid, word_ready;
+  logic [2:0]  ser_idx_q;
+  logic [383:0] ser_rec_q;
+  logic [60:0] out_wa_q;
+
+  assign rec_ready  = !ser_busy_q;
+  assign word_valid = ser_busy_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      ser_busy_q <= 1'b0;
+      ser_idx_q  <= '0;
+      ser_rec_q  <= '0;
+      out_wa_q   <= '0;
+      recs_q     <= '0;
+    end else if (state_q == StCheck) begin
+      out_wa_q <= c_out_addr_q[63:3];
+      recs_q   <= '0;
+    end else begin
+      if (rec_valid && rec_ready) begin
+        ser_busy_q <= 1'b1;
+        ser_idx_q  <= '0;
+        ser_rec_q  <= rec_data;
+        recs_q     <= recs_q + 1'b1;
+      end
+      if (word_valid && word_ready) begin
+        out_wa_q  <= out_wa_q + 1'b1;
+        ser_idx_q <= ser_idx_q + 1'b1;
+        if (ser_idx_q == 3'd5) ser_busy_q <= 1'b0;
+      end
+    end
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Memory writer: the level and blur streams in pass 1, the records in pass 2.
+  // ------------------------------------------------------------------------------------------
+  logic        writer_fault;
+  logic [31:0] writer_bresp_err;
+
+  kpa_mem_writer #(.NumBytePorts(NumStreams)) u_writer (
+    .clk_i,
+    .rst_ni,
+    .byte_valid_i(s_valid),
+    .byte_addr_i (s_addr),
+    .byte_data_i (s_data),
+    .byte_flush_i(s_flush),
+    .word_valid_i(word_valid),
+    .word_ready_o(word_ready),
+    .word_waddr_i(out_wa_q),
+    .word_data_i (ser_rec_q[64*ser_idx_q +: 64]),
+    .word_close_i(ser_idx_q == 3'd5),
+    .awvalid_o   (m_axi_awvalid_o),
+    .awready_i   (m_axi_awready_i),
+    .awaddr_o    (m_axi_awaddr_o),
+    .awlen_o     (m_axi_awlen_o),
+    .wvalid_o    (m_axi_wvalid_o),
+    .wready_i    (m_axi_wready_i),
+    .wdata_o     (m_axi_wdata_o),
+    .wstrb_o     (m_axi_wstrb_o),
+    .wlast_o     (m_axi_wlast_o),
+    .bvalid_i    (m_axi_bvalid_i),
+    .bready_o    (m_axi_bready_o),
+    .bresp_i     (m_axi_bresp_i),
+    .idle_o      (writer_idle),
+    .fault_o     (writer_fault),
+    .bresp_err_o (writer_bresp_err)
+  );
+  assign m_axi_awsize_o  = 3'd3;
+  assign m_axi_awburst_o = 2'b01;
+
+  assign pass1_done = (&s_done_q) && (s_flush_q == '0) && writer_idle && !reader_busy;
+  assign pass2_done = det_done_q && !job_valid_q && (recs_q == jobs_q) && !ser_busy_q &&
+                      writer_idle;
+
+  // ------------------------------------------------------------------------------------------
+  // Status.
+  // ------------------------------------------------------------------------------------------
+  logic [31:0] cand_q [MaxLevels];
+  logic [63:0] cyc_q;
+  logic        bad_regs;
+
+  assign bad_regs = (state_q == StDecide) && !(valid_q && c_level_bytes_q >= sum_q);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      cyc_q            <= '0;
+      st_flags_q       <= '0;
+      st_out_count_q   <= '0;
+      st_out_dropped_q <= '0;
+      st_stream_err_q  <= '0;
+      st_cycles_q      <= '0;
+      for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
+    end else begin
+      if (state_q == StIdle) cyc_q <= '0;
+      else cyc_q <= cyc_q + 1'b1;
+      if (state_q == StCheck) begin
+        st_flags_q <= '0;
+        for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
+      end
+      if (bad_regs) st_flags_q[kpa_regmap_pkg::StatusBadRegsBit] <= 1'b1;
+      for (int k = 0; k < MaxLevels; k++)
+        if (det_cand_valid[k] && lvl_on[k] && state_q != StIdle) cand_q[k] <= cand_q[k] + 1'b1;
+      if (state_q == StFinish) begin
+        st_out_count_q   <= recs_q;
+        st_out_dropped_q <= dropped_q;
+        st_stream_err_q  <= det_drop_count + 32'(det_err[0]) + 32'(det_err[1]) + 32'(det_err[2]);
+        st_cycles_q      <= cyc_q + 1'b1;
+        if (dropped_q != '0) st_flags_q[kpa_regmap_pkg::StatusOutOverflowBit] <= 1'b1;
+        if ((det_overflow & lvl_on) != '0)
+          st_flags_q[kpa_regmap_pkg::StatusCandOverflowBit] <= 1'b1;
+        if (det_drop_count != '0 || det_err[2:0] != '0)
+          st_flags_q[kpa_regmap_pkg::StatusBadStreamBit] <= 1'b1;
+        if (det_err[3]) st_flags_q[kpa_regmap_pkg::StatusBadRegsBit] <= 1'b1;
+      end
+    end
+  end
+
+  // Per-level status: 0 for a refused frame and for levels not in use; the cut-off only of a
+  // frame that reached its selection (an aborted frame has none).
+  logic status_valid;
+  assign status_valid = det_done_q;
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_status
+    logic [31:0] stored;
+    assign stored = 32'(det_cand_count[CountWidth*k +: CountWidth]);
+    assign st_cand_count[32*k +: 32]   = cand_q[k];
+    assign st_cand_dropped[32*k +: 32] = status_valid ? cand_q[k] - stored : '0;
+    assign st_cutoff[32*k +: 32]       = (status_valid && lvl_on[k]) ?
+                                         32'(det_cutoff[9*k +: 9]) : '0;
+    assign st_kept[32*k +: 32]         = kept_q[k];
+  end
+
+  logic unused;
+  assign unused = &{1'b0, det_m_last, det_m_data[63:48], det_m_data[39:35], det_m_data[31:27],
+                    det_m_data[15:11], det_cand_dropped, det_kept_count, det_fifo_max,
+                    det_cand_data, m_axi_rresp_i, m_axi_rlast_i, writer_bresp_err, r_input,
+                    r_threshold[31:8], r_bins[31:8], r_cand_addr[63:2], writer_fault, r_lw, r_lh,
+                    r_lf};
+
+`ifndef SYNTHESIS
+  // The frame reader and the describe engine never use the read channels together.
+  a_ar_exclusive: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      !(rd_arvalid && dr_pend_q) && !(state_q == StPass2 && reader_busy));
+  a_ar_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      m_axi_arvalid_o && !m_axi_arready_i |=> m_axi_arvalid_o &&
+      $stable({m_axi_araddr_o, m_axi_arlen_o}));
+  a_ar_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      m_axi_arvalid_o |-> 32'(m_axi_araddr_o[11:3]) + 32'(m_axi_arlen_o) < 512);
+  a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      m_axi_awvalid_o |-> 32'(m_axi_awaddr_o[11:3]) + 32'(m_axi_awlen_o) < 512);
+  // Writes stay inside the windows (whole words): level_mem and blur_mem in pass 1 (and the
+  // flush of an aborted frame), out_mem in pass 2.
+  function automatic logic in_window(logic [63:0] a, logic [7:0] len, logic [63:0] base,
+                                     logic [63:0] bytes);
+    logic [63:0] lo, hi;
+    lo = {base[63:3], 3'b000};
+    hi = (base + bytes + 64'd7) & ~64'd7;
+    in_window = (a >= lo) && (a + 64'(len) * 8 + 8 <= hi);
+  endfunction
+  a_aw_window: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      m_axi_awvalid_o |->
+      (state_q != StPass2 && (in_window(m_axi_awaddr_o, m_axi_awlen_o, c_level_addr_q,
+                                        64'(c_level_bytes_q)) ||
+                              in_window(m_axi_awaddr_o, m_axi_awlen_o, c_blur_addr_q,
+                                        64'(c_level_bytes_q)))) ||
+      (state_q != StPass1 && in_window(m_axi_awaddr_o, m_axi_awlen_o, c_out_addr_q,
+                                       64'(c_out_cap_q) * 48)));
+  a_no_write_refused: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      s_valid != '0 |-> state_q == StPass1 || state_q == StDrain);
+  a_writer_no_fault: assert property (@(posedge clk_i) disable iff (!rst_ni) !writer_fault);
+  a_rec_room: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rec_valid && rec_ready |-> recs_q < c_out_cap_q);
+  a_stream_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      s_axis_tready_o |-> state_q == StPass1);
+`endif
+
+endmodule
