@@ -176,8 +176,9 @@ std::string FirstInteriorDiff(const cv::Mat& a, const cv::Mat& b) {
 }
 
 // Checks the outputs of one frame of `level`: the first `expected_count` interior pixels in
-// raster order (all of them when negative), each == the HLS blur, each kLatency cycles after
-// the pixel that completed its window. Returns the first mismatch, "" when all agree.
+// raster order (all of them when negative), each == the HLS blur and == ORB's blur
+// (golden::DescriptorImage), each kLatency cycles after the pixel that completed its window.
+// Returns the first mismatch, "" when all agree.
 std::string CheckFrame(const std::vector<Output>& outputs, const cv::Mat& level,
                        const std::vector<uint64_t>& pixel_cycles, int64_t expected_count = -1) {
   const int iw = std::max(level.cols - 2 * kRadius, 0), ih = std::max(level.rows - 2 * kRadius, 0);
@@ -187,7 +188,7 @@ std::string CheckFrame(const std::vector<Output>& outputs, const cv::Mat& level,
   if (int64_t(outputs.size()) != want_count) {
     s << "output count " << outputs.size() << ", expected " << want_count << "; ";
   }
-  const cv::Mat want = HlsBlurInterior(level);
+  const cv::Mat hls_blur = HlsBlurInterior(level), orb_blur = golden::DescriptorImage(level);
   for (size_t i = 0; i < outputs.size() && int64_t(i) < interior; ++i) {
     const int x = kRadius + int(i % size_t(iw)), y = kRadius + int(i / size_t(iw));
     const Output& o = outputs[i];
@@ -196,10 +197,13 @@ std::string CheckFrame(const std::vector<Output>& outputs, const cv::Mat& level,
         << ")";
       return s.str();
     }
-    if (o.pix != want.at<uint8_t>(y, x)) {
-      s << "first mismatch at (" << x << ", " << y << "): expected " << int(want.at<uint8_t>(y, x))
-        << ", got " << o.pix;
-      return s.str();
+    for (const auto& [name, want] : {std::pair<const char*, const cv::Mat&>{"hls", hls_blur},
+                                     std::pair<const char*, const cv::Mat&>{"ORB", orb_blur}}) {
+      if (o.pix != want.at<uint8_t>(y, x)) {
+        s << "first mismatch with the " << name << " blur at (" << x << ", " << y << "): expected "
+          << int(want.at<uint8_t>(y, x)) << ", got " << o.pix;
+        return s.str();
+      }
     }
     const size_t completing = size_t(y + kRadius) * size_t(level.cols) + size_t(x + kRadius);
     if (completing >= pixel_cycles.size() || o.cycle != pixel_cycles[completing] + kLatency) {
@@ -211,8 +215,8 @@ std::string CheckFrame(const std::vector<Output>& outputs, const cv::Mat& level,
   return s.str();
 }
 
-// One complete frame of `level` in a fresh model; the outputs must be exact, and the HLS blur
-// must equal ORB's (golden) on the interior, so the RTL equals ORB's blur there.
+// One complete frame of `level` in a fresh model; the outputs must be exact. The HLS blur and
+// ORB's must also agree on the whole interior (a check of the two references).
 void ExpectExact(const cv::Mat& level, const Traffic& traffic, const std::string& name) {
   ASSERT_FALSE(level.empty()) << name;
   ASSERT_LE(level.cols, kMaxWidth) << name;
