@@ -20,7 +20,7 @@
 //
 // Output: exactly the pixels 3 <= x < W-3, 3 <= y < H-3 (those whose 7x7 window needs no
 // border reflection), each once, in raster order, at most one a cycle. Latency: the blurred
-// pixel (x, y) leaves OutLatency = 39 cycles after the cycle in which pixel (x+3, y+3) was on
+// pixel (x, y) leaves OutLatency = 42 cycles after the cycle in which pixel (x+3, y+3) was on
 // pix_i. No flush is needed at the end of a level: the pipeline runs every cycle.
 //
 // frame_start_i resets the position and flushes the pipeline (a frame may end early). The
@@ -57,9 +57,9 @@ module kpa_blur #(
   localparam int unsigned PackWidth  = 28;  // a row value as 4-bit shift + 24-bit mantissa
   localparam int unsigned PairWidth  = 36;  // r_k + r_-k
   localparam int unsigned ColWidth   = 62;  // column products and sums, grid 2^-54
-  localparam int unsigned RowStages  = 21;  // window (stage 0) to r_6 (stage 21)
-  localparam int unsigned ColStages  = 16;  // after the RAM read to the output register
-  localparam int unsigned OutLatency = 39;  // pixel on pix_i to its output on out_*_o
+  localparam int unsigned RowStages  = 22;  // window (stage 0) to r_6 (stage 22)
+  localparam int unsigned ColStages  = 18;  // after the RAM read to the output register
+  localparam int unsigned OutLatency = 42;  // pixel on pix_i to its output on out_*_o
 
   // The Gaussian kernel on the grid 2^-27, from the generated table package.
   localparam logic [CoefWidth-1:0] Coef0 = CoefWidth'(kpa_tables_pkg::BlurFloatGrid27[0]);
@@ -164,9 +164,13 @@ module kpa_blur #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Row pass (stages 1..21). Tap 0: product at stage 1, rounding at 2 and 3 (r_0). Tap
-  // i >= 1: product at stage 3i, sum r_(i-1) + product at 3i+1, rounding at 3i+2 and 3i+3.
+  // Row pass (stages 1..22). A product pixel * F_i takes two stages: p * F_lo (8 x 18 bits, one
+  // multiplier) and p * F_hi (8 x 7 bits), then their sum. Tap 0: product at stage 2, rounding
+  // at 3 and 4 (r_0). Tap i >= 1: product at stage 3i+1, sum r_(i-1) + product at 3i+2,
+  // rounding at 3i+3 and 3i+4.
   // ------------------------------------------------------------------------------------------
+  logic [25:0]         pp_lo_q [7];   // pixel i * F_i[17:0]
+  logic [14:0]         pp_hi_q [7];   // pixel i * F_i[24:18]
   logic [32:0]         prod_q [7];    // pixel i * F_i (8 x 25 bits)
   logic [RowWidth:0]   sum_q  [1:6];  // r_(i-1) + product, one carry bit (asserted 0)
   logic [RowWidth-1:0] keep_q [7];    // first rounding stage: kept bits
@@ -174,11 +178,16 @@ module kpa_blur #(
   logic [RowWidth-1:0] row_q  [7];    // r_i
 
   always_ff @(posedge clk_i) begin
-    prod_q[0] <= 33'(win_q[0][7:0]) * 33'(Coef0);
+    pp_lo_q[0] <= 26'(win_q[0][7:0]) * 26'(Coef0[17:0]);
+    pp_hi_q[0] <= 15'(win_q[0][7:0]) * 15'(Coef0[24:18]);
+    for (int i = 1; i < 7; i++) begin
+      pp_lo_q[i] <= 26'(win_q[3*i-1][8*i +: 8]) * 26'(Coefs[CoefWidth*i +: 18]);
+      pp_hi_q[i] <= 15'(win_q[3*i-1][8*i +: 8]) * 15'(Coefs[CoefWidth*i+18 +: 7]);
+    end
+    for (int i = 0; i < 7; i++) prod_q[i] <= 33'(pp_lo_q[i]) + (33'(pp_hi_q[i]) << 18);
     keep_q[0] <= RowWidth'(round_keep(64'(prod_q[0])));
     inc_q[0]  <= RowWidth'(round_inc(64'(prod_q[0])));
     for (int i = 1; i < 7; i++) begin
-      prod_q[i] <= 33'(win_q[3*i-1][8*i +: 8]) * 33'(Coefs[CoefWidth*i +: CoefWidth]);
       sum_q[i]  <= (RowWidth + 1)'(row_q[i-1]) + (RowWidth + 1)'(prod_q[i]);
       keep_q[i] <= RowWidth'(round_keep(64'(sum_q[i][RowWidth-1:0])));
       inc_q[i]  <= RowWidth'(round_inc(64'(sum_q[i][RowWidth-1:0])));
@@ -187,9 +196,9 @@ module kpa_blur #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Six lines of row values (stage 21 reads, stage 22 writes back shifted).
+  // Six lines of row values (stage 22 reads, stage 23 writes back shifted).
   // ------------------------------------------------------------------------------------------
-  logic [CoordWidth-1:0] cx_q, ry_q;  // column and row of the row value at stage 21
+  logic [CoordWidth-1:0] cx_q, ry_q;  // column and row of the row value at stage 22
   logic                  l_valid_q, l_col_q;
   logic [AddrWidth-1:0]  l_addr_q;
   logic [RowWidth-1:0]   l_new_q;
@@ -226,7 +235,7 @@ module kpa_blur #(
     l_new_q  <= row_q[6];
   end
 
-  // Read at stage 21, write at stage 22: the next access to a column is a line (>= 7 row
+  // Read at stage 22, write at stage 23: the next access to a column is a line (>= 7 row
   // values) later, so the read-modify-write needs no bypass.
   kpa_ram #(.Width(6 * PackWidth), .Depth(MaxWidth)) u_row_lines (
     .clk_i,
@@ -239,38 +248,58 @@ module kpa_blur #(
   );
 
   // ------------------------------------------------------------------------------------------
-  // Column pass, stages c1..c16 (cv_q[k] valid at stage ck). Every rounding takes two stages.
+  // Column pass, stages c1..c18 (cv_q[k] valid at stage ck). Every rounding takes two stages;
+  // every product x * F_(3+n) (x < 2^36) three: four partial products of at most 18 x 18 bits
+  // (one multiplier each), two sums, the product.
   //   c1  the RAM word and the new row value registered
   //   c2  the six stored row values unpacked: col_q[0..6] = r_-3 .. r_3
-  //   c3  centre product r_0 * F_3; pair sums r_k + r_-k
-  //   c4, c5  s = fl(centre product); pairs rounded
-  //   c6  product pair_1 * F_4    c7  sum    c8, c9    s = fl(sum); c9 product pair_2 * F_5
-  //   c10 sum                     c11, c12   s = fl(sum); c12 product pair_3 * F_6
-  //   c13 sum                     c14, c15   s = fl(sum)
-  //   c16 round half to even to u8, saturate
+  //   c3..c5   centre product r_0 * F_3          c3  pair sums r_k + r_-k; c4, c5 rounded
+  //   c6, c7   s = fl(centre product)            c6..c8   product pair_1 * F_4
+  //   c9 sum, c10, c11 s = fl(sum)               c9..c11  product pair_2 * F_5
+  //   c12 sum, c13, c14 s = fl(sum)              c12..c14 product pair_3 * F_6
+  //   c15 sum, c16, c17 s = fl(sum)
+  //   c18 round half to even to u8, saturate
   // ------------------------------------------------------------------------------------------
   logic [ColStages:1]     cv_q;
   logic [6*PackWidth-1:0] c1_word_q;
   logic [RowWidth-1:0]    c1_new_q;
   logic [RowWidth-1:0]    col_q [7];
-  logic [ColWidth-1:0]    c3_centre_q;
   logic [PairWidth-1:0]   c3_pair_q [1:3];
-  logic [ColWidth-1:0]    c4_keep_q, c4_inc_q;
   logic [PairWidth-1:0]   c4_pkeep_q [1:3], c4_pinc_q [1:3];
-  logic [ColWidth-1:0]    c5_s_q, c6_s_q;       // the running value
   logic [PairWidth-1:0]   c5_pair_q [1:3];      // rounded pairs
-  logic [PairWidth-1:0]   pair2_q [6:8];        // pair_2 carried to its product at c9
-  logic [PairWidth-1:0]   pair3_q [6:11];       // pair_3 carried to its product at c12
-  logic [ColWidth-1:0]    c6_prod_q, c9_prod_q, c12_prod_q;
-  logic [ColWidth:0]      c7_sum_q, c10_sum_q, c13_sum_q;  // one carry bit (asserted 0)
-  logic [ColWidth-1:0]    c8_keep_q, c8_inc_q, c11_keep_q, c11_inc_q, c14_keep_q, c14_inc_q;
-  logic [ColWidth-1:0]    c9_s_q, c12_s_q, c15_s_q;
+  logic [PairWidth-1:0]   pair2_q [6:8];        // pair_2 carried to its product (from c8)
+  logic [PairWidth-1:0]   pair3_q [6:11];       // pair_3 carried to its product (from c11)
+  logic [PairWidth-1:0]   mul_x [4];            // multiplicand of product n
+  logic [35:0]            mul_pp_q [4][4];      // x_lo F_lo, x_lo F_hi, x_hi F_lo, x_hi F_hi
+  logic [53:0]            mul_lo_q [4], mul_hi_q [4];
+  logic [ColWidth-1:0]    mul_q [4];            // product n at c5, c8, c11, c14
+  logic [ColWidth-1:0]    c6_keep_q, c6_inc_q, c10_keep_q, c10_inc_q, c13_keep_q, c13_inc_q,
+                          c16_keep_q, c16_inc_q;
+  logic [ColWidth-1:0]    c7_s_q, c8_s_q, c11_s_q, c14_s_q, c17_s_q;  // the running value
+  logic [ColWidth:0]      c9_sum_q, c12_sum_q, c15_sum_q;  // one carry bit (asserted 0)
   logic [7:0]             pix_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) cv_q <= '0;
     else if (frame_start_i) cv_q <= '0;
     else cv_q <= {cv_q[ColStages-1:1], l_col_q};
+  end
+
+  assign mul_x[0] = PairWidth'(col_q[3]);
+  assign mul_x[1] = c5_pair_q[1];
+  assign mul_x[2] = pair2_q[8];
+  assign mul_x[3] = pair3_q[11];
+
+  always_ff @(posedge clk_i) begin
+    for (int n = 0; n < 4; n++) begin
+      mul_pp_q[n][0] <= 36'(mul_x[n][17:0]) * 36'(Coefs[CoefWidth*(3+n) +: 18]);
+      mul_pp_q[n][1] <= 36'(mul_x[n][17:0]) * 36'(Coefs[CoefWidth*(3+n)+18 +: 7]);
+      mul_pp_q[n][2] <= 36'(mul_x[n][35:18]) * 36'(Coefs[CoefWidth*(3+n) +: 18]);
+      mul_pp_q[n][3] <= 36'(mul_x[n][35:18]) * 36'(Coefs[CoefWidth*(3+n)+18 +: 7]);
+      mul_lo_q[n] <= 54'(mul_pp_q[n][0]) + (54'(mul_pp_q[n][1]) << 18);
+      mul_hi_q[n] <= 54'(mul_pp_q[n][2]) + (54'(mul_pp_q[n][3]) << 18);
+      mul_q[n]    <= ColWidth'(mul_lo_q[n]) + (ColWidth'(mul_hi_q[n]) << 18);
+    end
   end
 
   always_ff @(posedge clk_i) begin
@@ -280,45 +309,40 @@ module kpa_blur #(
     // c2
     for (int j = 0; j < 6; j++) col_q[j] <= unpack_row(c1_word_q[PackWidth*j +: PackWidth]);
     col_q[6] <= c1_new_q;
-    // c3
-    c3_centre_q <= ColWidth'(col_q[3]) * ColWidth'(Coef3);
-    for (int k = 1; k <= 3; k++)
-      c3_pair_q[k] <= PairWidth'(col_q[3+k]) + PairWidth'(col_q[3-k]);
-    // c4, c5
-    c4_keep_q <= ColWidth'(round_keep(64'(c3_centre_q)));
-    c4_inc_q  <= ColWidth'(round_inc(64'(c3_centre_q)));
+    // c3 .. c5: pairs
     for (int k = 1; k <= 3; k++) begin
+      c3_pair_q[k]  <= PairWidth'(col_q[3+k]) + PairWidth'(col_q[3-k]);
       c4_pkeep_q[k] <= PairWidth'(round_keep(64'(c3_pair_q[k])));
       c4_pinc_q[k]  <= PairWidth'(round_inc(64'(c3_pair_q[k])));
       c5_pair_q[k]  <= c4_pkeep_q[k] + c4_pinc_q[k];
     end
-    c5_s_q <= c4_keep_q + c4_inc_q;
     // pairs 2 and 3 wait for their products
     pair2_q[6] <= c5_pair_q[2];
     pair3_q[6] <= c5_pair_q[3];
     for (int t = 7; t <= 8; t++) pair2_q[t] <= pair2_q[t-1];
     for (int t = 7; t <= 11; t++) pair3_q[t] <= pair3_q[t-1];
-    // c6 .. c9: tap pair_1
-    c6_s_q     <= c5_s_q;
-    c6_prod_q  <= ColWidth'(c5_pair_q[1]) * ColWidth'(Coef4);
-    c7_sum_q   <= (ColWidth + 1)'(c6_s_q) + (ColWidth + 1)'(c6_prod_q);
-    c8_keep_q  <= ColWidth'(round_keep(64'(c7_sum_q[ColWidth-1:0])));
-    c8_inc_q   <= ColWidth'(round_inc(64'(c7_sum_q[ColWidth-1:0])));
-    c9_s_q     <= c8_keep_q + c8_inc_q;
-    c9_prod_q  <= ColWidth'(pair2_q[8]) * ColWidth'(Coef5);
-    // c10 .. c12: tap pair_2
-    c10_sum_q  <= (ColWidth + 1)'(c9_s_q) + (ColWidth + 1)'(c9_prod_q);
-    c11_keep_q <= ColWidth'(round_keep(64'(c10_sum_q[ColWidth-1:0])));
-    c11_inc_q  <= ColWidth'(round_inc(64'(c10_sum_q[ColWidth-1:0])));
-    c12_s_q    <= c11_keep_q + c11_inc_q;
-    c12_prod_q <= ColWidth'(pair3_q[11]) * ColWidth'(Coef6);
-    // c13 .. c15: tap pair_3
-    c13_sum_q  <= (ColWidth + 1)'(c12_s_q) + (ColWidth + 1)'(c12_prod_q);
-    c14_keep_q <= ColWidth'(round_keep(64'(c13_sum_q[ColWidth-1:0])));
-    c14_inc_q  <= ColWidth'(round_inc(64'(c13_sum_q[ColWidth-1:0])));
-    c15_s_q    <= c14_keep_q + c14_inc_q;
-    // c16: q = s >> 54 rounded half to even; s < 2^62 so q <= 256
-    pix_q <= round_u8(c15_s_q);
+    // c6, c7: s = fl(centre product), waits at c8 for product 1
+    c6_keep_q  <= ColWidth'(round_keep(64'(mul_q[0])));
+    c6_inc_q   <= ColWidth'(round_inc(64'(mul_q[0])));
+    c7_s_q     <= c6_keep_q + c6_inc_q;
+    c8_s_q     <= c7_s_q;
+    // c9 .. c11: tap pair_1
+    c9_sum_q   <= (ColWidth + 1)'(c8_s_q) + (ColWidth + 1)'(mul_q[1]);
+    c10_keep_q <= ColWidth'(round_keep(64'(c9_sum_q[ColWidth-1:0])));
+    c10_inc_q  <= ColWidth'(round_inc(64'(c9_sum_q[ColWidth-1:0])));
+    c11_s_q    <= c10_keep_q + c10_inc_q;
+    // c12 .. c14: tap pair_2
+    c12_sum_q  <= (ColWidth + 1)'(c11_s_q) + (ColWidth + 1)'(mul_q[2]);
+    c13_keep_q <= ColWidth'(round_keep(64'(c12_sum_q[ColWidth-1:0])));
+    c13_inc_q  <= ColWidth'(round_inc(64'(c12_sum_q[ColWidth-1:0])));
+    c14_s_q    <= c13_keep_q + c13_inc_q;
+    // c15 .. c17: tap pair_3
+    c15_sum_q  <= (ColWidth + 1)'(c14_s_q) + (ColWidth + 1)'(mul_q[3]);
+    c16_keep_q <= ColWidth'(round_keep(64'(c15_sum_q[ColWidth-1:0])));
+    c16_inc_q  <= ColWidth'(round_inc(64'(c15_sum_q[ColWidth-1:0])));
+    c17_s_q    <= c16_keep_q + c16_inc_q;
+    // c18: q = s >> 54 rounded half to even; s < 2^62 so q <= 256
+    pix_q <= round_u8(c17_s_q);
   end
 
   function automatic logic [7:0] round_u8(input logic [ColWidth-1:0] s);
@@ -375,7 +399,7 @@ module kpa_blur #(
   end
   a_row_sum_bound: assert property (@(posedge clk_i) disable iff (!rst_ni) row_carry == '0);
   a_col_sum_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      !c7_sum_q[ColWidth] && !c10_sum_q[ColWidth] && !c13_sum_q[ColWidth]);
+      !c9_sum_q[ColWidth] && !c12_sum_q[ColWidth] && !c15_sum_q[ColWidth]);
   // Storing a row value as 28 bits is exact.
   a_pack_exact: assert property (@(posedge clk_i) disable iff (!rst_ni)
       l_valid_q |-> unpack_row(pack_row(l_new_q)) == l_new_q);

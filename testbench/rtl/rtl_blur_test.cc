@@ -32,7 +32,7 @@ char** g_argv = nullptr;
 
 constexpr int kMaxWidth = KPA_RTL_BLUR_MAX_WIDTH;
 // Cycles from a pixel on pix_i to the output it completes (kpa_blur.sv, OutLatency).
-constexpr uint64_t kLatency = 39;
+constexpr uint64_t kLatency = 42;
 constexpr int kRadius = hls::kBlurRadius;
 
 struct Output {
