@@ -57,6 +57,8 @@ module kpa_blur #(
   localparam int unsigned PackWidth  = 28;  // a row value as 4-bit shift + 24-bit mantissa
   localparam int unsigned PairWidth  = 36;  // r_k + r_-k
   localparam int unsigned ColWidth   = 62;  // column products and sums, grid 2^-54
+  localparam int unsigned RowMinLen  = 24;  // bits of a non-zero row value or pair, at least
+  localparam int unsigned ColMinLen  = 47;  // bits of a non-zero column value, at least
   localparam int unsigned RowStages  = 22;  // window (stage 0) to r_6 (stage 22)
   localparam int unsigned ColStages  = 18;  // after the RAM read to the output register
   localparam int unsigned OutLatency = 42;  // pixel on pix_i to its output on out_*_o
@@ -77,30 +79,40 @@ module kpa_blur #(
   // from the leading one of v down; low marks the bits below the 24 kept ones, half the
   // highest of them, unit the lowest kept bit. No shifter: the masks come from the smear. A
   // carry out of the top in the sum keeps the value exact (it is then 2^len).
-  function automatic logic [63:0] smear_of(input logic [63:0] v);
+  //
+  // min_len: every value rounded is 0 or has at least min_len bits (asserted), since every
+  // non-zero term is at least F_0 = 9416625 > 2^23 on the row grid and at least F_0^2 > 2^46
+  // on the column grid. The smear below bit min_len-1 is then "v != 0", so the leading-one
+  // search spans only the top bits (12 for row values, 16 for column values).
+  function automatic logic [63:0] smear_of(input logic [63:0] v, input int unsigned min_len);
     logic [63:0] m;
-    m = v;
+    m = v >> (min_len - 1);
     m = m | (m >> 1);
     m = m | (m >> 2);
     m = m | (m >> 4);
     m = m | (m >> 8);
     m = m | (m >> 16);
     m = m | (m >> 32);
-    smear_of = m;
+    smear_of = (m << (min_len - 1)) | ((m != '0) ? ((64'd1 << (min_len - 1)) - 64'd1) : '0);
   endfunction
 
-  function automatic logic [63:0] round_keep(input logic [63:0] v);
-    round_keep = v & ~(smear_of(v) >> 24);
+  function automatic logic [63:0] round_keep(input logic [63:0] v, input int unsigned min_len);
+    round_keep = v & ~(smear_of(v, min_len) >> 24);
   endfunction
 
-  function automatic logic [63:0] round_inc(input logic [63:0] v);
+  function automatic logic [63:0] round_inc(input logic [63:0] v, input int unsigned min_len);
     logic [63:0] smear, low, half, unit;
-    smear = smear_of(v);
+    smear = smear_of(v, min_len);
     low   = smear >> 24;
     half  = low & ~(low >> 1);
     unit  = (smear >> 23) & ~low;
     if ((|(v & half)) && ((|(v & (low >> 1))) || (|(v & unit)))) round_inc = unit;
     else round_inc = '0;
+  endfunction
+
+  // v is 0 or has at least min_len bits (the precondition of smear_of).
+  function automatic logic in_range(input logic [63:0] v, input int unsigned min_len);
+    in_range = (v == '0) || ((v >> (min_len - 1)) != '0);
   endfunction
 
   // A row value (at most 24 significant bits, below 2^35) as {shift, mantissa}, exactly.
@@ -185,12 +197,12 @@ module kpa_blur #(
       pp_hi_q[i] <= 15'(win_q[3*i-1][8*i +: 8]) * 15'(Coefs[CoefWidth*i+18 +: 7]);
     end
     for (int i = 0; i < 7; i++) prod_q[i] <= 33'(pp_lo_q[i]) + (33'(pp_hi_q[i]) << 18);
-    keep_q[0] <= RowWidth'(round_keep(64'(prod_q[0])));
-    inc_q[0]  <= RowWidth'(round_inc(64'(prod_q[0])));
+    keep_q[0] <= RowWidth'(round_keep(64'(prod_q[0]), RowMinLen));
+    inc_q[0]  <= RowWidth'(round_inc(64'(prod_q[0]), RowMinLen));
     for (int i = 1; i < 7; i++) begin
       sum_q[i]  <= (RowWidth + 1)'(row_q[i-1]) + (RowWidth + 1)'(prod_q[i]);
-      keep_q[i] <= RowWidth'(round_keep(64'(sum_q[i][RowWidth-1:0])));
-      inc_q[i]  <= RowWidth'(round_inc(64'(sum_q[i][RowWidth-1:0])));
+      keep_q[i] <= RowWidth'(round_keep(64'(sum_q[i][RowWidth-1:0]), RowMinLen));
+      inc_q[i]  <= RowWidth'(round_inc(64'(sum_q[i][RowWidth-1:0]), RowMinLen));
     end
     for (int i = 0; i < 7; i++) row_q[i] <= keep_q[i] + inc_q[i];
   end
@@ -312,8 +324,8 @@ module kpa_blur #(
     // c3 .. c5: pairs
     for (int k = 1; k <= 3; k++) begin
       c3_pair_q[k]  <= PairWidth'(col_q[3+k]) + PairWidth'(col_q[3-k]);
-      c4_pkeep_q[k] <= PairWidth'(round_keep(64'(c3_pair_q[k])));
-      c4_pinc_q[k]  <= PairWidth'(round_inc(64'(c3_pair_q[k])));
+      c4_pkeep_q[k] <= PairWidth'(round_keep(64'(c3_pair_q[k]), RowMinLen));
+      c4_pinc_q[k]  <= PairWidth'(round_inc(64'(c3_pair_q[k]), RowMinLen));
       c5_pair_q[k]  <= c4_pkeep_q[k] + c4_pinc_q[k];
     end
     // pairs 2 and 3 wait for their products
@@ -322,24 +334,24 @@ module kpa_blur #(
     for (int t = 7; t <= 8; t++) pair2_q[t] <= pair2_q[t-1];
     for (int t = 7; t <= 11; t++) pair3_q[t] <= pair3_q[t-1];
     // c6, c7: s = fl(centre product), waits at c8 for product 1
-    c6_keep_q  <= ColWidth'(round_keep(64'(mul_q[0])));
-    c6_inc_q   <= ColWidth'(round_inc(64'(mul_q[0])));
+    c6_keep_q  <= ColWidth'(round_keep(64'(mul_q[0]), ColMinLen));
+    c6_inc_q   <= ColWidth'(round_inc(64'(mul_q[0]), ColMinLen));
     c7_s_q     <= c6_keep_q + c6_inc_q;
     c8_s_q     <= c7_s_q;
     // c9 .. c11: tap pair_1
     c9_sum_q   <= (ColWidth + 1)'(c8_s_q) + (ColWidth + 1)'(mul_q[1]);
-    c10_keep_q <= ColWidth'(round_keep(64'(c9_sum_q[ColWidth-1:0])));
-    c10_inc_q  <= ColWidth'(round_inc(64'(c9_sum_q[ColWidth-1:0])));
+    c10_keep_q <= ColWidth'(round_keep(64'(c9_sum_q[ColWidth-1:0]), ColMinLen));
+    c10_inc_q  <= ColWidth'(round_inc(64'(c9_sum_q[ColWidth-1:0]), ColMinLen));
     c11_s_q    <= c10_keep_q + c10_inc_q;
     // c12 .. c14: tap pair_2
     c12_sum_q  <= (ColWidth + 1)'(c11_s_q) + (ColWidth + 1)'(mul_q[2]);
-    c13_keep_q <= ColWidth'(round_keep(64'(c12_sum_q[ColWidth-1:0])));
-    c13_inc_q  <= ColWidth'(round_inc(64'(c12_sum_q[ColWidth-1:0])));
+    c13_keep_q <= ColWidth'(round_keep(64'(c12_sum_q[ColWidth-1:0]), ColMinLen));
+    c13_inc_q  <= ColWidth'(round_inc(64'(c12_sum_q[ColWidth-1:0]), ColMinLen));
     c14_s_q    <= c13_keep_q + c13_inc_q;
     // c15 .. c17: tap pair_3
     c15_sum_q  <= (ColWidth + 1)'(c14_s_q) + (ColWidth + 1)'(mul_q[3]);
-    c16_keep_q <= ColWidth'(round_keep(64'(c15_sum_q[ColWidth-1:0])));
-    c16_inc_q  <= ColWidth'(round_inc(64'(c15_sum_q[ColWidth-1:0])));
+    c16_keep_q <= ColWidth'(round_keep(64'(c15_sum_q[ColWidth-1:0]), ColMinLen));
+    c16_inc_q  <= ColWidth'(round_inc(64'(c15_sum_q[ColWidth-1:0]), ColMinLen));
     c17_s_q    <= c16_keep_q + c16_inc_q;
     // c18: q = s >> 54 rounded half to even; s < 2^62 so q <= 256
     pix_q <= round_u8(c17_s_q);
@@ -400,6 +412,24 @@ module kpa_blur #(
   a_row_sum_bound: assert property (@(posedge clk_i) disable iff (!rst_ni) row_carry == '0);
   a_col_sum_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       !c9_sum_q[ColWidth] && !c12_sum_q[ColWidth] && !c15_sum_q[ColWidth]);
+  // Every value rounded is 0 or has at least its min_len bits (see smear_of).
+  logic row_in_range, col_in_range;
+  always_comb begin
+    row_in_range = !rv_q[2] || in_range(64'(prod_q[0]), RowMinLen);
+    for (int i = 1; i < 7; i++) begin
+      if (rv_q[3*i+2] && !in_range(64'(sum_q[i]), RowMinLen)) row_in_range = 1'b0;
+    end
+    col_in_range = 1'b1;
+    for (int k = 1; k <= 3; k++) begin
+      if (cv_q[3] && !in_range(64'(c3_pair_q[k]), RowMinLen)) col_in_range = 1'b0;
+    end
+    if (cv_q[5] && !in_range(64'(mul_q[0]), ColMinLen)) col_in_range = 1'b0;
+    if (cv_q[9] && !in_range(64'(c9_sum_q), ColMinLen)) col_in_range = 1'b0;
+    if (cv_q[12] && !in_range(64'(c12_sum_q), ColMinLen)) col_in_range = 1'b0;
+    if (cv_q[15] && !in_range(64'(c15_sum_q), ColMinLen)) col_in_range = 1'b0;
+  end
+  a_row_min_len: assert property (@(posedge clk_i) disable iff (!rst_ni) row_in_range);
+  a_col_min_len: assert property (@(posedge clk_i) disable iff (!rst_ni) col_in_range);
   // Storing a row value as 28 bits is exact.
   a_pack_exact: assert property (@(posedge clk_i) disable iff (!rst_ni)
       l_valid_q |-> unpack_row(pack_row(l_new_q)) == l_new_q);

@@ -271,6 +271,18 @@ TEST(RtlBlur, WhiteLevel) {
   EXPECT_LE(kernel_sum, uint64_t(1) << 27);
 }
 
+// Black with isolated pixels of 1, 2 and 255: the smallest non-zero row and column values
+// (a single pixel of 1 under the outermost taps), on which the leading-one search's bound
+// rests (kpa_blur.sv, smear_of).
+TEST(RtlBlur, ImpulsesOnBlack) {
+  cv::Mat level = cv::Mat::zeros(60, 80, CV_8U);
+  std::mt19937_64 rng(13);
+  std::uniform_int_distribution<int> col(0, level.cols - 1), row(0, level.rows - 1);
+  for (int i = 0; i < 30; ++i)
+    level.at<uint8_t>(row(rng), col(rng)) = uint8_t(i % 3 == 2 ? 255 : 1 + i % 3);
+  ExpectExact(level, Traffic{14, 0.6}, "impulses 80x60");
+}
+
 TEST(RtlBlur, RandomNoise) {
   ExpectExact(testutil::RandomNoise(201, 149, 11), Traffic{8, 0.9}, "noise 201x149");
   ExpectExact(testutil::RandomNoise(700, 23, 12), Traffic{9, 1.0}, "noise 700x23 (MaxWidth)");
