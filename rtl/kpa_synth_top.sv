@@ -3,12 +3,15 @@
 // The run-time ports of kpa_detect (sizes, levels, threshold, features, capacity: 329 bits)
 // are loaded through a byte-wide shift register here, standing in for the AXI4-Lite register
 // file, so that the design fits the pins of a real package; the observation outputs are left
-// unused and are removed by synthesis. The figures of docs/results/fpga.md are this top's.
-// Not used in simulation.
+// unused and are removed by synthesis. The figures of docs/results/fpga.md are this top's, at
+// the default parameters; `scripts/fpga-report --quick` sets smaller ones. Not used in
+// simulation.
 module kpa_synth_top #(
+  parameter int unsigned MaxWidth  = 1920,
+  parameter int unsigned MaxHeight = 1080,
+  parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,
   localparam int unsigned CoordWidth = 11,
-  localparam int unsigned MaxLevels = 8,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
   localparam int unsigned CfgBits = 4 + 8 + 2 * MaxLevels * CoordWidth + MaxLevels * 16 +
                                     CountWidth,
@@ -59,7 +62,12 @@ module kpa_synth_top #(
   logic [MaxLevels*8-1:0]          lvl_pix;
   logic [MaxLevels*30-1:0]         cand_data;
 
-  kpa_detect #(.CandDepth(CandDepth)) u_detect (
+  kpa_detect #(
+    .MaxWidth (MaxWidth),
+    .MaxHeight(MaxHeight),
+    .MaxLevels(MaxLevels),
+    .CandDepth(CandDepth)
+  ) u_detect (
     .clk_i,
     .rst_ni,
     .s_axis_tvalid_i,
