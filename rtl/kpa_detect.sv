@@ -15,9 +15,10 @@
 // the level sizes (kpa_resize_dda); after a size change the next frame waits ~22 cycles.
 //
 // Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
-// pixel: a flush of FlushCycles, the 257-cycle histogram scan, MaxLevels cycles to sum the
-// record count, then one cycle per stored candidate of the enabled levels plus one per level
-// while the records leave (longer only when the output is back-pressured). The next start of frame waits (tready low) until then.
+// pixel: a flush of FlushCycles, the 258-cycle histogram scan, MaxLevels cycles to sum the
+// record count, then one cycle per stored candidate of the enabled levels plus two per level
+// while the records leave (longer only when the output is back-pressured). The next start of
+// frame waits (tready low) until then.
 // A malformed frame (short or long line, early start of frame) sets a sticky error bit, is
 // aborted and cleared (flush and scan, no output), and the block takes the next frame.
 module kpa_detect #(
@@ -73,7 +74,8 @@ module kpa_detect #(
   output logic [MaxLevels*RecWidth-1:0]    cand_data_o      // {score, y, x}
 );
 
-  localparam int unsigned FlushCycles = 40;  // > video_in + 7 downscalers + kpa_fast latency
+  // Longer than the pixel path: video_in (2) + 7 downscalers (6 each) + kpa_fast (12) = 56.
+  localparam int unsigned FlushCycles = 60;
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).
   function automatic int unsigned level_max(int unsigned extent, int unsigned k);
@@ -332,22 +334,30 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   logic [2:0]            em_lvl_q;
   logic                  em_end_q;      // all levels read
+  logic [CountWidth-1:0] em_cnt_q;      // sel_count[em_lvl_q], registered
+  logic                  em_cnt_ok_q;   // em_cnt_q belongs to em_lvl_q
+  logic                  em_more;       // candidates left to read on this level
   logic                  em_issue;
-  logic                  rd_valid_q;
+  logic                  rd_valid_q;    // a candidate memory returns a record
   logic [2:0]            rd_lvl_q;
+  logic                  rec_valid_q;   // rec_q holds that record, registered
+  logic [2:0]            rec_lvl_q;
+  logic [RecWidth-1:0]   rec_q;
+  logic [7:0]            rec_cutoff_q;  // cut-off and keep-none of rec_lvl_q
+  logic                  rec_none_q;
   logic [UsageWidth-1:0] fifo_usage;
   logic [31:0]           total_kept_q;
   logic [31:0]           pushed_q;
+  logic [31:0]           pushed1_q;     // pushed_q + 1
   logic                  push, push_ready;
-  logic [RecWidth-1:0]   rd_rec;
   logic [63:0]           push_data;
   logic                  fifo_max_en;
   logic [UsageWidth-1:0] fifo_max_q;
 
-
-  assign em_issue = (state_q == StEmit) && !em_end_q &&
-                    (em_idx_q < sel_count[em_lvl_q]) &&
-                    (32'(fifo_usage) + 32'(rd_valid_q) < 32'(OutDepth));
+  // Two records may be in flight between the read and the FIFO (rd_valid_q, rec_valid_q).
+  assign em_more  = em_cnt_ok_q && (em_idx_q < em_cnt_q);
+  assign em_issue = (state_q == StEmit) && !em_end_q && em_more &&
+                    (32'(fifo_usage) + 32'(rd_valid_q) + 32'(rec_valid_q) < 32'(OutDepth));
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_rd
     assign sel_rd_en[k] = em_issue && (em_lvl_q == 3'(k));
@@ -358,19 +368,28 @@ module kpa_detect #(
       em_lvl_q     <= '0;
       em_idx_q     <= '0;
       em_end_q     <= 1'b0;
+      em_cnt_ok_q  <= 1'b0;
       rd_valid_q   <= 1'b0;
       rd_lvl_q     <= '0;
+      rec_valid_q  <= 1'b0;
+      rec_lvl_q    <= '0;
       total_kept_q <= '0;
       pushed_q     <= '0;
+      pushed1_q    <= 32'd1;
       sum_idx_q    <= '0;
     end else begin
-      rd_valid_q <= em_issue;
-      rd_lvl_q   <= em_lvl_q;
+      rd_valid_q  <= em_issue;
+      rd_lvl_q    <= em_lvl_q;
+      rec_valid_q <= rd_valid_q;
+      rec_lvl_q   <= rd_lvl_q;
+      em_cnt_ok_q <= 1'b1;
       if (state_q == StScan) begin
-        em_lvl_q <= '0;
-        em_idx_q <= '0;
-        em_end_q <= 1'b0;
+        em_lvl_q     <= '0;
+        em_idx_q     <= '0;
+        em_end_q     <= 1'b0;
+        em_cnt_ok_q  <= 1'b0;
         pushed_q     <= '0;
+        pushed1_q    <= 32'd1;
         total_kept_q <= '0;
         sum_idx_q    <= '0;
       end else if (state_q == StSum) begin
@@ -379,30 +398,42 @@ module kpa_detect #(
       end else if (state_q == StEmit) begin
         if (em_issue) begin
           em_idx_q <= em_idx_q + 1'b1;
-        end else if (!em_end_q && em_idx_q >= sel_count[em_lvl_q]) begin
+        end else if (!em_end_q && em_cnt_ok_q && !em_more) begin
           em_idx_q <= '0;
-          if ({1'b0, em_lvl_q} == levels_i - 1'b1) em_end_q <= 1'b1;
-          else em_lvl_q <= em_lvl_q + 1'b1;
+          if ({1'b0, em_lvl_q} == levels_i - 1'b1) begin
+            em_end_q <= 1'b1;
+          end else begin
+            em_lvl_q    <= em_lvl_q + 1'b1;
+            em_cnt_ok_q <= 1'b0;
+          end
         end
-        if (push) pushed_q <= pushed_q + 1'b1;
+        if (push) begin
+          pushed_q  <= pushed_q + 1'b1;
+          pushed1_q <= pushed1_q + 1'b1;
+        end
       end
     end
   end
 
-  assign rd_rec    = sel_rd_data[rd_lvl_q];
-  assign push      = rd_valid_q && !sel_keep_none[rd_lvl_q] &&
-                     (rd_rec[2*CoordWidth +: 8] >= sel_cutoff[rd_lvl_q]);
-  assign push_data = {16'd0, rd_rec[2*CoordWidth +: 8], 5'd0, rd_lvl_q,
-                      5'd0, rd_rec[CoordWidth +: CoordWidth],
-                      5'd0, rd_rec[0 +: CoordWidth]};
-  assign em_done   = em_end_q && !rd_valid_q && (fifo_usage == '0);
+  always_ff @(posedge clk_i) begin
+    em_cnt_q     <= sel_count[em_lvl_q];
+    rec_q        <= sel_rd_data[rd_lvl_q];
+    rec_cutoff_q <= sel_cutoff[rd_lvl_q];
+    rec_none_q   <= sel_keep_none[rd_lvl_q];
+  end
+
+  assign push      = rec_valid_q && !rec_none_q && (rec_q[2*CoordWidth +: 8] >= rec_cutoff_q);
+  assign push_data = {16'd0, rec_q[2*CoordWidth +: 8], 5'd0, rec_lvl_q,
+                      5'd0, rec_q[CoordWidth +: CoordWidth],
+                      5'd0, rec_q[0 +: CoordWidth]};
+  assign em_done   = em_end_q && !rd_valid_q && !rec_valid_q && (fifo_usage == '0);
 
   kpa_fifo #(.Width(65), .Depth(OutDepth), .CreditOnly(1'b1)) u_out_fifo (
     .clk_i,
     .rst_ni,
     .in_valid_i (push),
     .in_ready_o (push_ready),
-    .in_data_i  ({pushed_q + 1 == total_kept_q, push_data}),
+    .in_data_i  ({pushed1_q == total_kept_q, push_data}),
     .out_valid_o(m_axis_tvalid_o),
     .out_ready_i(m_axis_tready_i),
     .out_data_o ({m_axis_tlast_o, m_axis_tdata_o}),

@@ -9,7 +9,11 @@
 // previous source row's value. Each source column or row completes at most one destination
 // column or row (S/D > 1), so the output rate never exceeds the input rate.
 //
-// Latency 2 cycles, throughput one pixel a cycle. ready_o is low for about 20 cycles after
+// Both passes are computed as a * 256 + (b - a) * w (the same integers, one multiplier each),
+// pipelined: difference, product, sum, each in its own cycle, and the line buffer's output is
+// registered before use.
+//
+// Latency 6 cycles, throughput one pixel a cycle. ready_o is low for about 25 cycles after
 // the sizes change (tap set-up).
 module kpa_downscale #(
   parameter int unsigned MaxDstWidth = 1600,
@@ -99,57 +103,97 @@ module kpa_downscale #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Horizontal pass (Q8, exact in 16 bits).
+  // Horizontal pass (Q8, exact in 16 bits): h = prev * 256 + (pix - prev) * w.
+  // Stage 1 difference, stage 2 product, stage 3 sum (h_q).
   // ------------------------------------------------------------------------------------------
-  logic [15:0] hval, hw_b, hw_a;  // weights of the current and the previous column
-  assign hw_b = {7'd0, hw};
-  assign hw_a = 16'd256 - hw_b;
-  assign hval = {8'd0, prev_q} * hw_a + {8'd0, in_pix_i} * hw_b;
-
-  logic                   h_valid_q;
+  logic                   s1_valid_q, s2_valid_q, s3_valid_q, s4_valid_q, s5_valid_q;
+  logic signed [8:0]      hd1_q;           // pix - prev
+  logic [7:0]             hprev1_q, hprev2_q;
+  logic [8:0]             hw1_q;
+  logic signed [18:0]     hp2_q;           // (pix - prev) * w
+  logic [DstColWidth-1:0] idx1_q, idx2_q, idx3_q;
+  logic                   vemit1_q, vemit2_q, vemit3_q, vemit4_q, vemit5_q;
+  logic [8:0]             vw1_q, vw2_q, vw3_q, vw4_q;
   logic [15:0]            h_q;
-  logic [DstColWidth-1:0] h_idx_q;
-  logic                   h_vemit_q;
-  logic [8:0]             h_vw_q;
+  logic [15:0]            lb_rdata, lb2_q, lb3_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) h_valid_q <= 1'b0;
-    else h_valid_q <= hemit && !start_i;
+    if (!rst_ni) begin
+      s1_valid_q <= 1'b0;
+      s2_valid_q <= 1'b0;
+      s3_valid_q <= 1'b0;
+      s4_valid_q <= 1'b0;
+      s5_valid_q <= 1'b0;
+    end else begin
+      s1_valid_q <= hemit && !start_i;
+      s2_valid_q <= s1_valid_q;
+      s3_valid_q <= s2_valid_q;
+      s4_valid_q <= s3_valid_q;
+      s5_valid_q <= s4_valid_q;
+    end
   end
 
   always_ff @(posedge clk_i) begin
-    h_q       <= hval;
-    h_idx_q   <= hidx_q;
-    h_vemit_q <= vemit_row;
-    h_vw_q    <= vw;
+    hd1_q    <= $signed({1'b0, in_pix_i}) - $signed({1'b0, prev_q});
+    hprev1_q <= prev_q;
+    hw1_q    <= hw;
+    idx1_q   <= hidx_q;
+    vemit1_q <= vemit_row;
+    vw1_q    <= vw;
+
+    hp2_q    <= 19'(hd1_q) * $signed({10'd0, hw1_q});
+    hprev2_q <= hprev1_q;
+    idx2_q   <= idx1_q;
+    vemit2_q <= vemit1_q;
+    vw2_q    <= vw1_q;
+    lb2_q    <= lb_rdata;  // read with hemit: the previous source row's value of this column
+
+    h_q      <= 16'($signed({3'd0, hprev2_q, 8'd0}) + hp2_q);
+    idx3_q   <= idx2_q;
+    vemit3_q <= vemit2_q;
+    vw3_q    <= vw2_q;
+    lb3_q    <= lb2_q;
   end
 
   // ------------------------------------------------------------------------------------------
-  // Vertical pass: line buffer of the previous source row's horizontal values.
+  // Vertical pass: line buffer of the previous source row's horizontal values;
+  // v = lb * 256 + (h - lb) * w + 2^15, out = v >> 16. Stage 4 difference, stage 5 product,
+  // stage 6 sum and output.
   // ------------------------------------------------------------------------------------------
-  logic [15:0] lb_rdata;
-
   kpa_ram #(.Width(16), .Depth(MaxDstWidth)) u_line (
     .clk_i,
-    .we_i   (h_valid_q),
-    .waddr_i(h_idx_q),
+    .we_i   (s3_valid_q),
+    .waddr_i(idx3_q),
     .wdata_i(h_q),
     .re_i   (hemit),
     .raddr_i(hidx_q),
     .rdata_o(lb_rdata)
   );
 
-  logic [24:0] vval, vw_b, vw_a;  // weights of the current and the previous row
-  assign vw_b = {16'd0, h_vw_q};
-  assign vw_a = 25'd256 - vw_b;
-  assign vval = {9'd0, lb_rdata} * vw_a + {9'd0, h_q} * vw_b + 25'd32768;
+  logic signed [16:0] vd4_q;   // h - lb
+  logic [15:0]        lb4_q, lb5_q;
+  logic signed [25:0] vp5_q;   // (h - lb) * w
+  logic [25:0]        vval;
+
+  always_ff @(posedge clk_i) begin
+    vd4_q    <= $signed({1'b0, h_q}) - $signed({1'b0, lb3_q});
+    lb4_q    <= lb3_q;
+    vw4_q    <= vw3_q;
+    vemit4_q <= vemit3_q;
+
+    vp5_q    <= 26'(vd4_q) * $signed({17'd0, vw4_q});
+    lb5_q    <= lb4_q;
+    vemit5_q <= vemit4_q;
+  end
+
+  assign vval = 26'($signed({2'd0, lb5_q, 8'd0}) + vp5_q + 26'sd32768);
 
   logic       out_valid_q;
   logic [7:0] out_pix_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) out_valid_q <= 1'b0;
-    else out_valid_q <= h_valid_q && h_vemit_q;
+    else out_valid_q <= s5_valid_q && vemit5_q;
   end
 
   always_ff @(posedge clk_i) begin
@@ -157,7 +201,7 @@ module kpa_downscale #(
   end
 
   logic unused_vval;  // the low 16 bits are the rounded-away fraction
-  assign unused_vval = ^vval[15:0];
+  assign unused_vval = ^{vval[25:24], vval[15:0]};
 
   assign out_valid_o = out_valid_q;
   assign out_pix_o   = out_pix_q;
@@ -167,7 +211,7 @@ module kpa_downscale #(
   a_ready: assert property (@(posedge clk_i) disable iff (!rst_ni) in_valid_i |-> ready_o);
   // The rounded vertical value never exceeds 255 (weights sum to 256).
   a_vrange: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      h_valid_q && h_vemit_q |-> vval[24] == 1'b0);
+      s5_valid_q && vemit5_q |-> vval[25:24] == 2'b00);
   // Every destination column of a row is completed by the row's last source column.
   a_row_taps: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && last_col && !start_i |->

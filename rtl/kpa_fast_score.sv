@@ -7,7 +7,7 @@
 // for a non-corner or when in_mask_i (the pixel is inside the level's 3-pixel FAST margin) is
 // low.
 //
-// Fully pipelined: one pixel a cycle, latency 6. in_tag_i travels alongside, unchanged.
+// Fully pipelined: one pixel a cycle, latency 7. in_tag_i travels alongside, unchanged.
 module kpa_fast_score #(
   parameter int unsigned TagWidth = 1
 ) (
@@ -24,7 +24,7 @@ module kpa_fast_score #(
   output logic [TagWidth-1:0] out_tag_o
 );
 
-  localparam int unsigned Latency = 6;
+  localparam int unsigned Latency = 7;
 
   typedef logic signed [9:0] diff_t;  // -255..255
 
@@ -106,16 +106,24 @@ module kpa_fast_score #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Stage 6: score, corner test and margin mask.
+  // Stage 6: m = max(best bright arc, best dark arc); the score is m - 1.
   // ------------------------------------------------------------------------------------------
-  diff_t score6;
-  logic  corner6;
-  assign score6  = max2(a5_q, -b5_q) - diff_t'(1);
-  assign corner6 = (score6 >= diff_t'({2'b00, threshold_i})) && mask_q[Latency-2];
+  diff_t m6_q;
+  always_ff @(posedge clk_i) begin
+    m6_q <= max2(a5_q, -b5_q);
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Stage 7: corner test (m - 1 >= threshold, i.e. m > threshold) and margin mask.
+  // ------------------------------------------------------------------------------------------
+  logic [7:0] score7;
+  logic       corner7;
+  assign score7  = 8'(m6_q - diff_t'(1));
+  assign corner7 = (m6_q > diff_t'({2'b00, threshold_i})) && mask_q[Latency-2];
 
   logic [7:0] score_q;
   always_ff @(posedge clk_i) begin
-    score_q <= corner6 ? score6[7:0] : 8'd0;
+    score_q <= corner7 ? score7 : 8'd0;
   end
 
   assign out_valid_o = valid_q[Latency-1];

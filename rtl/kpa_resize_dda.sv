@@ -12,8 +12,13 @@
 // sample before it weighs 256 - weight_o.
 //
 // Set-up: when src_i or dst_i change (and after reset) a restoring divider computes
-// 128 S = Q D + R in 18 cycles; ready_o is low meanwhile. restart_i loads index 0, advance_i
-// moves to the next index; both take one cycle, so a tap can be used every cycle.
+// 128 S = Q D + R in 18 cycles, then the tap pipeline's state at index 0 is computed in two
+// more; ready_o is low meanwhile (22 cycles). restart_i loads index 0, advance_i moves to the
+// next index; both take one cycle, so a tap can be used every cycle.
+//
+// Timing: the tap pipeline runs two indices ahead: the DDA state of index d+2 (next_q), the
+// rounding bit of index d+1 (part_q), and the tap of index d (tap_q); each register is one
+// short carry chain from the one before, and all three move together.
 module kpa_resize_dda #(
   localparam int unsigned CoordWidth = 11
 ) (
@@ -41,6 +46,14 @@ module kpa_resize_dda #(
     logic [8:0]            weight;
   } tap_t;
 
+  // A DDA state with its rounding decided: s0 = floor(f) before the rounding carry.
+  typedef struct packed {
+    logic [PosWidth-9:0]   s0;
+    logic [7:0]            q0;    // 256 frac(f), truncated
+    logic                  up;    // round up (q0 + 1)
+    logic                  wrap;  // q0 + up = 256: the rounding carries into s
+  } part_t;
+
   // ------------------------------------------------------------------------------------------
   // Set-up divider: 128 S = Q D + R.
   // ------------------------------------------------------------------------------------------
@@ -67,43 +80,57 @@ module kpa_resize_dda #(
   // ------------------------------------------------------------------------------------------
   // DDA functions.
   // ------------------------------------------------------------------------------------------
-  function automatic dda_t step(dda_t v, logic [9:0] sp, logic [CoordWidth:0] sr,
-                                logic [CoordWidth-1:0] d);
-    dda_t                r;
-    logic [CoordWidth+1:0] rho2;
-    rho2 = {1'b0, v.rho} + {1'b0, sr};
-    r.pos = v.pos + PosWidth'(sp);
-    if (rho2 >= {2'b00, d}) begin
-      rho2  = rho2 - {2'b00, d};
-      r.pos = r.pos + 1'b1;
+  // The state of the next index: P + 256 S / D, as (pos, rho) with rho kept below D. Both
+  // outcomes of the one possible wrap of rho are formed at once (srd = sr - D, sp1 = sp + 1)
+  // and the sign of rho + srd picks one.
+  function automatic dda_t step(dda_t v, logic [9:0] sp, logic [9:0] sp1,
+                                logic [CoordWidth:0] sr, logic [CoordWidth+1:0] srd);
+    dda_t                  r;
+    logic [CoordWidth:0]   ra;
+    logic [CoordWidth+1:0] rb;
+    ra = v.rho + sr;
+    rb = {1'b0, v.rho} + srd;
+    if (!rb[CoordWidth+1]) begin  // rho + sr >= D
+      r.pos = v.pos + PosWidth'(sp1);
+      r.rho = rb[CoordWidth:0];
+    end else begin
+      r.pos = v.pos + PosWidth'(sp);
+      r.rho = ra;
     end
-    r.rho = rho2[CoordWidth:0];
     step = r;
   endfunction
 
-  function automatic tap_t derive(dda_t v, logic [CoordWidth-1:0] s_ext,
-                                  logic [CoordWidth-1:0] d);
-    tap_t                  t;
-    logic [PosWidth-9:0]   s;      // floor(f), one bit wider than a coordinate
-    logic [8:0]            q;
-    logic                  up;
+  // Rounding of 256 frac(f) to nearest, ties to even: up when 2 rho > D, or = D and odd.
+  function automatic part_t derive1(dda_t v, logic [CoordWidth-1:0] d);
+    part_t                 p;
     logic [CoordWidth+1:0] rho2;
-    rho2 = {v.rho, 1'b0};
-    up   = (rho2 > {2'b00, d}) || ((rho2 == {2'b00, d}) && v.pos[0]);
-    q    = {1'b0, v.pos[7:0]} + 9'(up);
-    s    = v.pos[PosWidth-1:8];
-    if (q == 9'd256) begin
-      s = s + 1'b1;
-      q = 9'd0;
-    end
-    if (s >= (PosWidth-8)'(s_ext - 1'b1)) begin
-      t.trigger = s_ext - 1'b1;
+    rho2   = {v.rho, 1'b0};
+    p.up   = (rho2 > {2'b00, d}) || ((rho2 == {2'b00, d}) && v.pos[0]);
+    p.q0   = v.pos[7:0];
+    p.s0   = v.pos[PosWidth-1:8];
+    p.wrap = p.up && (v.pos[7:0] == 8'hff);
+    derive1 = p;
+  endfunction
+
+  // The tap: s = s0 + wrap, q = q0 + up (0 on a wrap); s >= S-1 clamps to (S-1, 256), else
+  // (s+1, q). ge1 = s0 >= S-1 and ge2 = s0 >= S-2 decide the clamp without forming s first.
+  function automatic tap_t derive2(part_t p, logic [CoordWidth-1:0] s_m1,
+                                   logic [CoordWidth:0] s_m1_w, logic [CoordWidth:0] s_m2_w,
+                                   logic s_lt2);
+    tap_t                t;
+    logic                ge1, ge2;
+    logic [PosWidth-8:0] s0w;
+    s0w = {1'b0, p.s0};
+    ge1 = (s0w >= (PosWidth-7)'(s_m1_w));
+    ge2 = s_lt2 || (s0w >= (PosWidth-7)'(s_m2_w));
+    if (p.wrap ? ge2 : ge1) begin
+      t.trigger = s_m1;
       t.weight  = 9'd256;
     end else begin
-      t.trigger = CoordWidth'(s + 1'b1);
-      t.weight  = q;
+      t.trigger = CoordWidth'(p.s0 + (p.wrap ? (PosWidth-8)'(2) : (PosWidth-8)'(1)));
+      t.weight  = p.wrap ? 9'd0 : {1'b0, p.q0} + 9'(p.up);
     end
-    derive = t;
+    derive2 = t;
   endfunction
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -150,36 +177,81 @@ module kpa_resize_dda #(
   assign two_r = {div_rem_q, 1'b0};
   assign carry = (two_r >= {2'b00, dst_q});
 
+  logic [CoordWidth:0] rho_step;
+  assign rho_step = carry ? (CoordWidth + 1)'(two_r - {2'b00, dst_q}) : two_r[CoordWidth:0];
+
+  // Constants of the tap pipeline: steps, S-1, S-2 (s_lt2: S < 2, no S-2).
+  logic [9:0]            step_pos1_q;
+  logic [CoordWidth+1:0] step_rhod_q;   // step_rho - D, negative
+  logic [CoordWidth-1:0] s_m1_q;
+  logic [CoordWidth:0]   s_m1_w_q, s_m2_w_q;
+  logic                  s_lt2_q;
+
   always_ff @(posedge clk_i) begin
     if (!div_busy_q && !const_ok_q && !changed) begin
       step_pos_q     <= {div_quo_q[8:0], carry};
-      step_rho_q     <= carry ? (CoordWidth + 1)'(two_r - {2'b00, dst_q}) : two_r[CoordWidth:0];
+      step_pos1_q    <= {div_quo_q[8:0], carry} + 10'd1;
+      step_rho_q     <= rho_step;
+      step_rhod_q    <= {1'b0, rho_step} - {2'b00, dst_q};
       init_dda_q.pos <= PosWidth'(div_quo_q) - PosWidth'(128);
       init_dda_q.rho <= div_rem_q;
+      s_m1_q         <= src_q - 1'b1;
+      s_m1_w_q       <= {1'b0, src_q} - 1'b1;
+      s_m2_w_q       <= {1'b0, src_q} - (CoordWidth + 1)'(2);
+      s_lt2_q        <= (src_q < CoordWidth'(2));
     end
   end
 
-  // Ready one cycle after the constants are written (tap 0 below derives from them).
+  // Index 0 of the tap pipeline, in two steps once the constants are written: init_part_q and
+  // init_next_q first hold index 0's rounding and index 1's state, then index 1's and index 2's,
+  // while init_tap_q takes index 0's tap.
+  logic [1:0] init_ph_q;  // 0: constants written, 1: first step done, 2: ready
+  tap_t       init_tap_q;
+  part_t      init_part_q;
+  dda_t       init_next_q, init_src;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) init_ph_q <= '0;
+    else if (changed || !const_ok_q) init_ph_q <= '0;
+    else if (init_ph_q != 2'd2) init_ph_q <= init_ph_q + 1'b1;
+  end
+
+  assign init_src = (init_ph_q == 2'd0) ? init_dda_q : init_next_q;
+
+  always_ff @(posedge clk_i) begin
+    if (const_ok_q && init_ph_q != 2'd2) begin
+      init_part_q <= derive1(init_src, dst_q);
+      init_next_q <= step(init_src, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
+    end
+    if (const_ok_q && init_ph_q == 2'd1) begin
+      init_tap_q <= derive2(init_part_q, s_m1_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
+    end
+  end
+
+  // Ready once index 0 is complete (init_ph_q reaches 2 as ready_q rises).
   logic ready_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) ready_q <= 1'b0;
-    else ready_q <= const_ok_q && !changed;
+    else ready_q <= const_ok_q && init_ph_q != 2'd0 && !changed;
   end
   assign ready_o = ready_q && !changed;
 
   // ------------------------------------------------------------------------------------------
-  // Taps: tap_q is index d, next_q the DDA state of index d+1.
+  // Taps: tap_q is index d, part_q the rounding of index d+1, next_q the state of index d+2.
   // ------------------------------------------------------------------------------------------
-  tap_t tap_q;
-  dda_t next_q;
+  tap_t  tap_q;
+  part_t part_q;
+  dda_t  next_q;
 
   always_ff @(posedge clk_i) begin
     if (restart_i) begin
-      tap_q  <= derive(init_dda_q, src_q, dst_q);
-      next_q <= step(init_dda_q, step_pos_q, step_rho_q, dst_q);
+      tap_q  <= init_tap_q;
+      part_q <= init_part_q;
+      next_q <= init_next_q;
     end else if (advance_i) begin
-      tap_q  <= derive(next_q, src_q, dst_q);
-      next_q <= step(next_q, step_pos_q, step_rho_q, dst_q);
+      tap_q  <= derive2(part_q, s_m1_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
+      part_q <= derive1(next_q, dst_q);
+      next_q <= step(next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
     end
   end
 

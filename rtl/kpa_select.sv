@@ -1,12 +1,14 @@
 // kpa_select: candidate memory, score histogram and the tie-inclusive cut-off of one level.
 //
 // During the frame every candidate (x, y, score) is appended to the candidate memory in raster
-// order and counted in a 256-bin score histogram (read-modify-write; candidates are at least
-// two cycles apart). A candidate that finds the memory full (capacity_i entries) is dropped,
+// order and counted in a 256-bin score histogram (read-modify-write over three cycles: read,
+// register the block-RAM output, write the incremented count; candidates are at least two
+// cycles apart, and a candidate whose read meets the write of the one before to the same bin
+// takes the written count instead). A candidate that finds the memory full (capacity_i entries) is dropped,
 // counted in dropped_o and flagged in overflow_o; it does not enter the histogram, so the
 // kept set is the tie-inclusive best of what was stored.
 //
-// scan_i starts a 258-cycle pass over the histogram from bin 255 down, which clears every bin
+// scan_i starts a 259-cycle pass over the histogram from bin 255 down, which clears every bin
 // and finds cutoff_o = the largest s with count(score >= s) >= features_i (0 = keep all when
 // fewer candidates were stored), and kept_o = count(score >= cutoff_o). features_i = 0 keeps
 // nothing (KeyPointsFilter::retainBest with n = 0). This equals ORB's retainBest: the n-th best
@@ -85,15 +87,22 @@ module kpa_select #(
   );
 
   // ------------------------------------------------------------------------------------------
-  // Histogram: increment during the frame, scan-and-clear at its end.
+  // Histogram: increment during the frame, scan-and-clear at its end. The block-RAM output is
+  // registered (hist_q) before anything uses it.
   // ------------------------------------------------------------------------------------------
-  logic                  inc_q;       // second cycle of an increment
-  logic [7:0]            inc_bin_q;
+  logic                  inc1_q;      // an increment's read is being returned
+  logic                  inc2_q;      // an increment's count is in hist_q: write it back + 1
+  logic [7:0]            bin1_q, bin2_q;
   logic                  scan_q;      // a scan read is issued this cycle
   logic [7:0]            scan_bin_q;  // bin read this cycle
-  logic                  acc_q;       // the bin read last cycle is being accumulated
-  logic [7:0]            acc_bin_q;
+  logic                  acc1_q;      // the bin read last cycle is being returned
+  logic                  acc_q;       // the bin in hist_q is being accumulated and cleared
+  logic [7:0]            acc1_bin_q, acc_bin_q;
   logic [CountWidth-1:0] hist_rdata;
+  logic [CountWidth-1:0] hist_q;      // registered read data
+  logic                  wr_q;        // an increment was written last cycle ...
+  logic [7:0]            wr_bin_q;    // ... to this bin ...
+  logic [CountWidth-1:0] wr_val_q;    // ... with this count
   logic                  hist_we;
   logic [7:0]            hist_waddr;
   logic [CountWidth-1:0] hist_wdata;
@@ -104,8 +113,8 @@ module kpa_select #(
     hist_re    = 1'b0;
     hist_raddr = cand_score_i;
     hist_we    = 1'b0;
-    hist_waddr = inc_bin_q;
-    hist_wdata = hist_rdata + 1'b1;
+    hist_waddr = bin2_q;
+    hist_wdata = hist_q + 1'b1;
     if (scan_q) begin
       hist_re    = 1'b1;
       hist_raddr = scan_bin_q;
@@ -116,7 +125,7 @@ module kpa_select #(
       hist_we    = 1'b1;
       hist_waddr = acc_bin_q;
       hist_wdata = '0;
-    end else if (inc_q) begin
+    end else if (inc2_q) begin
       hist_we = 1'b1;
     end
   end
@@ -131,28 +140,41 @@ module kpa_select #(
     .rdata_o(hist_rdata)
   );
 
+  // A read issued in the cycle of the previous increment's write to the same bin returned the
+  // old count (read first): forward the written one.
+  always_ff @(posedge clk_i) begin
+    if (inc1_q && wr_q && bin1_q == wr_bin_q) hist_q <= wr_val_q;
+    else hist_q <= hist_rdata;
+  end
+
   // Cut-off search: sum of the bins at and above the one being accumulated.
   logic [CountWidth:0]   sum_q, sum_d;
   logic                  found_q;
   logic [7:0]            cutoff_q;
   logic [CountWidth-1:0] kept_q;
 
-  assign sum_d = sum_q + {1'b0, hist_rdata};
+  assign sum_d = sum_q + {1'b0, hist_q};
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      inc_q      <= 1'b0;
+      inc1_q     <= 1'b0;
+      inc2_q     <= 1'b0;
+      wr_q       <= 1'b0;
       scan_q     <= 1'b0;
       scan_bin_q <= 8'd255;
+      acc1_q     <= 1'b0;
       acc_q      <= 1'b0;
       sum_q      <= '0;
       found_q    <= 1'b0;
       cutoff_q   <= '0;
       kept_q     <= '0;
     end else begin
-      inc_q <= store && !scan_q;
-      acc_q <= scan_q;
-      if (scan_i && !scan_q && !acc_q) begin
+      inc1_q <= store && !scan_q;
+      inc2_q <= inc1_q;
+      wr_q   <= inc2_q && !acc_q;
+      acc1_q <= scan_q;
+      acc_q  <= acc1_q;
+      if (scan_i && !scan_busy_o) begin
         scan_q     <= 1'b1;
         scan_bin_q <= 8'd255;
         sum_q      <= '0;
@@ -175,11 +197,15 @@ module kpa_select #(
   end
 
   always_ff @(posedge clk_i) begin
-    inc_bin_q <= cand_score_i;
-    acc_bin_q <= scan_bin_q;
+    bin1_q     <= cand_score_i;
+    bin2_q     <= bin1_q;
+    wr_bin_q   <= bin2_q;
+    wr_val_q   <= hist_wdata;
+    acc1_bin_q <= scan_bin_q;
+    acc_bin_q  <= acc1_bin_q;
   end
 
-  assign scan_busy_o = scan_q || acc_q;
+  assign scan_busy_o = scan_q || acc1_q || acc_q;
   assign cutoff_o    = cutoff_q;
   assign keep_none_o = (features_i == 16'd0);
   assign kept_o      = (features_i == 16'd0) ? '0 : kept_q;
@@ -188,9 +214,13 @@ module kpa_select #(
   // No candidate while the histogram is being scanned (the frame has ended).
   a_no_cand_in_scan: assert property (@(posedge clk_i) disable iff (!rst_ni)
       scan_busy_o |-> !cand_valid_i);
-  // Increments never meet: candidates are at least two cycles apart.
+  // Increments never meet: candidates are at least two cycles apart, so at most one write is
+  // in flight when a read is issued (the forwarding above covers exactly that one).
   a_spacing: assert property (@(posedge clk_i) disable iff (!rst_ni)
       cand_valid_i |=> !cand_valid_i);
+  // An increment never meets a clearing write (the scan starts after the last candidate).
+  a_no_inc_in_clear: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      !(inc2_q && acc_q));
   a_count_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_q <= capacity_i && int'(capacity_i) <= int'(CandDepth));
   a_rd_in_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
