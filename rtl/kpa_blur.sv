@@ -115,6 +115,14 @@ module kpa_blur #(
     in_range = (v == '0) || ((v >> (min_len - 1)) != '0);
   endfunction
 
+  // d * f for a 4-bit digit d and a constant f: a table of 16 constants.
+  function automatic logic [28:0] digit_times(input logic [3:0] d, input logic [24:0] f);
+    digit_times = '0;
+    for (int v = 0; v < 16; v++) begin
+      if (d == 4'(v)) digit_times = 29'(f) * 29'(v);
+    end
+  endfunction
+
   // A row value (at most 24 significant bits, below 2^35) as {shift, mantissa}, exactly.
   function automatic logic [PackWidth-1:0] pack_row(input logic [RowWidth-1:0] v);
     logic [3:0] e;
@@ -176,13 +184,13 @@ module kpa_blur #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Row pass (stages 1..22). A product pixel * F_i takes two stages: p * F_lo (8 x 18 bits, one
-  // multiplier) and p * F_hi (8 x 7 bits), then their sum. Tap 0: product at stage 2, rounding
-  // at 3 and 4 (r_0). Tap i >= 1: product at stage 3i+1, sum r_(i-1) + product at 3i+2,
-  // rounding at 3i+3 and 3i+4.
+  // Row pass (stages 1..22). A product pixel * F_i takes two stages and no multiplier block:
+  // the two 4-bit digits of the pixel times F_i from 16-entry tables (one LUT4 a result bit),
+  // then their sum. Tap 0: product at stage 2, rounding at 3 and 4 (r_0). Tap i >= 1: product
+  // at stage 3i+1, sum r_(i-1) + product at 3i+2, rounding at 3i+3 and 3i+4.
   // ------------------------------------------------------------------------------------------
-  logic [25:0]         pp_lo_q [7];   // pixel i * F_i[17:0]
-  logic [14:0]         pp_hi_q [7];   // pixel i * F_i[24:18]
+  logic [28:0]         pp_lo_q [7];   // pixel i [3:0] * F_i
+  logic [28:0]         pp_hi_q [7];   // pixel i [7:4] * F_i
   logic [32:0]         prod_q [7];    // pixel i * F_i (8 x 25 bits)
   logic [RowWidth:0]   sum_q  [1:6];  // r_(i-1) + product, one carry bit (asserted 0)
   logic [RowWidth-1:0] keep_q [7];    // first rounding stage: kept bits
@@ -190,13 +198,13 @@ module kpa_blur #(
   logic [RowWidth-1:0] row_q  [7];    // r_i
 
   always_ff @(posedge clk_i) begin
-    pp_lo_q[0] <= 26'(win_q[0][7:0]) * 26'(Coef0[17:0]);
-    pp_hi_q[0] <= 15'(win_q[0][7:0]) * 15'(Coef0[24:18]);
+    pp_lo_q[0] <= digit_times(win_q[0][3:0], Coef0);
+    pp_hi_q[0] <= digit_times(win_q[0][7:4], Coef0);
     for (int i = 1; i < 7; i++) begin
-      pp_lo_q[i] <= 26'(win_q[3*i-1][8*i +: 8]) * 26'(Coefs[CoefWidth*i +: 18]);
-      pp_hi_q[i] <= 15'(win_q[3*i-1][8*i +: 8]) * 15'(Coefs[CoefWidth*i+18 +: 7]);
+      pp_lo_q[i] <= digit_times(win_q[3*i-1][8*i +: 4], Coefs[CoefWidth*i +: CoefWidth]);
+      pp_hi_q[i] <= digit_times(win_q[3*i-1][8*i+4 +: 4], Coefs[CoefWidth*i +: CoefWidth]);
     end
-    for (int i = 0; i < 7; i++) prod_q[i] <= 33'(pp_lo_q[i]) + (33'(pp_hi_q[i]) << 18);
+    for (int i = 0; i < 7; i++) prod_q[i] <= 33'(pp_lo_q[i]) + (33'(pp_hi_q[i]) << 4);
     keep_q[0] <= RowWidth'(round_keep(64'(prod_q[0]), RowMinLen));
     inc_q[0]  <= RowWidth'(round_inc(64'(prod_q[0]), RowMinLen));
     for (int i = 1; i < 7; i++) begin
