@@ -17,15 +17,19 @@
 // The reads of job j+1 overlap the bin and BRIEF of job j; job j+2 waits for bank j mod 2,
 // which is free once job j's descriptor has moved to the record register.
 //
-// Cycles a keypoint: fetch needs one clock a word plus 4 of set-up; a job reads 99..155 patch
-// words and 185..222 window words (by alignment; about 320 on average), so with a memory that
-// answers at one word a clock the engine takes one keypoint every ~325 cycles (fetch-bound;
-// BRIEF's 263 cycles and the bin's 70 are hidden). The engine never back-pressures read data
-// (rd_data_ready_o is always 1); back-pressure on the record output stops it only once both
-// banks are full. docs/rtl.md ("Describe engine") has the measured figures.
+// Cycles a keypoint: the fetch takes one clock a word read plus 4 of set-up. A job reads
+// 106..133 patch words and 185..222 window words, depending on the rows' alignments (324 on
+// average). With two banks, job j+2's window waits for job j's BRIEF, so with a memory that
+// answers every request after L cycles at one word a clock, a keypoint takes
+//   max(W + 1, (L + W + ~280) / 2) cycles, W = words a keypoint:
+// fetch-bound up to L of about 40 (measured: 325 cycles a keypoint at L = 0 and 30, 350 at
+// L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 263 cycles and the bin's 70 are
+// hidden behind the fetch. The engine never back-pressures read data (rd_data_ready_o is
+// always 1); at most MetaDepth (32) requests are outstanding. Back-pressure on the record
+// output stalls it only once both banks are full.
 module kpa_describe #(
-  parameter string PatternFile64 = "kpa_pattern64.memh",
-  parameter string PatternFile32 = "kpa_pattern32.memh"
+  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped: Yosys reads no string type
+  parameter PatternFile32 = "kpa_pattern32.memh"
 ) (
   input  logic         clk_i,
   input  logic         rst_ni,
@@ -93,8 +97,12 @@ module kpa_describe #(
 
   // Byte offset of window row 0 (line y - 18, column x - 18) in its first word:
   // (blur + (y - 18) * stride + x - 18) mod 8.
-  logic [2:0] job_align, job_ymul;
-  assign job_ymul  = 3'((job_y_i[2:0] - 3'd2) * job_stride_i[2:0]);
+  logic [2:0] job_align, job_ymul, job_ylo;
+  assign job_ylo   = job_y_i[2:0] - 3'd2;
+  // (y - 18) * stride mod 8 as shifts and adds (no multiplier).
+  assign job_ymul  = (job_ylo[0] ? job_stride_i[2:0] : 3'd0) +
+                     (job_ylo[1] ? {job_stride_i[1:0], 1'b0} : 3'd0) +
+                     (job_ylo[2] ? {job_stride_i[0], 2'b0} : 3'd0);
   assign job_align = job_blur_addr_i[2:0] + job_ymul + job_x_i[2:0] - 3'd2;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin

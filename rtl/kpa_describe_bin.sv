@@ -19,8 +19,6 @@ module kpa_describe_bin (
   output logic [5:0]  bin_o
 );
 
-  import kpa_tables_pkg::*;
-
   // ------------------------------------------------------------------------------------------
   // Issue: boundary index j = 0 .. Bins-1, one a clock.
   // ------------------------------------------------------------------------------------------
@@ -109,11 +107,11 @@ module kpa_describe_bin (
     end
     j1_q <= j_q;
     if (bins64_q) begin
-      c1_q <= BinCos64[j_q];
-      s1_q <= BinSin64[j_q];
+      c1_q <= kpa_tables_pkg::BinCos64[j_q];
+      s1_q <= kpa_tables_pkg::BinSin64[j_q];
     end else begin
-      c1_q <= BinCos32[j_q[4:0]];
-      s1_q <= BinSin32[j_q[4:0]];
+      c1_q <= kpa_tables_pkg::BinCos32[j_q[4:0]];
+      s1_q <= kpa_tables_pkg::BinSin32[j_q[4:0]];
     end
     j2_q  <= j1_q;
     ch2_q <= 27'(c1_q * m01h_q);

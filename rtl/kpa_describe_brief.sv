@@ -18,11 +18,13 @@
 // PatternFile32 and stops if it differs from the even bins of PatternFile64. This saves the
 // 16 block RAMs of a second table.
 //
-// Pipeline: table read, pattern point -> window row and column, byte position in the row,
-// word address, window read, byte select, compare and shift. start_i to done_o: 256 + 8 cycles.
+// Pipeline (9 stages; every block RAM output is registered once more before logic uses it):
+// table read, its register, pattern point -> window row and column, byte position in the row,
+// word address, window read, its register, byte select, compare and shift. start_i to done_o:
+// 256 + 9 cycles.
 module kpa_describe_brief #(
-  parameter string PatternFile64 = "kpa_pattern64.memh",
-  parameter string PatternFile32 = "kpa_pattern32.memh"
+  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped: Yosys reads no string type
+  parameter PatternFile32 = "kpa_pattern32.memh"
 ) (
   input  logic         clk_i,
   input  logic         rst_ni,
@@ -110,64 +112,71 @@ module kpa_describe_brief #(
     end
   end
 
-  // Valid and last-test flags of stages 1..6.
-  logic [6:1] v_q, l_q;
+  // Valid and last-test flags of stages 1..8.
+  logic [8:1] v_q, l_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       v_q <= '0;
       l_q <= '0;
     end else begin
-      v_q <= {v_q[5:1], issue_q};
-      l_q <= {l_q[5:1], issue_q && t_q == 8'd255};
+      v_q <= {v_q[7:1], issue_q};
+      l_q <= {l_q[7:1], issue_q && t_q == 8'd255};
     end
   end
 
-  // Stage 1: the two points of test t.
-  logic [15:0] pt1_q [2];
+  // Stage 1: the two points of test t (block RAM output); stage 2: registered again, after the
+  // multiplexer over the table's block RAMs.
+  logic [15:0] pt1_q [2], pt2_q [2];
   always_ff @(posedge clk_i) begin
     pt1_q[0] <= pattern_q[{pbin_q, t_q, 1'b0}];
     pt1_q[1] <= pattern_q[{pbin_q, t_q, 1'b1}];
+    pt2_q    <= pt1_q;
   end
 
-  // Per point p: stage 2 window row and column, stage 3 byte position in the row and the
-  // row's first word, stage 4 word address and byte select, stage 5 window data, stage 6 the
-  // pixel.
-  logic [5:0] row2_q [2], col2_q [2];
-  logic [5:0] pos3_q [2];
-  logic [7:0] word3_q [2];
-  logic [8:0] addr4_q [2];
-  logic [2:0] sel4_q [2], sel5_q [2];
-  logic [7:0] pix6_q [2];
-  logic [63:0] rdata5 [2];
+  // Per point p: stage 3 window row and column and the row's alignment a_r, stage 4 byte
+  // position in the row and the row's first word, stage 5 word address and byte select,
+  // stage 6 window data (block RAM output), stage 7 registered again, stage 8 the pixel.
+  logic [5:0]  row3_q [2], col3_q [2];
+  logic [2:0]  ra3_q [2];
+  logic [5:0]  pos4_q [2];
+  logic [7:0]  word4_q [2];
+  logic [8:0]  addr5_q [2];
+  logic [2:0]  sel5_q [2], sel6_q [2], sel7_q [2];
+  logic [63:0] rdata6 [2], rdata7_q [2];
+  logic [7:0]  pix8_q [2];
 
-  assign rdata5[0] = win_rdata0_i;
-  assign rdata5[1] = win_rdata1_i;
+  assign rdata6[0] = win_rdata0_i;
+  assign rdata6[1] = win_rdata1_i;
 
   for (genvar p = 0; p < 2; p++) begin : g_point
-    logic [2:0] row_align;  // a_r
-    logic [2:0] row_mul;    // r * stride mod 8
+    logic [2:0] r_lo;     // window row mod 8 = y + 18 mod 8
+    logic [2:0] row_mul;  // r * stride mod 8, as shifts and adds (no multiplier)
 
-    assign row_mul   = 3'(row2_q[p][2:0] * stride_q);
-    assign row_align = align_q + row_mul;
+    assign r_lo    = pt2_q[p][2:0] + 3'(Radius);
+    assign row_mul = (r_lo[0] ? stride_q : 3'd0) + (r_lo[1] ? {stride_q[1:0], 1'b0} : 3'd0) +
+                     (r_lo[2] ? {stride_q[0], 2'b0} : 3'd0);
 
     always_ff @(posedge clk_i) begin
-      row2_q[p]  <= 6'(pt1_q[p][7:0] + 8'(Radius));   // y
-      col2_q[p]  <= 6'(pt1_q[p][15:8] + 8'(Radius));  // x
-      pos3_q[p]  <= col2_q[p] + 6'(row_align);
-      word3_q[p] <= 8'(row2_q[p] * 3'd6);
-      addr4_q[p] <= {bank_q, word3_q[p] + 8'(pos3_q[p][5:3])};
-      sel4_q[p]  <= pos3_q[p][2:0];
-      sel5_q[p]  <= sel4_q[p];
-      pix6_q[p]  <= rdata5[p][8 * sel5_q[p] +: 8];
+      row3_q[p]   <= 6'(pt2_q[p][7:0] + 8'(Radius));   // y
+      col3_q[p]   <= 6'(pt2_q[p][15:8] + 8'(Radius));  // x
+      ra3_q[p]    <= align_q + row_mul;
+      pos4_q[p]   <= col3_q[p] + 6'(ra3_q[p]);
+      word4_q[p]  <= {row3_q[p], 2'b0} + {1'b0, row3_q[p], 1'b0};  // 6r
+      addr5_q[p]  <= {bank_q, word4_q[p] + 8'(pos4_q[p][5:3])};
+      sel5_q[p]   <= pos4_q[p][2:0];
+      sel6_q[p]   <= sel5_q[p];
+      sel7_q[p]   <= sel6_q[p];
+      rdata7_q[p] <= rdata6[p];
+      pix8_q[p]   <= rdata7_q[p][8 * sel7_q[p] +: 8];
     end
   end
 
-  assign win_re_o     = v_q[4];
-  assign win_raddr0_o = addr4_q[0];
-  assign win_raddr1_o = addr4_q[1];
+  assign win_re_o     = v_q[5];
+  assign win_raddr0_o = addr5_q[0];
+  assign win_raddr1_o = addr5_q[1];
 
-  // Stage 7: compare and shift in.
+  // Stage 9: compare and shift in.
   logic [255:0] desc_q;
   logic         done_q;
 
@@ -175,12 +184,12 @@ module kpa_describe_brief #(
     if (!rst_ni) begin
       done_q <= 1'b0;
     end else begin
-      done_q <= v_q[6] && l_q[6];
+      done_q <= v_q[8] && l_q[8];
     end
   end
 
   always_ff @(posedge clk_i) begin
-    if (v_q[6]) desc_q <= {pix6_q[0] < pix6_q[1], desc_q[255:1]};
+    if (v_q[8]) desc_q <= {pix8_q[0] < pix8_q[1], desc_q[255:1]};
   end
 
   assign busy_o = issue_q || (v_q != '0) || done_q;
@@ -189,14 +198,14 @@ module kpa_describe_brief #(
 
 `ifndef SYNTHESIS
   // Every rotated point lies inside the 37x37 window (the generator checks the radius).
-  logic [5:0] row2_0, col2_0, row2_1, col2_1;
-  assign row2_0 = row2_q[0];
-  assign col2_0 = col2_q[0];
-  assign row2_1 = row2_q[1];
-  assign col2_1 = col2_q[1];
+  logic [5:0] row3_0, col3_0, row3_1, col3_1;
+  assign row3_0 = row3_q[0];
+  assign col3_0 = col3_q[0];
+  assign row3_1 = row3_q[1];
+  assign col3_1 = col3_q[1];
   a_in_window: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_q[2] |-> (row2_0 <= 6'(2 * Radius) && col2_0 <= 6'(2 * Radius) &&
-                  row2_1 <= 6'(2 * Radius) && col2_1 <= 6'(2 * Radius)));
+      v_q[3] |-> (row3_0 <= 6'(2 * Radius) && col3_0 <= 6'(2 * Radius) &&
+                  row3_1 <= 6'(2 * Radius) && col3_1 <= 6'(2 * Radius)));
   a_one_job: assert property (@(posedge clk_i) disable iff (!rst_ni)
       start_i |-> !busy_o);
 `endif

@@ -57,8 +57,6 @@ module kpa_describe_fetch #(
   output logic         window_bank_o
 );
 
-  import kpa_tables_pkg::*;
-
   localparam int unsigned HalfPatch = 15;
   localparam int unsigned Radius = 18;
 
@@ -77,6 +75,7 @@ module kpa_describe_fetch #(
     logic [3:0] half;   // patch row half-width h
     logic [5:0] row;    // patch: v + 15, window: r
   } meta_t;
+  localparam int unsigned MetaWidth = 1 + 1 + 1 + 3 + 3 + 4 + 6;  // $bits(meta_t)
 
   rstate_e     rstate_q;
   logic [10:0] x_q, y_q, stride_q;
@@ -97,14 +96,16 @@ module kpa_describe_fetch #(
   logic        meta_in_ready, meta_valid, meta_pop;
   meta_t       meta_in, meta;
   logic        load;
-  logic [3:0]  half;
-  logic [3:0]  absv;  // |v| of a patch row
+  logic [3:0]  half_q;     // h of patch row row_q
+  logic [5:0]  row_next;
+  logic [3:0]  absv_next;  // |v| of patch row row_q + 1
   logic [63:0] pstart;
   logic [5:0]  span;  // align + bytes - 1
 
-  assign absv   = (row_q < 6'(HalfPatch)) ? 4'(6'(HalfPatch) - row_q) : 4'(row_q - 6'(HalfPatch));
-  assign half   = 4'(PatchHalfWidth[absv]);
-  assign pstart = cen_q - 64'(half);
+  assign row_next  = row_q + 1'b1;
+  assign absv_next = (row_next < 6'(HalfPatch)) ? 4'(6'(HalfPatch) - row_next) :
+                                                  4'(row_next - 6'(HalfPatch));
+  assign pstart    = cen_q - 64'(half_q);
   assign load   = (rstate_q == RReq) && (!req_valid_q || rd_req_ready_i) && meta_in_ready;
 
   always_comb begin
@@ -118,9 +119,9 @@ module kpa_describe_fetch #(
       span          = 6'(wst_q[2:0]) + 6'(2 * Radius);
     end else begin
       meta_in.align = pstart[2:0];
-      meta_in.half  = half;
+      meta_in.half  = half_q;
       meta_in.last  = (row_q == 6'(2 * HalfPatch));
-      span          = 6'(pstart[2:0]) + 6'({half, 1'b0});
+      span          = 6'(pstart[2:0]) + 6'({half_q, 1'b0});
     end
     meta_in.beats = 3'(span >> 3) + 3'd1;
   end
@@ -176,9 +177,11 @@ module kpa_describe_fetch #(
     offp_q <= 24'(prod_q) + 24'(x_q) - 24'(s15_q);
     offw_q <= 24'(prod_q) + 24'(xw_q) - 24'(s18_q);
     if (rstate_q == RAddr) begin
-      cen_q <= image_q + 64'(offp_q);
-      wst_q <= blur_q + 64'(offw_q);
+      cen_q  <= image_q + 64'(offp_q);
+      wst_q  <= blur_q + 64'(offw_q);
+      half_q <= 4'(kpa_tables_pkg::PatchHalfWidth[HalfPatch]);
     end else if (load) begin
+      half_q <= 4'(kpa_tables_pkg::PatchHalfWidth[absv_next]);
       if (win_q) wst_q <= wst_q + 64'(stride_q);
       else cen_q <= cen_q + 64'(stride_q);
     end
@@ -195,7 +198,7 @@ module kpa_describe_fetch #(
 
   // The metadata enters the FIFO when the request is loaded, before its handshake: its words
   // cannot arrive earlier, and the FIFO then also counts the request on the port.
-  kpa_fifo #(.Width($bits(meta_t)), .Depth(MetaDepth)) u_meta (
+  kpa_fifo #(.Width(MetaWidth), .Depth(MetaDepth)) u_meta (
     .clk_i,
     .rst_ni,
     .in_valid_i (load),
@@ -257,7 +260,7 @@ module kpa_describe_fetch #(
   end
 
   assign win_we_o       = d1_win_q;
-  assign win_waddr_o    = {d1_bank_q, 8'(d1_row_q * 3'd6) + 8'(d1_beat_q)};
+  assign win_waddr_o    = {d1_bank_q, {d1_row_q, 2'b0} + {1'b0, d1_row_q, 1'b0} + 8'(d1_beat_q)};
   assign win_wdata_o    = d1_data_q;
   assign window_valid_o = d1_wend_q;
   assign window_bank_o  = d1_bank_q;
@@ -432,6 +435,9 @@ module kpa_describe_fetch #(
   assign m01_o           = m01_q;
 
 `ifndef SYNTHESIS
+  if ($bits(meta_t) != MetaWidth) begin : g_meta_width
+    $error("MetaWidth must be $bits(meta_t)");
+  end
   // Only words that were asked for arrive.
   a_data_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
       rd_data_valid_i |-> meta_valid);

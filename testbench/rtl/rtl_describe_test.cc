@@ -11,8 +11,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <deque>
+#include <iostream>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -293,9 +296,9 @@ std::string FirstFieldDiff(const Words& got, const Words& want) {
   field("y", g.y, w.y);
   field("level", g.level, w.level);
   field("score", g.score, w.score);
-  field("bin", g.bin, w.bin);
   field("m10", g.m10, w.m10);
   field("m01", g.m01, w.m01);
+  field("bin", g.bin, w.bin);
   for (int b = 0; b < kpa::kDescriptorBytes; ++b) {
     const std::string name = "descriptor byte " + std::to_string(b);
     field(name.c_str(), g.desc[b], w.desc[b]);
@@ -473,6 +476,78 @@ TEST(RtlDescribe, ExtremePositionsAndAlignments) {
   }
 }
 
+// A 70x70 image, zero but for a few pixels on row and column 15 of the keypoint (35, 35)
+// that give its patch the moments (m10, m01) exactly (|m| <= 30,600): pixels (u, 0) add u * I
+// to m10 only, (0, v) add v * I to m01 only.
+cv::Mat ImageWithMoments(int m10, int m01) {
+  cv::Mat img = cv::Mat::zeros(70, 70, CV_8U);
+  auto place = [&](int target, bool horizontal) {
+    const int sign = target < 0 ? -1 : 1;
+    int rest = std::abs(target);
+    for (int d = 15; d >= 1 && rest > 0; --d) {
+      const int i = std::min(255, rest / d);
+      rest -= i * d;
+      if (horizontal)
+        img.at<uint8_t>(35, 35 + sign * d) = uint8_t(i);
+      else
+        img.at<uint8_t>(35 + sign * d, 35) = uint8_t(i);
+    }
+  };
+  place(m10, true);
+  place(m01, false);
+  return img;
+}
+
+// Moment vectors exactly on every bin boundary (cross_j = 0, where the rule's "> 0" and
+// "<= 0" decide) and one step off it on either side, both bin counts: record == HLS, bin ==
+// golden::BinOf.
+TEST(RtlDescribe, MomentsOnTheBinBoundaries) {
+  std::vector<LevelImages> images;
+  std::vector<Job> jobs;
+  std::vector<std::pair<int, int>> moments;
+  for (int bins : {64, 32}) {
+    const golden::BinTable& table = golden::BinBoundaries(bins);
+    for (int j = 0; j < bins; ++j) {
+      const int c = table.cos[j], s = table.sin[j];
+      int g = std::gcd(std::abs(c), std::abs(s));
+      int m10 = c / g, m01 = s / g;
+      while (std::max(std::abs(m10), std::abs(m01)) > 30000) {
+        // Not representable exactly: scale down (then it is just off the boundary).
+        m10 /= 2;
+        m01 /= 2;
+      }
+      for (int off : {0, -1, 1}) {
+        LevelImages l;
+        l.image = ImageWithMoments(m10 + off, m01);
+        l.blurred = golden::DescriptorImage(l.image);
+        l.image_addr = 0x2'0000'0000ull + 0x10000ull * images.size() + images.size() % 8;
+        l.blur_addr = 0x3'0000'0000ull + 0x10000ull * images.size() + (images.size() * 5) % 8;
+        jobs.push_back(Job{35, 35, 0, 1, bins, int(images.size())});
+        moments.push_back({m10 + off, m01});
+        images.push_back(l);
+      }
+    }
+  }
+  int on_boundary = 0;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const golden::BinTable& table = golden::BinBoundaries(jobs[i].bins);
+    for (int j = 0; j < jobs[i].bins; ++j)
+      on_boundary +=
+          int64_t(table.cos[j]) * moments[i].second == int64_t(table.sin[j]) * moments[i].first;
+  }
+  EXPECT_GE(on_boundary, 64) << "the test vectors must lie on boundaries";
+  DescribeModel model(TracePath());
+  const RunResult run = model.Run(jobs, images, RandomTraffic(41));
+  ASSERT_FALSE(model.failed()) << "an assertion failed";
+  EXPECT_EQ(CheckRun(run, jobs, images), "");
+  for (size_t i = 0; i < run.records.size(); ++i) {
+    const hls::Record r = hls::UnpackRecord(run.records[i].data());
+    ASSERT_EQ(r.m10, moments[i].first) << Where(jobs[i], i);
+    ASSERT_EQ(r.m01, moments[i].second) << Where(jobs[i], i);
+    ASSERT_EQ(r.bin, golden::BinOf(r.m10, r.m01, jobs[i].bins)) << Where(jobs[i], i);
+  }
+}
+
 // A slow record sink (ready on 10% of the cycles, or only in long bursts) loses and duplicates
 // nothing: every record arrives once, in job order.
 TEST(RtlDescribe, RecordBackPressureLosesNothing) {
@@ -498,8 +573,10 @@ TEST(RtlDescribe, RecordBackPressureLosesNothing) {
 }
 
 // Cycles a keypoint with a memory that accepts every request and answers one word a clock
-// after a fixed latency, and an always-ready sink: the engine is fetch-bound, so it takes at
-// most one cycle a word read plus a few cycles a job (the figure of docs/rtl.md).
+// after a fixed latency L, and an always-ready sink (the figures of docs/rtl.md). With two
+// window banks, job j+2's window waits for job j's BRIEF, so a keypoint takes the larger of
+// the fetch time (one cycle a word, W words) and half of L + W + the BRIEF and hand-over time
+// (under 290 cycles): fetch-bound for L up to about 40 cycles.
 TEST(RtlDescribe, CyclesPerKeypoint) {
   const cv::Mat frame = SampleCrop();
   ASSERT_FALSE(frame.empty());
@@ -509,7 +586,7 @@ TEST(RtlDescribe, CyclesPerKeypoint) {
   const golden::Result g = golden::Run(frame, p);
   const std::vector<LevelImages> images = PlaceLevels(g.levels, 9);
   const std::vector<Job> jobs = GoldenJobs(g);
-  for (int latency : {0, 30}) {
+  for (int latency : {0, 30, 100}) {
     Traffic t;
     t.min_latency = t.max_latency = latency;
     DescribeModel model(TracePath());
@@ -517,13 +594,13 @@ TEST(RtlDescribe, CyclesPerKeypoint) {
     ASSERT_FALSE(model.failed());
     ASSERT_EQ(CheckRun(run, jobs, images), "");
     EXPECT_EQ(run.requests, 68 * jobs.size());
-    const double per_kp = double(run.cycles) / double(jobs.size());
-    const double words_per_kp = double(run.words) / double(jobs.size());
+    const double n = double(jobs.size());
+    const double per_kp = double(run.cycles) / n, words_per_kp = double(run.words) / n;
     std::cout << "latency " << latency << ": " << jobs.size() << " keypoints, " << run.cycles
               << " cycles, " << per_kp << " cycles a keypoint, " << words_per_kp
               << " words a keypoint\n";
-    EXPECT_LE(double(run.cycles), double(run.words) + 8.0 * double(jobs.size()) + 1000.0)
-        << "latency " << latency;
+    const double bound = std::max(words_per_kp + 2.0, (latency + words_per_kp + 290.0) / 2.0);
+    EXPECT_LE(per_kp, bound + 1000.0 / n) << "latency " << latency;
   }
 }
 
