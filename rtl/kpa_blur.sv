@@ -140,8 +140,10 @@ module kpa_blur #(
   // ------------------------------------------------------------------------------------------
   // Position of the arriving pixel and the 7-pixel row window (stage 0).
   // ------------------------------------------------------------------------------------------
-  logic [CoordWidth-1:0] w_q, h_q, x_q, y_q;
-  logic                  done;     // the level's W x H pixels have arrived (or before a frame)
+  logic [CoordWidth-1:0] h_q, x_q, y_q;
+  logic [CoordWidth-1:0] x_last_q;   // W-1, the last column
+  logic [CoordWidth-1:0] ix_last_q;  // W-4, the last output column
+  logic                  done;       // the level's W x H pixels have arrived (or before a frame)
   logic                  pix_take;
 
   assign done     = (y_q == h_q);
@@ -149,17 +151,19 @@ module kpa_blur #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      w_q <= '0;
-      h_q <= '0;
-      x_q <= '0;
-      y_q <= '0;
+      x_last_q  <= '0;
+      ix_last_q <= '0;
+      h_q       <= '0;
+      x_q       <= '0;
+      y_q       <= '0;
     end else if (frame_start_i) begin
-      w_q <= width_i;
-      h_q <= height_i;
-      x_q <= '0;
-      y_q <= '0;
+      x_last_q  <= width_i - CoordWidth'(1);
+      ix_last_q <= width_i - CoordWidth'(4);
+      h_q       <= height_i;
+      x_q       <= '0;
+      y_q       <= '0;
     end else if (pix_take) begin
-      if (x_q == w_q - 1'b1) begin
+      if (x_q == x_last_q) begin
         x_q <= '0;
         y_q <= y_q + 1'b1;
       end else begin
@@ -240,7 +244,7 @@ module kpa_blur #(
       // The window of the output row ry-3 is complete from row 6 on.
       l_col_q   <= rv_q[RowStages] && (ry_q >= CoordWidth'(6));
       if (rv_q[RowStages]) begin
-        if (cx_q == w_q - CoordWidth'(4)) begin
+        if (cx_q == ix_last_q) begin
           cx_q <= CoordWidth'(3);
           ry_q <= ry_q + 1'b1;
         end else begin
@@ -386,7 +390,7 @@ module kpa_blur #(
       ox_q <= CoordWidth'(3);
       oy_q <= CoordWidth'(3);
     end else if (cv_q[ColStages]) begin
-      if (ox_q == w_q - CoordWidth'(4)) begin
+      if (ox_q == ix_last_q) begin
         ox_q <= CoordWidth'(3);
         oy_q <= oy_q + 1'b1;
       end else begin
@@ -443,7 +447,7 @@ module kpa_blur #(
       l_valid_q |-> unpack_row(pack_row(l_new_q)) == l_new_q);
   // Outputs stay inside the interior of the level.
   a_out_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      out_valid_o |-> ox_q <= w_q - CoordWidth'(4) && oy_q <= h_q - CoordWidth'(4));
+      out_valid_o |-> ox_q <= ix_last_q && oy_q <= h_q - CoordWidth'(4));
   // OutLatency: an output leaves OutLatency cycles after the pixel that completed its window.
   logic [OutLatency-1:0] completed_q;  // completed_q[k]: a window was completed k+1 cycles ago
   always_ff @(posedge clk_i or negedge rst_ni) begin
