@@ -2,6 +2,7 @@
 #include "sw/driver/backend.h"
 #include "sw/driver/csim_backend.h"
 #include "sw/driver/mmio_backend.h"
+#include "sw/driver/rtl_backend.h"
 
 #include <functional>
 #include <stdexcept>
@@ -38,6 +39,9 @@ const std::vector<Entry>& Registry() {
       {"golden", false, [](const BackendOptions&) { return std::make_unique<GoldenBackend>(); }},
       {"csim", false, [](const BackendOptions&) { return MakeCsimBackend(); }},
       {"mmio", true, [](const BackendOptions& o) { return MakeMmioBackend(o.device); }},
+#ifdef KPA_HAVE_RTL_BACKEND  // listed with the device backends: detect offers it
+      {"rtl", true, [](const BackendOptions& o) { return MakeRtlBackend(o.device); }},
+#endif
   };
   return backends;
 }

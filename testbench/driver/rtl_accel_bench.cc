@@ -1,0 +1,141 @@
+// Throughput of the whole accelerator (the Verilator model of rtl/kpa_accel.sv behind the
+// driver, the rtl backend's RtlBus): per frame at 640x480 and 1920x1080 (sample images, centre
+// crop or resize) with 500 and 2,000 keypoints wanted, 8 levels, threshold 20, frames from
+// memory, a memory that answers within 1..5 cycles and never stalls READY. Prints the CYCLES
+// register (accepted start to done), its split into detection (start to the first read of the
+// level images by the describe engine) and description (the rest), cycles / (W*H), the
+// model's memory traffic per frame, frames per second at --clock-mhz, and cv::ORB (same N,
+// 8 levels, scale 1.2, FAST threshold, FAST score) wall time on this machine, median of 5.
+// Every frame is also compared with the golden model (keypoint count and equality).
+// Run: rtl_accel_bench [--clock-mhz F]   (default 40.44: ECP5-85F, docs/results/fpga.md)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "golden/golden.h"
+#include "sw/driver/device.h"
+#include "sw/driver/rtl_backend.h"
+#include "sw/driver/rtl_bus.h"
+#include "testbench/common/testutil.h"
+
+namespace {
+
+struct Frame {
+  std::string name;
+  cv::Mat grey;
+};
+
+cv::Mat CentreCrop(const cv::Mat& g, int w, int h) {
+  return g(cv::Rect((g.cols - w) / 2, (g.rows - h) / 2, w, h)).clone();
+}
+
+cv::Mat Resized(const cv::Mat& g, int w, int h) {
+  cv::Mat out;
+  cv::resize(g, out, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+double OrbMedianMs(const cv::Mat& grey, const kpa::Params& p) {
+  cv::Ptr<cv::ORB> orb =
+      cv::ORB::create(p.features, 1.2f, p.levels, 31, 0, 2, cv::ORB::FAST_SCORE, 31, p.threshold);
+  std::vector<double> ms;
+  for (int i = 0; i < 5; ++i) {
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat desc;
+    const auto t0 = std::chrono::steady_clock::now();
+    orb->detectAndCompute(grey, cv::noArray(), kps, desc);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double clock_mhz = 40.44;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help") {
+      std::printf(
+          "usage: rtl_accel_bench [--clock-mhz F]\n"
+          "Cycles, memory traffic and frames per second of the kpa_accel RTL model through the\n"
+          "driver, and cv::ORB's wall time on this machine. --clock-mhz: the clock the frames\n"
+          "per second are computed at (default 40.44, the ECP5-85F figure of\n"
+          "docs/results/fpga.md).\n");
+      return 0;
+    }
+    if (a == "--clock-mhz" && i + 1 < argc) {
+      char* end = nullptr;
+      clock_mhz = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(clock_mhz > 0.0) || clock_mhz > 1000.0) {
+        std::fprintf(stderr, "--clock-mhz must be a number in (0, 1000], got '%s'\n", argv[i]);
+        return 2;
+      }
+      continue;
+    }
+    std::fprintf(stderr, "unknown argument '%s' (see --help)\n", a.c_str());
+    return 2;
+  }
+
+  std::vector<Frame> frames;
+  for (const char* name : {"aero1.jpg", "basketball1.png"})
+    frames.push_back(
+        {std::string(name) + " 640x480", CentreCrop(kpa::testutil::SampleGrey(name), 640, 480)});
+  frames.push_back({"aloeL.jpg resized to 1920x1080",
+                    Resized(kpa::testutil::SampleGrey("aloeL.jpg"), 1920, 1080)});
+
+  std::printf(
+      "kpa_accel RTL (Verilator) through the driver; 8 levels, threshold 20, frames from "
+      "memory; fps at %.2f MHz\n\n",
+      clock_mhz);
+  std::printf(
+      "| frame | N | kept | cycles | detection | description | cycles/(W*H) | read B | "
+      "written B | fps | cv::ORB ms | == golden |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  bool all_exact = true;
+  for (const Frame& f : frames) {
+    for (int n : {500, 2000}) {
+      kpa::Params p;
+      p.levels = 8;
+      p.threshold = 20;
+      p.features = n;
+      p.bins = 64;
+      kpa::driver::RtlBusOptions o;
+      o.stall_probability = 0.0;
+      o.max_latency = 4;
+      o.frame_timeout_cycles = kpa::driver::RtlFrameCycleLimit(f.grey.cols, f.grey.rows, n);
+      kpa::driver::RtlBus bus(o);
+      kpa::driver::Device dev(bus);
+      dev.Configure(f.grey.cols, f.grey.rows, p);
+      dev.Submit(f.grey);
+      const kpa::driver::FrameStatus st = dev.Wait(std::chrono::hours(2));
+      const kpa::driver::RtlFrameStats fs = bus.FrameStats();
+      const kpa::driver::Detection d = dev.ReadResults(st);
+      const kpa::golden::Result want = kpa::golden::Run(f.grey, p);
+      const bool exact = d.flags == 0 && d.keypoints == want.kept &&
+                         cv::countNonZero(d.descriptors != want.descriptors) == 0;
+      all_exact = all_exact && exact;
+      const uint64_t detection =
+          fs.first_describe_read > fs.start_cycle ? fs.first_describe_read - fs.start_cycle : 0;
+      const double pixels = double(f.grey.total());
+      std::printf(
+          "| %s | %d | %zu | %llu | %llu | %llu | %.4f | %llu | %llu | %.1f | %.2f | %s |\n",
+          f.name.c_str(), n, d.keypoints.size(), (unsigned long long)st.cycles,
+          (unsigned long long)detection,
+          (unsigned long long)(st.cycles > detection ? st.cycles - detection : 0),
+          double(st.cycles) / pixels, (unsigned long long)fs.bytes_read,
+          (unsigned long long)fs.bytes_written, clock_mhz * 1e6 / double(st.cycles),
+          OrbMedianMs(f.grey, p), exact ? "yes" : "NO");
+      std::fflush(stdout);
+    }
+  }
+  return all_exact ? 0 : 1;
+}
