@@ -11,8 +11,8 @@
 //
 // The level's pixels arrive in raster order, at most one a cycle, with gaps of any length and
 // no back-pressure. The row pass runs on each pixel as it arrives (a 7-pixel window, seven
-// products 8 x 25 bits, each followed by an add and a rounding stage). Row values are kept
-// for six lines in one RAM of 6 x 28 bits a column: a row value is 0 or lies in
+// products 8 x 25 bits from digit tables, each followed by an add and a rounding). Row values
+// are kept for six lines in one RAM of 6 x 28 bits a column: a row value is 0 or lies in
 // [F_0, 2^35), so it has at most 24 significant bits at bit positions 0..34 and is stored
 // exactly as a 24-bit mantissa and a 4-bit shift (pack_row). The column pass then takes the
 // seven row values of one column: centre product, three pair sums, their roundings, three
@@ -28,12 +28,13 @@
 // its last pixel, or its last outputs would be flushed (asserted). Pixels after the level's
 // W x H are an error (asserted; kpa_fast flags them as overrun).
 //
-// Timing: every product has its own register stage, every sum is registered before it is
-// rounded, and every rounding takes two stages (leading-one smear and round-half-even
-// decision; then the add of one unit). The critical stage is the first rounding stage of the
-// 62-bit column sums (a 62-bit prefix-OR smear, then 62-bit AND/OR reductions), next to the
-// column products (35/36 x 25 bits, built by synthesis from 18x18 multipliers and adders in
-// one stage).
+// Timing: every product has its own register stages (column products from four registered
+// 18x18 partial products, two registered sums, the product), every sum is registered before
+// it is rounded, and every rounding takes two stages (leading-one smear over the few bit
+// lengths a value can have and the round-half-even decision; then the add of one unit).
+// Critical paths, kpa_blur alone on an ECP5-85F (docs/rtl.md, "Blur"): a register through an
+// 18x18 multiplier block to a register (about 4.5 ns logic, 5 ns routing), and the rounding
+// decision of the 62-bit column sums.
 module kpa_blur #(
   parameter int unsigned MaxWidth = 1920
 ) (
@@ -83,7 +84,7 @@ module kpa_blur #(
   // min_len: every value rounded is 0 or has at least min_len bits (asserted), since every
   // non-zero term is at least F_0 = 9416625 > 2^23 on the row grid and at least F_0^2 > 2^46
   // on the column grid. The smear below bit min_len-1 is then "v != 0", so the leading-one
-  // search spans only the top bits (12 for row values, 16 for column values).
+  // search spans only the top bits (13 for row values and pairs, 16 for column values).
   function automatic logic [63:0] smear_of(input logic [63:0] v, input int unsigned min_len);
     logic [63:0] m;
     m = v >> (min_len - 1);

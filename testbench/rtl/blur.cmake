@@ -1,9 +1,5 @@
 # The blur unit rtl/kpa_blur.sv on its own: its lint test and a Verilator model (MaxWidth 700)
 # co-simulated against hls/kpa_blur.h and ORB's blur (docs/rtl.md, "Blur").
-if(NOT KPA_WIP_BLUR)
-  return()
-endif()
-
 set(KPA_RTL_BLUR_SOURCES
   ${KPA_RTL_TABLES_PKG}
   ${PROJECT_SOURCE_DIR}/rtl/kpa_waivers.vlt
@@ -28,6 +24,7 @@ set_target_properties(kpa_rtl_blur PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORI
 add_executable(rtl_blur_test rtl_blur_test.cc)
 target_link_libraries(rtl_blur_test PRIVATE kpa_rtl_blur kpa_hls kpa_golden kpa_testutil
                       GTest::gtest kpa_warnings kpa_root)
+add_dependencies(rtl_blur_test kpa_tables)
 gtest_discover_tests(rtl_blur_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 120)
 
 # Lint at the synthesized size (MaxWidth 1920); verilate() above lints the simulated one.
