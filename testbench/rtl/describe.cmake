@@ -1,9 +1,6 @@
 # The describe engine rtl/kpa_describe.sv (moments, angle bin, rotated BRIEF, output record) on
 # its own: its lint test and a Verilator model co-simulated against hls::DescribeKeypoint +
 # PackRecord and the golden model (docs/rtl.md, "Describe engine").
-if(NOT KPA_WIP_DESCRIBE)
-  return()
-endif()
 
 # Waivers first, then the generated package, then the modules, leaves first.
 set(KPA_RTL_DESCRIBE_SOURCES
