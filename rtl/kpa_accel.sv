@@ -229,7 +229,7 @@ module kpa_accel #(
   logic [31:0] off_q [MaxLevels];
   logic [21:0] lvl_area_q [MaxLevels];
   logic [5:0]  drain_q;
-  logic        pass1_done, pass2_done, det_aborted, writer_idle, reader_busy;
+  logic        pass1_done, pass2_done, det_aborted, writer_idle, writer_hold, reader_busy;
   logic        det_started_q, det_done_q, det_err_clear;
   logic [3:0]  det_err;
   logic        det_idle, det_done;
@@ -385,13 +385,22 @@ module kpa_accel #(
 
   // The camera input is open during pass 1 from the start until the frame's last beat (counted
   // from its start of frame) or an abort.
-  assign in_gate         = (state_q == StPass1) && !c_from_mem_q && !in_closed_q;
-  assign det_s_valid     = c_from_mem_q ? rd_valid : (s_axis_tvalid_i && in_gate);
+  // While the memory writer holds (its FIFOs are close to full), no new beat is offered to
+  // kpa_detect; a beat already offered stays offered until taken (AXI4-Stream).
+  logic det_stuck_q, det_pass;
+  assign det_pass        = !writer_hold || det_stuck_q;
+  assign in_gate         = (state_q == StPass1) && !c_from_mem_q && !in_closed_q && det_pass;
+  assign det_s_valid     = c_from_mem_q ? (rd_valid && det_pass) : (s_axis_tvalid_i && in_gate);
   assign det_s_data      = c_from_mem_q ? rd_data : s_axis_tdata_i;
   assign det_s_user      = c_from_mem_q ? rd_user : s_axis_tuser_i;
   assign det_s_last      = c_from_mem_q ? rd_last : s_axis_tlast_i;
   assign s_axis_tready_o = in_gate && det_s_ready;
-  assign rd_ready        = c_from_mem_q && det_s_ready;
+  assign rd_ready        = c_from_mem_q && det_s_ready && det_pass;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) det_stuck_q <= 1'b0;
+    else det_stuck_q <= det_s_valid && !det_s_ready;
+  end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -861,6 +870,7 @@ module kpa_accel #(
     .bready_o    (m_axi_bready_o),
     .bresp_i     (m_axi_bresp_i),
     .idle_o      (writer_idle),
+    .hold_o      (writer_hold),
     .fault_o     (writer_fault),
     .bresp_err_o (writer_bresp_err)
   );

@@ -11,7 +11,8 @@
 module kpa_accel_burst #(
   parameter int unsigned DataDepth = 32,
   parameter int unsigned CmdDepth  = 8,
-  parameter int unsigned MaxBeats  = 16
+  parameter int unsigned MaxBeats  = 16,
+  parameter int unsigned Margin    = 8    // words of room below which full_soon_o rises
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
@@ -30,6 +31,8 @@ module kpa_accel_burst #(
   output logic [63:0] dat_data_o,
   output logic [7:0]  dat_strb_o,
   output logic        empty_o,     // no open burst, nothing queued
+  output logic        urgent_o,    // the data FIFO is at least half full
+  output logic        full_soon_o, // fewer than Margin words (or 2 bursts) of room left
   output logic        fault_o      // a word or close arrived while not ready (sticky)
 );
 
@@ -106,7 +109,9 @@ module kpa_accel_burst #(
     .usage_o    (dat_usage)
   );
 
-  assign empty_o = !open_q && (dat_usage == '0) && (cmd_usage == '0);
+  assign empty_o  = !open_q && (dat_usage == '0) && (cmd_usage == '0);
+  assign urgent_o = 32'(dat_usage) >= DataDepth / 2;
+  assign full_soon_o = (32'(dat_usage) + Margin >= DataDepth) || (32'(cmd_usage) + 2 >= CmdDepth);
   assign fault_o = fault_q;
 
 `ifndef SYNTHESIS

@@ -4,17 +4,20 @@
 // NumBytePorts byte streams (the level and blur images), each addressed byte by byte: a packer
 // (kpa_accel_packer) into 64-bit words with strobes, flushed by flush_i at the stream's end;
 // one word port (the output records) with back-pressure. Every port has its burst builder
-// (kpa_accel_burst: bursts of up to MaxBeats beats, never across 4 KiB). A round-robin arbiter
-// takes one burst command at a time, issues AW and streams its W beats (AW and the first W beat
-// go out together), and counts the bursts whose B has not come back.
+// (kpa_accel_burst: bursts of up to MaxBeats beats, never across 4 KiB). An arbiter takes one
+// burst command a cycle into AW and a queue of the bursts whose W beats are to go; W streams
+// them back to back; the bursts whose B has not come back are counted. It serves round robin, but ports
+// whose data FIFO is at least half full first (round robin among them): plain round robin over
+// 17 ports would let the level-0 streams (a byte a clock each) wait behind 16 full bursts.
 //
-// Bandwidth: a burst of n beats occupies the W channel n + 1 cycles, so with bursts of 16
-// beats the writer moves 7.5 bytes a cycle against the 2 x 1.44 bytes a cycle of pass 1 (level
-// and blur images of all levels, one pixel a clock at level 0). The byte ports cannot be
-// stalled (the detection pipeline has no back-pressure): a word arriving at a full FIFO is an
-// assertion failure in simulation and sets fault_o (sticky) in hardware. With the FIFO depths
-// below (32 words, 8 bursts a port) the memory may stop accepting writes for about 2 x 32 x 8
-// = 512 cycles of level-0 pixels before a FIFO fills.
+// Bandwidth: W beats go back to back (8 bytes a cycle while the memory takes them) against
+// about 3.0 + 2.7 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels
+// are 3.0 times the frame, the blurred interiors a little less). The byte ports cannot be
+// stalled once their pixels exist (the detection pipeline has no back-pressure); instead hold_o
+// rises while any byte port has fewer than Margin (8) words of room, and the top then stops
+// the input of kpa_detect: after the input stops, each stream carries at most the pixels in
+// flight in the pipeline (the blur's 28 cycles plus a few: under 6 words), so a FIFO never
+// overflows (asserted; fault_o, sticky, would show it in hardware).
 module kpa_mem_writer #(
   parameter int unsigned NumBytePorts = 16,
   parameter int unsigned DataDepth    = 32,
@@ -51,12 +54,13 @@ module kpa_mem_writer #(
   input  logic [1:0]                bresp_i,
   // Status.
   output logic                      idle_o,       // nothing held, queued or unacknowledged
+  output logic                      hold_o,       // a byte port is close to full: stop input
   output logic                      fault_o,      // a byte port found its FIFO full (sticky)
   output logic [31:0]               bresp_err_o   // B responses other than OKAY (since reset)
 );
 
   logic [NumPorts-1:0]    p_valid, p_close, p_ready, cmd_valid, cmd_ready, dat_valid, dat_ready;
-  logic [NumPorts-1:0]    p_empty, p_fault;
+  logic [NumPorts-1:0]    p_empty, p_fault, urgent, full_soon;
   logic [NumBytePorts-1:0] pk_pending;
   logic [60:0]            p_waddr [NumPorts];
   logic [63:0]            p_data [NumPorts];
@@ -108,6 +112,8 @@ module kpa_mem_writer #(
       .dat_data_o (dat_data[i]),
       .dat_strb_o (dat_strb[i]),
       .empty_o    (p_empty[i]),
+      .urgent_o   (urgent[i]),
+      .full_soon_o(full_soon[i]),
       .fault_o    (p_fault[i])
     );
   end
@@ -115,15 +121,25 @@ module kpa_mem_writer #(
   // ------------------------------------------------------------------------------------------
   // Arbiter: round robin from the port after the last served one.
   // ------------------------------------------------------------------------------------------
-  logic                busy_q, aw_pend_q;
-  logic [SelWidth-1:0] sel_q, last_q, pick;
-  logic                pick_any;
-  logic [7:0]          beat_q, len_q;
+  // AW stage: picks a command whenever AW is free and the W queue has room, so addresses run
+  // ahead of the data. W stage: the queue of (port, beats - 1) in AW order; beats go back to
+  // back across bursts.
+  localparam int unsigned WqDepth = 4;
+  logic                aw_pend_q;
+  logic [SelWidth-1:0] last_q, pick;
+  logic                pick_any, take;
   logic [63:0]         awaddr_q;
+  logic [7:0]          awlen_q;
+  logic                wq_valid, wq_ready, wq_pop;
+  logic [SelWidth-1:0] wsel;
+  logic [7:0]          wlen;
+  logic [7:0]          beat_q;
   logic                w_fire, w_last_fire;
   logic [31:0]         outstanding_q, bresp_err_q;
-  logic                w_done_q;  // the burst's W beats have all gone
+  logic [$clog2(WqDepth + 1)-1:0] wq_usage;
 
+  logic [NumPorts-1:0] want;
+  assign want = ((cmd_valid & urgent) != '0) ? (cmd_valid & urgent) : cmd_valid;
   always_comb begin
     pick     = '0;
     pick_any = 1'b0;
@@ -131,69 +147,76 @@ module kpa_mem_writer #(
       // Candidate last_q + j (mod NumPorts); the lowest j wins (assigned last).
       logic [SelWidth-1:0] c;
       c = SelWidth'((32'(last_q) + 32'(j)) % NumPorts);
-      if (cmd_valid[c]) begin
+      if (want[c]) begin
         pick     = c;
         pick_any = 1'b1;
       end
     end
   end
 
+  assign take = pick_any && (!aw_pend_q || awready_i) && wq_ready;
+
   for (genvar i = 0; i < NumPorts; i++) begin : g_pop
-    assign cmd_ready[i] = !busy_q && pick_any && (pick == SelWidth'(i));
-    assign dat_ready[i] = busy_q && !w_done_q && (sel_q == SelWidth'(i)) && wready_i;
+    assign cmd_ready[i] = take && (pick == SelWidth'(i));
+    assign dat_ready[i] = wq_valid && (wsel == SelWidth'(i)) && wready_i;
   end
+
+  kpa_fifo #(.Width(SelWidth + 8), .Depth(WqDepth)) u_wq (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (take),
+    .in_ready_o (wq_ready),
+    .in_data_i  ({pick, cmd_len[pick]}),
+    .out_valid_o(wq_valid),
+    .out_ready_i(wq_pop),
+    .out_data_o ({wsel, wlen}),
+    .usage_o    (wq_usage)
+  );
 
   assign awvalid_o   = aw_pend_q;
   assign awaddr_o    = awaddr_q;
-  assign awlen_o     = len_q;
-  assign wvalid_o    = busy_q && !w_done_q && dat_valid[sel_q];
-  assign wdata_o     = dat_data[sel_q];
-  assign wstrb_o     = dat_strb[sel_q];
-  assign wlast_o     = (beat_q == len_q);
+  assign awlen_o     = awlen_q;
+  assign wvalid_o    = wq_valid && dat_valid[wsel];
+  assign wdata_o     = dat_data[wsel];
+  assign wstrb_o     = dat_strb[wsel];
+  assign wlast_o     = (beat_q == wlen);
   assign w_fire      = wvalid_o && wready_i;
   assign w_last_fire = w_fire && wlast_o;
+  assign wq_pop      = w_last_fire;
   assign bready_o    = 1'b1;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      busy_q        <= 1'b0;
       aw_pend_q     <= 1'b0;
-      sel_q         <= '0;
       last_q        <= SelWidth'(NumPorts - 1);
-      beat_q        <= '0;
-      len_q         <= '0;
       awaddr_q      <= '0;
-      w_done_q      <= 1'b0;
+      awlen_q       <= '0;
+      beat_q        <= '0;
       outstanding_q <= '0;
       bresp_err_q   <= '0;
     end else begin
-      if (!busy_q) begin
-        if (pick_any) begin
-          busy_q    <= 1'b1;
-          aw_pend_q <= 1'b1;
-          sel_q     <= pick;
-          last_q    <= pick;
-          awaddr_q  <= {cmd_waddr[pick], 3'b000};
-          len_q     <= cmd_len[pick];
-          beat_q    <= '0;
-          w_done_q  <= 1'b0;
-        end
-      end else begin
-        if (aw_pend_q && awready_i) aw_pend_q <= 1'b0;
-        if (w_fire) beat_q <= beat_q + 1'b1;
-        if (w_last_fire) w_done_q <= 1'b1;
-        if ((w_done_q || w_last_fire) && (!aw_pend_q || awready_i)) busy_q <= 1'b0;
+      if (take) begin
+        aw_pend_q <= 1'b1;
+        last_q    <= pick;
+        awaddr_q  <= {cmd_waddr[pick], 3'b000};
+        awlen_q   <= cmd_len[pick];
+      end else if (aw_pend_q && awready_i) begin
+        aw_pend_q <= 1'b0;
       end
+      if (w_last_fire) beat_q <= '0;
+      else if (w_fire) beat_q <= beat_q + 1'b1;
       outstanding_q <= outstanding_q + 32'(awvalid_o && awready_i) - 32'(bvalid_i);
       if (bvalid_i && bresp_i != 2'b00) bresp_err_q <= bresp_err_q + 1'b1;
     end
   end
 
-  assign idle_o      = !busy_q && (&p_empty) && !(|pk_pending) && (outstanding_q == '0);
+  assign idle_o      = !aw_pend_q && !wq_valid && (&p_empty) && !(|pk_pending) &&
+                       (outstanding_q == '0);
+  assign hold_o = |full_soon[NumBytePorts-1:0];
   // The word port waits for room (in_ready_o): it cannot fault.
   assign fault_o     = |p_fault[NumBytePorts-1:0];
   logic unused_word_fault;
-  assign unused_word_fault = p_fault[NumBytePorts];
+  assign unused_word_fault = &{1'b0, p_fault[NumBytePorts], wq_usage, full_soon[NumBytePorts]};
   assign bresp_err_o = bresp_err_q;
 
 `ifndef SYNTHESIS
@@ -204,11 +227,9 @@ module kpa_mem_writer #(
       wvalid_o && !wready_i |=> wvalid_o && $stable({wdata_o, wstrb_o, wlast_o}));
   // A taken burst's data is already queued: W never waits for it.
   a_w_data: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      busy_q && !w_done_q |-> dat_valid[sel_q]);
+      wq_valid |-> dat_valid[wsel]);
   a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
       awvalid_o |-> 32'(awaddr_o[11:3]) + 32'(awlen_o) < 512);
-  a_no_beat_after_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      w_done_q |-> !wvalid_o);
   a_b_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
       bvalid_i |-> outstanding_q != '0 || (awvalid_o && awready_i));
   // The byte ports have no back-pressure: their FIFOs never fill (see the header).
