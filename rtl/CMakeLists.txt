@@ -80,4 +80,4 @@ endforeach()
 
 # The description half and the kpa_accel top: their sources, the Verilator model of kpa_accel
 # and its lint live in rtl/accel.cmake.
-include(${CMAKE_CURRENT_SOURCE_DIR}/accel.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/accel.cmake)

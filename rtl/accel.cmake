@@ -1,10 +1,6 @@
 # The kpa_accel top (docs/rtl.md, "The kpa_accel top"): the register map package made at
 # configure time, the source list of the whole accelerator, its Verilator model
 # (kpa_rtl_accel, Vkpa_accel) and its lint. Included by rtl/CMakeLists.txt.
-if(NOT KPA_WIP_ACCEL)
-  return()
-endif()
-
 # The register map package (kpa_regmap_pkg) must exist when verilate() runs, at configure time,
 # before the build-time target kpa_regmap (sw/driver) has made it: run the same generator now
 # into generated-rtl/. The test rtl_regmap_pkg_match checks it equals the build-time one.
@@ -26,28 +22,12 @@ add_test(NAME rtl_regmap_pkg_match
           ${PROJECT_BINARY_DIR}/generated/kpa_regmap_pkg.sv)
 set_tests_properties(rtl_regmap_pkg_match PROPERTIES LABELS rtl)
 
-# The sources of the whole accelerator, packages first. The blur unit and the describe engine
-# come from their own files; while one is not in the tree the model is built without it
-# (a warning says so; then no blurred images, or records of word 0 only, are produced).
-set(_kpa_accel_defines "")
-set(_kpa_accel_units "")
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpa_blur.sv)
-  list(APPEND _kpa_accel_units ${CMAKE_CURRENT_SOURCE_DIR}/kpa_blur.sv)
-else()
-  message(WARNING "rtl/kpa_blur.sv is not in the tree: kpa_accel is built without blur")
-  list(APPEND _kpa_accel_defines -DKPA_ACCEL_NO_BLUR -Wno-UNUSEDPARAM)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe.sv AND NOT KPA_ACCEL_NO_DESCRIBE)
-  file(GLOB _kpa_describe_parts ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_*.sv)
-  list(APPEND _kpa_accel_units ${_kpa_describe_parts} ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe.sv)
-else()
-  message(WARNING "rtl/kpa_describe.sv is not in the tree: kpa_accel is built without it")
-  list(APPEND _kpa_accel_defines -DKPA_ACCEL_NO_DESCRIBE -Wno-UNUSEDPARAM)
-endif()
-set(_kpa_accel_waivers ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_waivers.vlt)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_waivers.vlt)
-  list(APPEND _kpa_accel_waivers ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_waivers.vlt)
-endif()
+# The sources of the whole accelerator, packages first.
+file(GLOB _kpa_describe_parts ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_*.sv)
+set(_kpa_accel_units ${CMAKE_CURRENT_SOURCE_DIR}/kpa_blur.sv ${_kpa_describe_parts}
+    ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe.sv)
+set(_kpa_accel_waivers ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_waivers.vlt
+    ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_waivers.vlt)
 set(KPA_RTL_ACCEL_SOURCES
   ${_kpa_accel_waivers}
   ${KPA_RTL_TABLES_PKG}
@@ -74,7 +54,6 @@ verilate(kpa_rtl_accel
                  -GCandDepth=${KPA_RTL_CAND_DEPTH}
                  -GPatternFile64=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern64.memh\"
                  -GPatternFile32=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern32.memh\"
-                 ${_kpa_accel_defines}
   OPT_FAST -O2)
 target_compile_definitions(kpa_rtl_accel PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
 # Verilator's headers are not held to the project's warning flags.
@@ -84,6 +63,6 @@ set_target_properties(kpa_rtl_accel PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTOR
 
 # Lint of the top with everything it instantiates, at the synthesized parameters.
 add_test(NAME rtl_lint_accel
-  COMMAND ${VERILATOR_BIN} --lint-only -Wall ${_kpa_accel_defines} --top-module kpa_accel
+  COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module kpa_accel
           ${KPA_RTL_ACCEL_SOURCES})
 set_tests_properties(rtl_lint_accel PROPERTIES LABELS rtl)

@@ -42,8 +42,8 @@ module kpa_accel #(
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,
-  parameter string PatternFile64 = "kpa_pattern64.memh",
-  parameter string PatternFile32 = "kpa_pattern32.memh"
+  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped, as kpa_describe's
+  parameter PatternFile32 = "kpa_pattern32.memh"
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,

@@ -28,10 +28,6 @@ target_link_libraries(kpa_driver PRIVATE kpa_hls)
 target_link_libraries(kpa_driver PUBLIC kpa_golden kpa_root PRIVATE kpa_warnings)
 
 # The rtl backend (rtl_bus.cc, rtl_backend.cc): Device over the Verilator model of the RTL top
-# kpa_accel (rtl/accel.cmake), only when that model is built. KPA_WIP_RTLBACKEND: until the
-# model passes testbench/driver/rtl_driver_test.
-if(TARGET kpa_rtl_accel AND KPA_WIP_RTLBACKEND)
-  target_sources(kpa_driver PRIVATE rtl_bus.cc rtl_backend.cc)
-  target_link_libraries(kpa_driver PRIVATE kpa_rtl_accel)
-  target_compile_definitions(kpa_driver PUBLIC KPA_HAVE_RTL_BACKEND=1)
-endif()
+# kpa_accel (rtl/accel.cmake).
+target_sources(kpa_driver PRIVATE rtl_bus.cc rtl_backend.cc)
+target_link_libraries(kpa_driver PRIVATE kpa_rtl_accel)

@@ -39,9 +39,7 @@ const std::vector<Entry>& Registry() {
       {"golden", false, [](const BackendOptions&) { return std::make_unique<GoldenBackend>(); }},
       {"csim", false, [](const BackendOptions&) { return MakeCsimBackend(); }},
       {"mmio", true, [](const BackendOptions& o) { return MakeMmioBackend(o.device); }},
-#ifdef KPA_HAVE_RTL_BACKEND  // listed with the device backends: detect offers it
       {"rtl", true, [](const BackendOptions& o) { return MakeRtlBackend(o.device); }},
-#endif
   };
   return backends;
 }

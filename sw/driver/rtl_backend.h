@@ -1,5 +1,5 @@
 // The rtl backend: the register-level driver (device.h) over the Verilator model of the RTL top
-// kpa_accel (rtl_bus.h). Built only when the model is (CMake target kpa_rtl_accel).
+// kpa_accel (rtl_bus.h, CMake target kpa_rtl_accel).
 #pragma once
 
 #include <cstdint>

@@ -28,19 +28,17 @@ if(KPA_VERILATOR_BIN)
   set_tests_properties(regmap_sv_package_lints PROPERTIES LABELS driver)
 endif()
 
-# The rtl backend on the Verilator model of kpa_accel (when it is built): its memory model,
+# The rtl backend on the Verilator model of kpa_accel: its memory model,
 # bit-exact frames under random traffic, the failure cases, the CLI; and its benchmark.
-if(TARGET kpa_rtl_accel AND KPA_WIP_RTLBACKEND)
-  add_executable(rtl_driver_test rtl_driver_test.cc)
-  target_link_libraries(rtl_driver_test PRIVATE kpa_driver kpa_hls kpa_golden kpa_testutil
-                        GTest::gtest_main kpa_warnings)
-  target_compile_definitions(rtl_driver_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
-  add_dependencies(rtl_driver_test kpaccel)
-  gtest_discover_tests(rtl_driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 300)
+add_executable(rtl_driver_test rtl_driver_test.cc)
+target_link_libraries(rtl_driver_test PRIVATE kpa_driver kpa_hls kpa_golden kpa_testutil
+                      GTest::gtest_main kpa_warnings)
+target_compile_definitions(rtl_driver_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
+add_dependencies(rtl_driver_test kpaccel)
+gtest_discover_tests(rtl_driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 300)
 
-  # Cycles, traffic and frames per second (not a test; docs/driver.md, "rtl backend").
-  add_executable(rtl_accel_bench rtl_accel_bench.cc)
-  target_link_libraries(rtl_accel_bench PRIVATE kpa_driver kpa_hls kpa_golden kpa_testutil
-                        kpa_warnings ${OpenCV_LIBS})
-  add_dependencies(benchmarks rtl_accel_bench)
-endif()
+# Cycles, traffic and frames per second (not a test; docs/driver.md, "rtl backend").
+add_executable(rtl_accel_bench rtl_accel_bench.cc)
+target_link_libraries(rtl_accel_bench PRIVATE kpa_driver kpa_hls kpa_golden kpa_testutil
+                      kpa_warnings ${OpenCV_LIBS})
+add_dependencies(benchmarks rtl_accel_bench)

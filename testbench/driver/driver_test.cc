@@ -337,12 +337,8 @@ TEST(Driver, NoAcceleratorBehindTheWindow) {
   EXPECT_THROW(driver::MakeBackend("csim", {"model:/tmp"}), std::invalid_argument);
   // Commands without --device are not offered the mmio backend; detect is.
   EXPECT_EQ(driver::BackendNames(), (std::vector<std::string>{"golden", "csim"}));
-#ifdef KPA_HAVE_RTL_BACKEND  // the Verilator model of kpa_accel was built: detect offers rtl
   EXPECT_EQ(driver::BackendNames(true),
             (std::vector<std::string>{"golden", "csim", "mmio", "rtl"}));
-#else
-  EXPECT_EQ(driver::BackendNames(true), (std::vector<std::string>{"golden", "csim", "mmio"}));
-#endif
 }
 
 std::string ReadFile(const fs::path& p) {

@@ -15,5 +15,5 @@ add_dependencies(benchmarks rtl_detect_bench)
 
 # Unit co-simulations of the description half (blur, describe) and of the kpa_accel top.
 foreach(_kpa_part blur describe accel)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${_kpa_part}.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${_kpa_part}.cmake)
 endforeach()
