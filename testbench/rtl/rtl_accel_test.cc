@@ -190,6 +190,28 @@ TEST(RtlAccel, RefusedRegistersReadAndWriteNothing) {
   EXPECT_EQ(dev.Wait(kTimeout).flags, 0u);
 }
 
+// A frame wider than the synthesized MaxWidth written straight into the registers (the driver
+// refuses it before): BAD_REGS, done, nothing read or written; a frame that fits runs after.
+TEST(RtlAccel, OversizeFrameInTheRegistersIsRefused) {
+  RtlBus bus(Timing(8));
+  Device dev(bus);
+  const cv::Mat grey = testutil::RandomScene(97, 131, 19);
+  dev.Configure(grey.cols, grey.rows, Params{});
+  bus.Write32(regmap::kWidth, kMaxWidth + 1);
+  bus.Write32(regmap::kLevelWidth, kMaxWidth + 1);
+  dev.Submit(grey);
+  FrameStatus st = dev.Wait(kTimeout);
+  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
+  EXPECT_EQ(st.out_count, 0u);
+  EXPECT_EQ(bus.FrameStats().bytes_read, 0u);
+  EXPECT_EQ(bus.FrameStats().bytes_written, 0u);
+  dev.Configure(grey.cols, grey.rows, Params{});
+  dev.Submit(grey);
+  st = dev.Wait(kTimeout);
+  EXPECT_EQ(st.flags, 0u);
+  EXPECT_GT(st.out_count, 0u);
+}
+
 // Fewer output records than kept keypoints: the first OUT_CAPACITY records as C-sim's, the
 // rest counted, nothing written past the buffer (the bus checks every write).
 TEST(RtlAccel, OutputOverflowIsCountedLikeCsim) {
