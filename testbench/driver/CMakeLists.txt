@@ -7,7 +7,7 @@ target_link_libraries(driver_test PRIVATE kpa_driver kpa_hls kpa_golden kpa_test
                       GTest::gtest_main kpa_warnings)
 target_compile_definitions(driver_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
 add_dependencies(driver_test kpaccel)
-gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS driver TIMEOUT 120)
+gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS driver TIMEOUT 600)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME regmap_doc_up_to_date

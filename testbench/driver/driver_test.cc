@@ -108,6 +108,34 @@ TEST(Driver, EveryBackendIsBitExact) {
   }
 }
 
+// The C-sim backends through the driver at full size: every opencv-doc sample image of at
+// least 100x100 (the part that fits 1920x1080), 641x479 and 1920x1080 random scenes; levels
+// 8 and 1, bins 64 and 32 in turn. (The rtl backend's run of the same kind is in
+// rtl_driver_test.cc; the golden backend is the reference itself.)
+TEST(Driver, CsimAndMmioOnTheSampleImagesAndSizes) {
+  TempDir dir;
+  driver::BackendOptions options;
+  options.device = "model:" + dir.path().string() + ":" + std::to_string(256u << 20);
+  std::vector<std::unique_ptr<driver::Backend>> backends;
+  backends.push_back(driver::MakeBackend("csim"));
+  backends.push_back(driver::MakeBackend("mmio", options));
+  std::vector<testutil::SampleImage> frames = testutil::SampleImages();
+  for (testutil::SampleImage& s : frames) s.grey = testutil::FitToAccelerator(s.grey);
+  frames.push_back({"random 641x479", testutil::RandomScene(641, 479, 23)});
+  frames.push_back({"random 1920x1080", testutil::RandomScene(1920, 1080, 29)});
+  for (size_t f = 0; f < frames.size(); ++f) {
+    Params p;
+    p.levels = f % 2 == 0 ? 8 : 1;
+    p.bins = (f / 2) % 2 == 0 ? 64 : 32;
+    const golden::Result want = golden::Run(frames[f].grey, p);
+    for (auto& b : backends) {
+      const std::string what = b->Name() + " " + frames[f].name + " levels " +
+                               std::to_string(p.levels) + " bins " + std::to_string(p.bins);
+      ExpectExact(b->Detect(frames[f].grey, p), want, what);
+    }
+  }
+}
+
 TEST(Driver, BackToBackFramesWithoutReprogramming) {
   ModelFixture m;
   RecordingBus bus(m.bus);
