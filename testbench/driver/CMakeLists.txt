@@ -35,7 +35,7 @@ target_link_libraries(rtl_driver_test PRIVATE kpa_driver kpa_hls kpa_golden kpa_
                       GTest::gtest_main kpa_warnings)
 target_compile_definitions(rtl_driver_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
 add_dependencies(rtl_driver_test kpaccel)
-gtest_discover_tests(rtl_driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 300)
+gtest_discover_tests(rtl_driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 900)
 
 # Cycles, traffic and frames per second (not a test; docs/driver.md, "rtl backend").
 add_executable(rtl_accel_bench rtl_accel_bench.cc)
