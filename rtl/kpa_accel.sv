@@ -36,7 +36,8 @@
 // CYCLES (cycles after the accepted start up to done), CAND_COUNT[k] (kpa_detect's candidate
 // observation stream: after the border drop, stored or not), CAND_DROPPED[k] (those minus the
 // stored count), CUTOFF[k], KEPT[k] (records of level k on the kept stream, written or
-// dropped); levels >= LEVELS read 0.
+// dropped); levels >= LEVELS read 0. STATUS.BUS_ERROR (no hls::kFlag: C-sim has no bus): a
+// B or R response other than OKAY during the frame, or a write the memory writer lost.
 module kpa_accel #(
   parameter int unsigned MaxWidth  = 1920,
   parameter int unsigned MaxHeight = 1080,
@@ -77,7 +78,7 @@ module kpa_accel #(
   localparam int unsigned NumStreams = 2 * MaxLevels;  // level k: stream k; blur k: MaxLevels+k
   localparam int unsigned MinSize    = 32;             // kpa::kMinWidth, kpa::kMinHeight
   localparam int unsigned FastWindow = 7;              // kpa::kFastWindow
-  localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (28)
+  localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (42)
 
   // Largest size of level k, as kpa_detect sizes its level units.
   function automatic int unsigned level_max(int unsigned extent, int unsigned k);
@@ -843,7 +844,7 @@ module kpa_accel #(
   // Memory writer: the level and blur streams in pass 1, the records in pass 2.
   // ------------------------------------------------------------------------------------------
   logic        writer_fault;
-  logic [31:0] writer_bresp_err;
+  logic        writer_bresp_err;
 
   kpa_mem_writer #(.NumBytePorts(NumStreams)) u_writer (
     .clk_i,
@@ -887,12 +888,19 @@ module kpa_accel #(
   logic [31:0] cand_q [MaxLevels];
   logic [63:0] cyc_q;
   logic        bad_regs;
+  // A memory response other than OKAY, or a write lost in the memory writer (a design fault,
+  // asserted never to happen; sticky in the writer): the frame's memory is not to be trusted.
+  logic        bus_err_q;
+  logic        bus_err;
+  assign bus_err = writer_bresp_err || writer_fault ||
+                   (m_axi_rvalid_i && m_axi_rready_o && m_axi_rresp_i != 2'b00);
 
   assign bad_regs = (state_q == StDecide) && !(valid_q && c_level_bytes_q >= sum_q);
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       cyc_q            <= '0;
+      bus_err_q        <= 1'b0;
       st_flags_q       <= '0;
       st_out_count_q   <= '0;
       st_out_dropped_q <= '0;
@@ -902,6 +910,8 @@ module kpa_accel #(
     end else begin
       if (state_q == StIdle) cyc_q <= '0;
       else cyc_q <= cyc_q + 1'b1;
+      if (state_q == StCheck) bus_err_q <= 1'b0;
+      else if (bus_err) bus_err_q <= 1'b1;
       if (state_q == StCheck) begin
         st_flags_q <= '0;
         for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
@@ -920,6 +930,7 @@ module kpa_accel #(
         if (det_drop_count != '0 || det_err[2:0] != '0)
           st_flags_q[kpa_regmap_pkg::StatusBadStreamBit] <= 1'b1;
         if (det_err[3]) st_flags_q[kpa_regmap_pkg::StatusBadRegsBit] <= 1'b1;
+        if (bus_err_q || bus_err) st_flags_q[kpa_regmap_pkg::StatusBusErrorBit] <= 1'b1;
       end
     end
   end
@@ -941,8 +952,8 @@ module kpa_accel #(
   logic unused;
   assign unused = &{1'b0, det_m_last, det_m_data[63:48], det_m_data[39:35], det_m_data[31:27],
                     det_m_data[15:11], det_cand_dropped, det_kept_count, det_fifo_max,
-                    det_cand_data, m_axi_rresp_i, m_axi_rlast_i, writer_bresp_err, r_input,
-                    r_threshold[31:8], r_bins[31:8], r_cand_addr[63:2], writer_fault, r_lw, r_lh,
+                    det_cand_data, m_axi_rlast_i, r_input,
+                    r_threshold[31:8], r_bins[31:8], r_cand_addr[63:2], r_lw, r_lh,
                     r_lf};
 
 `ifndef SYNTHESIS

@@ -16,8 +16,9 @@
 // stalled once their pixels exist (the detection pipeline has no back-pressure); instead hold_o
 // rises while any byte port has fewer than Margin (8) words of room, and the top then stops
 // the input of kpa_detect: after the input stops, each stream carries at most the pixels in
-// flight in the pipeline (the blur's 28 cycles plus a few: under 6 words), so a FIFO never
-// overflows (asserted; fault_o, sticky, would show it in hardware).
+// flight in the pipeline (the blur's 42 cycles and the few of the input stages: under the
+// Margin of 8 words), so a FIFO never overflows (asserted; in hardware fault_o, sticky, sets
+// STATUS.BUS_ERROR of every later frame).
 module kpa_mem_writer #(
   parameter int unsigned NumBytePorts = 16,
   parameter int unsigned DataDepth    = 32,
@@ -56,7 +57,7 @@ module kpa_mem_writer #(
   output logic                      idle_o,       // nothing held, queued or unacknowledged
   output logic                      hold_o,       // a byte port is close to full: stop input
   output logic                      fault_o,      // a byte port found its FIFO full (sticky)
-  output logic [31:0]               bresp_err_o   // B responses other than OKAY (since reset)
+  output logic                      bresp_err_o   // a B response other than OKAY this cycle
 );
 
   logic [NumPorts-1:0]    p_valid, p_close, p_ready, cmd_valid, cmd_ready, dat_valid, dat_ready;
@@ -135,7 +136,7 @@ module kpa_mem_writer #(
   logic [7:0]          wlen;
   logic [7:0]          beat_q;
   logic                w_fire, w_last_fire;
-  logic [31:0]         outstanding_q, bresp_err_q;
+  logic [31:0]         outstanding_q;
   logic [$clog2(WqDepth + 1)-1:0] wq_usage;
 
   logic [NumPorts-1:0] want;
@@ -193,7 +194,6 @@ module kpa_mem_writer #(
       awlen_q       <= '0;
       beat_q        <= '0;
       outstanding_q <= '0;
-      bresp_err_q   <= '0;
     end else begin
       if (take) begin
         aw_pend_q <= 1'b1;
@@ -206,7 +206,6 @@ module kpa_mem_writer #(
       if (w_last_fire) beat_q <= '0;
       else if (w_fire) beat_q <= beat_q + 1'b1;
       outstanding_q <= outstanding_q + 32'(awvalid_o && awready_i) - 32'(bvalid_i);
-      if (bvalid_i && bresp_i != 2'b00) bresp_err_q <= bresp_err_q + 1'b1;
     end
   end
 
@@ -217,7 +216,7 @@ module kpa_mem_writer #(
   assign fault_o     = |p_fault[NumBytePorts-1:0];
   logic unused_word_fault;
   assign unused_word_fault = &{1'b0, p_fault[NumBytePorts], wq_usage, full_soon[NumBytePorts]};
-  assign bresp_err_o = bresp_err_q;
+  assign bresp_err_o = bvalid_i && bready_o && bresp_i != 2'b00;
 
 `ifndef SYNTHESIS
   // AXI4 rules this master relies on and keeps.

@@ -46,6 +46,7 @@ std::string FrameStatus::Describe() const {
   add(hls::kFlagCandOverflow, "candidate buffer full");
   add(hls::kFlagBadStream, "malformed input stream");
   add(hls::kFlagBadRegs, "registers refused");
+  add(regmap::kStatusBusError, "memory bus error");
   int64_t cand_dropped = Dropped() - out_dropped;
   return "status " + Hex(flags) + (words.empty() ? "" : " (" + words + ")") + ", " +
          std::to_string(out_count) + " keypoints written, " + std::to_string(out_dropped) +
@@ -215,6 +216,10 @@ FrameStatus Device::Wait(std::chrono::milliseconds timeout) {
 Detection Device::ReadResults(const FrameStatus& st) {
   if (st.flags & hls::kFlagBadRegs)
     throw std::runtime_error("kpa_accel refused its registers (STATUS.BAD_REGS): nothing was run");
+  if (st.flags & regmap::kStatusBusError)
+    throw std::runtime_error(
+        "kpa_accel saw a memory response other than OKAY (STATUS.BUS_ERROR): the frame's "
+        "output is not to be trusted");
   if (st.out_count > plan_.out_capacity)
     throw std::runtime_error("kpa_accel reports " + std::to_string(st.out_count) +
                              " records in a buffer of " + std::to_string(plan_.out_capacity));

@@ -93,7 +93,8 @@ class Device {
 
   // The records the device wrote (FrameStatus::out_count of them), in canonical order, with
   // the dropped count and flags. Throws std::runtime_error when the device refused its
-  // registers (BAD_REGS) or a record is not a keypoint of the configured levels.
+  // registers (BAD_REGS), saw a memory bus error (BUS_ERROR) or a record is not a keypoint of
+  // the configured levels.
   Detection ReadResults(const FrameStatus& status);
 
  private:

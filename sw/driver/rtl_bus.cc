@@ -99,7 +99,7 @@ std::vector<std::string> AxiMemory::TakeViolations(uint64_t* count) {
 
 void AxiMemory::ResetCounters() {
   bytes_read_ = bytes_written_ = first_describe_read_ = 0;
-  write_bursts_ = read_bursts_ = 0;
+  write_bursts_ = read_bursts_ = bursts_answered_ = 0;
 }
 
 bool AxiMemory::Busy() const {
@@ -116,8 +116,8 @@ AxiSlavePins AxiMemory::Drive() {
   AxiSlavePins o;
   o.awready = writes_.size() < kMaxOutstanding && !Chance();
   o.wready = wbeats_.size() < kMaxEarlyBeats && !Chance();
-  o.bvalid = !bqueue_.empty() && bqueue_.front() <= cycle_;
-  o.bresp = kRespOkay;
+  o.bvalid = !bqueue_.empty() && bqueue_.front().ready_at <= cycle_;
+  o.bresp = o.bvalid && bqueue_.front().slverr ? kRespSlvErr : kRespOkay;
   o.arready = reads_.size() < kMaxOutstanding && !Chance();
   if (!r_showing_ && !reads_.empty() && reads_.front().ready_at <= cycle_ && !Chance())
     r_showing_ = true;
@@ -128,7 +128,7 @@ AxiSlavePins AxiMemory::Drive() {
     o.rlast = r.done + 1 == r.beats;
     if (a >= base_ && a + 8 <= base_ + bytes_) {
       std::memcpy(&o.rdata, mem_.get() + (a - base_), 8);
-      o.rresp = kRespOkay;
+      o.rresp = r.slverr ? kRespSlvErr : kRespOkay;
     } else {
       o.rresp = kRespSlvErr;
     }
@@ -211,8 +211,9 @@ void AxiMemory::Edge(const AxiMasterPins& in) {
                 in.araddr);
     if (first_describe_read_ == 0 && WindowOf(in.araddr) != nullptr) first_describe_read_ = cycle_;
     const uint64_t latency = 1 + Random() % uint64_t(options_.max_latency + 1);
-    reads_.push_back(Burst{in.araddr, in.arlen + 1, 0, cycle_ + latency});
     ++read_bursts_;
+    reads_.push_back(Burst{in.araddr, in.arlen + 1, 0, cycle_ + latency,
+                           read_bursts_ == slverr_read_burst_});
   }
   ar_pending_ = in.arvalid && !out_.arready;
   if (out_.rvalid && in.rready) {
@@ -229,7 +230,10 @@ void AxiMemory::Edge(const AxiMasterPins& in) {
     if (writes_.front().done == writes_.front().beats) {
       writes_.pop_front();
       const uint64_t latency = 1 + Random() % uint64_t(options_.max_latency + 1);
-      bqueue_.push_back(std::max(cycle_ + latency, bqueue_.empty() ? 0 : bqueue_.back()));
+      ++bursts_answered_;
+      bqueue_.push_back(
+          Response{std::max(cycle_ + latency, bqueue_.empty() ? 0 : bqueue_.back().ready_at),
+                   bursts_answered_ == slverr_write_burst_});
     }
   }
   last_in_ = in;

@@ -99,6 +99,12 @@ class AxiMemory {
   // The ranges the model may write; a read inside one of them (the level and blur images the
   // describe engine reads back) marks the description phase.
   void SetWriteWindows(std::vector<WriteWindow> windows) { windows_ = std::move(windows); }
+  // Error injection: the n-th write burst (its B) and the n-th read burst (each of its R beats)
+  // since the last ResetCounters, counted from 1, are answered SLVERR; 0: none.
+  void SetErrorInjection(uint64_t write_burst, uint64_t read_burst) {
+    slverr_write_burst_ = write_burst;
+    slverr_read_burst_ = read_burst;
+  }
 
   // Violations recorded since the last TakeViolations, oldest first (at most 16 kept, all
   // counted).
@@ -119,6 +125,7 @@ class AxiMemory {
     uint64_t addr = 0;
     uint32_t beats = 0, done = 0;
     uint64_t ready_at = 0;  // cycle from which the response may be given
+    bool slverr = false;    // answered SLVERR (error injection)
   };
   void Violation(const std::string& what, uint64_t address);
   bool Chance();  // true with stall_probability
@@ -148,7 +155,13 @@ class AxiMemory {
     bool last;
   };
   std::deque<Beat> wbeats_;      // W beats accepted before their AW
-  std::deque<uint64_t> bqueue_;  // cycle from which each B may be given, in order
+  struct Response {
+    uint64_t ready_at = 0;  // cycle from which the B may be given
+    bool slverr = false;
+  };
+  std::deque<Response> bqueue_;  // B responses, in order
+  uint64_t bursts_answered_ = 0;  // write bursts whose B was queued since ResetCounters
+  uint64_t slverr_write_burst_ = 0, slverr_read_burst_ = 0;
   std::deque<Burst> reads_;      // AR accepted, beats outstanding
   bool r_showing_ = false;       // RVALID is up and must stay until RREADY
 
@@ -189,6 +202,10 @@ class RtlBus : public Bus {
   size_t StreamBeatsLeft() const { return stream_.size(); }
 
   void SetFrameTimeoutCycles(uint64_t cycles) { options_.frame_timeout_cycles = cycles; }
+  // AxiMemory::SetErrorInjection, counted from each accepted start.
+  void SetErrorInjection(uint64_t write_burst, uint64_t read_burst) {
+    memory_.SetErrorInjection(write_burst, read_burst);
+  }
   void Run(uint64_t cycles);  // advances the model
   uint64_t Cycles() const { return cycle_; }
   RtlFrameStats FrameStats() const;

@@ -212,6 +212,34 @@ TEST(RtlAccel, OversizeFrameInTheRegistersIsRefused) {
   EXPECT_GT(st.out_count, 0u);
 }
 
+// A write response SLVERR (the 5th write burst: a level image's) or a read response SLVERR
+// (the 1st read burst: the frame reader's): the frame ends with STATUS.BUS_ERROR as its only
+// flag, the rest of the status as C-sim's, and ReadResults refuses it; the next frame, without
+// injection, is clean.
+TEST(RtlAccel, ErrorResponsesSetBusError) {
+  const cv::Mat grey = testutil::RandomScene(97, 131, 7);
+  Params p;
+  p.features = 200;
+  for (const bool write : {true, false}) {
+    SCOPED_TRACE(write ? "BRESP SLVERR" : "RRESP SLVERR");
+    RtlBus bus(Timing(9));
+    Device dev(bus);
+    dev.Configure(grey.cols, grey.rows, p);
+    const Csim c = RunCsim(grey, p, dev.Plan());
+    bus.SetErrorInjection(write ? 5 : 0, write ? 0 : 1);
+    dev.Submit(grey);
+    FrameStatus st = dev.Wait(kTimeout);
+    EXPECT_EQ(st.flags, regmap::kStatusBusError);
+    EXPECT_EQ(st.out_count, c.status.out_count);
+    EXPECT_THROW(dev.ReadResults(st), std::runtime_error);
+    bus.SetErrorInjection(0, 0);
+    dev.Submit(grey);
+    st = dev.Wait(kTimeout);
+    EXPECT_EQ(st.flags, 0u);
+    ExpectMemory(bus, dev.Plan(), c, st.out_count, "after the bus error");
+  }
+}
+
 // Fewer output records than kept keypoints: the first OUT_CAPACITY records as C-sim's, the
 // rest counted, nothing written past the buffer (the bus checks every write).
 TEST(RtlAccel, OutputOverflowIsCountedLikeCsim) {
