@@ -1,5 +1,5 @@
-# RTL detection front end (docs/rtl.md): the SystemVerilog sources, their lint test, and the
-# Verilator model of kpa_detect that the harnesses in testbench/rtl link.
+# RTL of the accelerator (docs/rtl.md): the sources of the detection front end, their lint
+# test, the Verilator model of kpa_detect that testbench/rtl links; accel.cmake adds the rest.
 find_package(verilator 5 REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator)
 
 set(KPA_RTL_SOURCES

@@ -13,7 +13,7 @@
 //     8 bytes a clock as the words arrive, window words into the bank;
 //   kpa_describe_bin:   the angle bin, one boundary a clock (Bins + 6 cycles), as soon as the
 //     job's moments are in (while its window words still arrive);
-//   kpa_describe_brief: 256 tests, one a clock (256 + 7 cycles), once bin and window are in.
+//   kpa_describe_brief: 256 tests, one a clock (256 + 9 cycles), once bin and window are in.
 // The reads of job j+1 overlap the bin and BRIEF of job j; job j+2 waits for bank j mod 2,
 // which is free once job j's descriptor has moved to the record register.
 //
@@ -23,7 +23,7 @@
 // answers every request after L cycles at one word a clock, a keypoint takes
 //   max(W + 1, (L + W + ~280) / 2) cycles, W = words a keypoint:
 // fetch-bound up to L of about 40 (measured: 325 cycles a keypoint at L = 0 and 30, 350 at
-// L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 263 cycles and the bin's 70 are
+// L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 265 cycles and the bin's 70 are
 // hidden behind the fetch. The engine never back-pressures read data (rd_data_ready_o is
 // always 1); at most MetaDepth (32) requests are outstanding. Back-pressure on the record
 // output stalls it only once both banks are full.
