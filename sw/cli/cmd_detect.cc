@@ -44,7 +44,10 @@ CommandSpec DetectSpec() {
        "FAST threshold in grey levels, " + std::to_string(kMinThreshold) + ".." +
            std::to_string(kMaxThreshold) + " (default " + std::to_string(defaults.threshold) + ")"},
       {"bins", "B", "angle bins, 32 or 64 (default " + std::to_string(defaults.bins) + ")"},
-      {"backend", "NAME", "what computes it: " + backends + " (default golden)"},
+      {"backend", "NAME",
+       "what computes it: " + backends +
+           " (default golden); rtl runs the\n                  Verilator model of the RTL top "
+           "in this process (some 5 s for 640x480)"},
       {"device", "DEV", "for mmio: /dev/uioN, /dev/mem:REGS:MEM:BYTES, or model:DIR (the C-sim\n                  register model on files in DIR); default $KPA_DEVICE"},
       {"out", "FILE.yml", "the YAML file to write (required; .yml or .yaml)"},
   };

@@ -5,7 +5,8 @@
 // register (accepted start to done), its split into detection (start to the first read of the
 // level images by the describe engine) and description (the rest), cycles / (W*H), the
 // model's memory traffic per frame, frames per second at --clock-mhz, and cv::ORB (same N,
-// 8 levels, scale 1.2, FAST threshold, FAST score) wall time on this machine, median of 5.
+// 8 levels, scale 1.2, FAST threshold, FAST score) wall time on one core of this machine
+// (cv::setNumThreads(1)), median of 5.
 // Every frame is also compared with the golden model (keypoint count and equality).
 // Run: rtl_accel_bench [--clock-mhz F]   (default 40.44: ECP5-85F, docs/results/fpga.md)
 #include <algorithm>
@@ -42,6 +43,7 @@ cv::Mat Resized(const cv::Mat& g, int w, int h) {
 }
 
 double OrbMedianMs(const cv::Mat& grey, const kpa::Params& p) {
+  cv::setNumThreads(1);
   cv::Ptr<cv::ORB> orb =
       cv::ORB::create(p.features, 1.2f, p.levels, 31, 0, 2, cv::ORB::FAST_SCORE, 31, p.threshold);
   std::vector<double> ms;
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
       std::printf(
           "usage: rtl_accel_bench [--clock-mhz F]\n"
           "Cycles, memory traffic and frames per second of the kpa_accel RTL model through the\n"
-          "driver, and cv::ORB's wall time on this machine. --clock-mhz: the clock the frames\n"
+          "driver, and cv::ORB's wall time on one core of this machine. --clock-mhz: the clock the frames\n"
           "per second are computed at (default 40.44, the ECP5-85F figure of\n"
           "docs/results/fpga.md).\n");
       return 0;
