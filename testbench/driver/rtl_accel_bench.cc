@@ -8,11 +8,14 @@
 // 8 levels, scale 1.2, FAST threshold, FAST score) wall time on one core of this machine
 // (cv::setNumThreads(1)), median of 5.
 // Every frame is also compared with the golden model (keypoint count and equality).
-// Run: rtl_accel_bench [--clock-mhz F]   (default 40.44: ECP5-85F, docs/results/fpga.md)
+// Run: rtl_accel_bench [--clock-mhz F]   (default: the ECP5-85F clock of docs/results/fpga.md,
+// read from the file when the benchmark starts)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -59,10 +62,29 @@ double OrbMedianMs(const cv::Mat& grey, const kpa::Params& p) {
   return ms[2];
 }
 
+// The ECP5-85F clock after place and route from scripts/fpga-report's table: the number before
+// " MHz" on the row that names nextpnr-ecp5; 0 when the file or the row is missing.
+double ReportedClockMhz() {
+  std::ifstream in(KPA_FPGA_REPORT);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("| ECP5-85F", 0) != 0 || line.find("nextpnr-ecp5") == std::string::npos)
+      continue;
+    const size_t mhz = line.find(" MHz");
+    if (mhz == std::string::npos) return 0.0;
+    size_t begin = mhz;
+    while (begin > 0 && (std::isdigit(static_cast<unsigned char>(line[begin - 1])) ||
+                         line[begin - 1] == '.'))
+      --begin;
+    return begin == mhz ? 0.0 : std::strtod(line.c_str() + begin, nullptr);
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  double clock_mhz = 40.44;
+  double clock_mhz = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help") {
@@ -70,7 +92,7 @@ int main(int argc, char** argv) {
           "usage: rtl_accel_bench [--clock-mhz F]\n"
           "Cycles, memory traffic and frames per second of the kpa_accel RTL model through the\n"
           "driver, and cv::ORB's wall time on one core of this machine. --clock-mhz: the clock the frames\n"
-          "per second are computed at (default 40.44, the ECP5-85F figure of\n"
+          "per second are computed at (default: the ECP5-85F clock after place and route in\n"
           "docs/results/fpga.md).\n");
       return 0;
     }
@@ -85,6 +107,14 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "unknown argument '%s' (see --help)\n", a.c_str());
     return 2;
+  }
+
+  if (clock_mhz == 0.0) {
+    clock_mhz = ReportedClockMhz();
+    if (!(clock_mhz > 0.0)) {
+      std::fprintf(stderr, "no ECP5-85F clock in %s: give --clock-mhz F\n", KPA_FPGA_REPORT);
+      return 2;
+    }
   }
 
   std::vector<Frame> frames;
