@@ -520,7 +520,6 @@ module kpa_accel #(
     assign w = c_lw_q[k][CoordWidth-1:0];
     assign h = c_lh_q[k][CoordWidth-1:0];
 
-`ifndef KPA_ACCEL_NO_BLUR
     kpa_blur #(.MaxWidth(LvlWidth)) u_blur (
       .clk_i,
       .rst_ni,
@@ -534,13 +533,6 @@ module kpa_accel #(
       .out_y_o      (b_y[k]),
       .out_pix_o    (b_pix[k])
     );
-`else
-    // Built without kpa_blur (rtl/accel.cmake says so): no blurred images are written.
-    assign b_valid[k] = 1'b0;
-    assign b_x[k]     = '0;
-    assign b_y[k]     = '0;
-    assign b_pix[k]   = '0;
-`endif
 
     // Unblurred level: contiguous bytes from LEVEL_ADDR + offset_k, at most w_k * h_k.
     assign lv = det_lvl_valid[k] && !s_done_q[k] && (state_q == StPass1 || state_q == StDrain);
@@ -631,10 +623,6 @@ module kpa_accel #(
 `endif
   end
 
-`ifdef KPA_ACCEL_NO_BLUR
-  logic unused_blur;
-  assign unused_blur = &{1'b0, c_blur_addr_q};
-`endif
 
   // ------------------------------------------------------------------------------------------
   // Pass 2: jobs, describe, records.
@@ -699,7 +687,6 @@ module kpa_accel #(
   logic         rec_valid, rec_ready;
   logic [383:0] rec_data;
 
-`ifndef KPA_ACCEL_NO_DESCRIBE
   kpa_describe #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_describe (
     .clk_i,
     .rst_ni,
@@ -724,35 +711,6 @@ module kpa_accel #(
     .rec_ready_i      (rec_ready),
     .rec_data_o       (rec_data)
   );
-`else
-  // Built without kpa_describe (rtl/accel.cmake says so): a record carries word 0 (x, y,
-  // level, score; bin 0) and zeros; nothing is read.
-  logic         nd_valid_q;
-  logic [383:0] nd_rec_q;
-  assign job_ready     = !nd_valid_q || rec_ready;
-  assign rec_valid     = nd_valid_q;
-  assign rec_data      = nd_rec_q;
-  assign dr_req_valid  = 1'b0;
-  assign dr_req_addr   = '0;
-  assign dr_req_beats  = '0;
-  assign dr_data_ready = 1'b0;
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      nd_valid_q <= 1'b0;
-      nd_rec_q   <= '0;
-    end else begin
-      if (rec_valid && rec_ready) nd_valid_q <= 1'b0;
-      if (job_fire) begin
-        nd_valid_q <= 1'b1;
-        nd_rec_q   <= {320'd0, 16'd0, job_score_q, 4'd0, job_level_q, 5'd0, job_y_q, 5'd0,
-                       job_x_q};
-      end
-    end
-  end
-  logic unused_nd;
-  assign unused_nd = &{1'b0, job_image_q, job_blur_q, job_stride_q, dr_req_ready,
-                       dr_data_valid};
-`endif
 
   // Describe reads -> AR, split where a request crosses a 4 KiB page (data returns in order,
   // so the two bursts' beats follow each other).
