@@ -46,7 +46,6 @@ cv::Mat Resized(const cv::Mat& g, int w, int h) {
 }
 
 double OrbMedianMs(const cv::Mat& grey, const kpa::Params& p) {
-  cv::setNumThreads(1);
   cv::Ptr<cv::ORB> orb =
       cv::ORB::create(p.features, 1.2f, p.levels, 31, 0, 2, cv::ORB::FAST_SCORE, 31, p.threshold);
   std::vector<double> ms;
@@ -117,6 +116,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  cv::setNumThreads(1);  // cv::ORB on one core
   std::vector<Frame> frames;
   for (const char* name : {"aero1.jpg", "basketball1.png"})
     frames.push_back(
