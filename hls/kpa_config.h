@@ -45,7 +45,9 @@ constexpr int kBlurRadius = kpa::kBlurRadius;
 // hardware moves one pixel a clock through the same units and needs only skid registers.
 constexpr int kLineStreamDepth = kMaxWidth + 2;
 
-// Output record: 6 64-bit words (48 bytes), see kpa_types.h.
+// out_mem: a header of 2 64-bit words (16 bytes), then records of 6 words (48 bytes) each; see
+// kpa_types.h.
+constexpr int kHeaderWords = 2;
 constexpr int kRecordWords = 6;
 
 }  // namespace kpa::hls

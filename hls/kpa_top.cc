@@ -143,10 +143,12 @@ describe_levels:
                        CandidateY(c), regs.bins, &rec);
       rec.level = k;
       rec.score = score;
-      PackRecord(rec, out_mem + uint64_t(st.out_count) * kRecordWords);
+      PackRecord(rec, out_mem + kHeaderWords + uint64_t(st.out_count) * kRecordWords);
       ++st.out_count;
     }
   }
+  // The header last: once it is in memory, so are the records.
+  PackHeader(st.out_count, st.out_dropped, st.flags, out_mem);
   *status = st;
 }
 

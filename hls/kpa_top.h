@@ -9,13 +9,14 @@
 // Pass 2 (select + describe, at end of frame): per level the histogram cut-off; candidates
 // at or above it, level by level in raster order (the canonical order), get moments, an angle
 // bin and a rotated-BRIEF descriptor from the level images in memory, and one record each in
-// out_mem while it has room (then out_dropped counts; never silent).
+// out_mem while it has room (then out_dropped counts; never silent); then the header.
 //
 // Memory layout (host allocates, driver programs base addresses):
 //   level_mem, blur_mem: LevelImagesBytes(regs) bytes each; level k at LevelOffset(regs, k),
 //                        row-major, stride level_width[k].
 //   cand_mem:            levels * cand_capacity u32 records; level k from k * cand_capacity.
-//   out_mem:             out_capacity * kRecordWords u64 words.
+//   out_mem:             OutMemWords(out_capacity) u64 words: the header (count, dropped,
+//                        flags; written last), then the records (kpa_types.h).
 #pragma once
 
 #include <cstdint>

@@ -65,6 +65,38 @@ inline int CandidateScore(uint32_t c) {
   return int((c >> 22) & 0xff);
 }
 
+// out_mem: the header (kHeaderWords words), then record i at word kHeaderWords + kRecordWords*i
+// (byte 16 + 48 i). OutMemWords(capacity) words in all.
+inline uint64_t OutMemWords(uint32_t out_capacity) {
+  return kHeaderWords + uint64_t(out_capacity) * kRecordWords;
+}
+
+// Header at the start of out_mem, kHeaderWords (2) little-endian u64 words = 16 bytes, written
+// after the last record of a frame (a host that clears it before the start sees it only once
+// the records are in memory); not written for a frame refused with kFlagBadRegs:
+//   word 0: out_count [31:0], out_dropped [63:32]   (as the status registers)
+//   word 1: flags [31:0], kHeaderMagic [63:32]
+// The magic is the bytes 'K' 'P' 'A' '1' in memory order.
+constexpr uint32_t kHeaderMagic = 0x3141504Bu;
+
+struct Header {
+  uint32_t out_count = 0, out_dropped = 0, flags = 0, magic = 0;
+};
+
+inline void PackHeader(uint32_t out_count, uint32_t out_dropped, uint32_t flags, uint64_t* w) {
+  w[0] = uint64_t(out_count) | (uint64_t(out_dropped) << 32);
+  w[1] = uint64_t(flags) | (uint64_t(kHeaderMagic) << 32);
+}
+
+inline Header UnpackHeader(const uint64_t* w) {
+  Header h;
+  h.out_count = uint32_t(w[0] & 0xffffffffu);
+  h.out_dropped = uint32_t(w[0] >> 32);
+  h.flags = uint32_t(w[1] & 0xffffffffu);
+  h.magic = uint32_t(w[1] >> 32);
+  return h;
+}
+
 // Output record in out_mem, kRecordWords (6) little-endian u64 words = 48 bytes:
 //   word 0: x[15:0] y[31:16] level[39:32] score[47:40] bin[55:48], bits 63:56 zero
 //   word 1: m10 (s32) [31:0], m01 (s32) [63:32]

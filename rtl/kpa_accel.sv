@@ -19,9 +19,11 @@
 //           B response.
 //   Pass 2  kpa_detect's kept candidates become jobs of kpa_describe (image and blur base
 //           of the level, stride w_k, bins); its reads go out on AR/R (split at 4 KiB pages);
-//           record i goes to OUT_ADDR + 48 i (6-beat bursts, split at a 4 KiB page) while i <
-//           OUT_CAPACITY, else OUT_DROPPED counts it and STATUS.OUT_OVERFLOW is set. done
-//           after the last record's B response.
+//           record i goes to OUT_ADDR + 16 + 48 i (6-beat bursts, split at a 4 KiB page)
+//           while i < OUT_CAPACITY, else OUT_DROPPED counts it and STATUS.OUT_OVERFLOW is set.
+//   Header  after the last record's B response (or the flush of an aborted frame), the
+//           16-byte header at OUT_ADDR (hls::PackHeader: OUT_COUNT, OUT_DROPPED, the STATUS
+//           flags, the magic "KPA1"); done after its B response. A refused frame has none.
 // A malformed input frame is aborted by kpa_detect (err_o): the top waits for it to recover,
 // flushes what the writers hold, and finishes the frame with done, STATUS.BAD_STREAM and no
 // records. STREAM_ERRORS = the beats kpa_detect took outside a frame while this frame ran
@@ -79,6 +81,7 @@ module kpa_accel #(
   localparam int unsigned MinSize    = 32;             // kpa::kMinWidth, kpa::kMinHeight
   localparam int unsigned FastWindow = 7;              // kpa::kFastWindow
   localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (42)
+  localparam int unsigned HeaderWords = 2;             // hls::kHeaderWords
 
   // Largest size of level k, as kpa_detect sizes its level units.
   function automatic int unsigned level_max(int unsigned extent, int unsigned k);
@@ -216,6 +219,8 @@ module kpa_accel #(
     StDrain,   // an aborted frame: let the units run dry, then flush the writers
     StFlush,
     StPass2,
+    StHeader,  // the header words into the serializer
+    StHdrWait, // until the header has its B response
     StFinish,
     StDone
   } state_e;
@@ -334,11 +339,13 @@ module kpa_accel #(
           drain_q <= drain_q + 1'b1;
           if (drain_q == 6'(DrainCycles)) state_q <= StFlush;
         end
-        StFlush: if (writer_idle && !reader_busy) state_q <= StFinish;
+        StFlush: if (writer_idle && !reader_busy) state_q <= StHeader;
         StPass2: begin
           if (det_aborted) state_q <= StFlush;
-          else if (pass2_done) state_q <= StFinish;
+          else if (pass2_done) state_q <= StHeader;
         end
+        StHeader:  state_q <= StHdrWait;
+        StHdrWait: if (!ser_busy_q && writer_idle) state_q <= StFinish;
         StFinish: state_q <= StDone;
         StDone:   state_q <= StIdle;
         default:  state_q <= StIdle;
@@ -764,36 +771,53 @@ module kpa_accel #(
   assign m_axi_arburst_o = 2'b01;
   assign m_axi_rready_o  = (state_q == StPass2) ? dr_data_ready : rd_rready;
 
-  // Records -> words: record i at OUT_ADDR + 48 i, one burst of 6 words (split at a page).
-  logic        ser_busy_q, word_valid, word_ready;
-  logic [2:0]  ser_idx_q;
+  // Records -> words: record i at OUT_ADDR + 16 + 48 i, one burst of 6 words (split at a
+  // page); after the last record (or the flush of an aborted frame) the header, 2 words at
+  // OUT_ADDR: {OUT_DROPPED, OUT_COUNT}, {HeaderMagic, the STATUS flags as of now} (hls::
+  // PackHeader). A refused frame writes none.
+  localparam logic [31:0] HeaderMagic = 32'h3141_504B;  // "KPA1", hls::kHeaderMagic
+  logic        ser_busy_q, ser_hdr_q, word_valid, word_ready;
+  logic [2:0]  ser_idx_q, ser_last;
   logic [383:0] ser_rec_q;
-  logic [60:0] out_wa_q;
+  logic [60:0] out_wa_q, hdr_wa_q;
+  logic [31:0] frame_flags;
 
-  assign rec_ready  = !ser_busy_q;
+  assign rec_ready  = !ser_busy_q && (state_q != StHeader);
   assign word_valid = ser_busy_q;
+  assign ser_last   = ser_hdr_q ? 3'd1 : 3'd5;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       ser_busy_q <= 1'b0;
+      ser_hdr_q  <= 1'b0;
       ser_idx_q  <= '0;
       ser_rec_q  <= '0;
       out_wa_q   <= '0;
+      hdr_wa_q   <= '0;
       recs_q     <= '0;
     end else if (state_q == StCheck) begin
-      out_wa_q <= c_out_addr_q[63:3];
+      out_wa_q <= c_out_addr_q[63:3] + 61'(HeaderWords);
+      hdr_wa_q <= c_out_addr_q[63:3];
       recs_q   <= '0;
     end else begin
       if (rec_valid && rec_ready) begin
         ser_busy_q <= 1'b1;
+        ser_hdr_q  <= 1'b0;
         ser_idx_q  <= '0;
         ser_rec_q  <= rec_data;
         recs_q     <= recs_q + 1'b1;
       end
+      if (state_q == StHeader) begin
+        ser_busy_q        <= 1'b1;
+        ser_hdr_q         <= 1'b1;
+        ser_idx_q         <= '0;
+        ser_rec_q[127:0]  <= {HeaderMagic, frame_flags, dropped_q, recs_q};
+      end
       if (word_valid && word_ready) begin
-        out_wa_q  <= out_wa_q + 1'b1;
+        if (ser_hdr_q) hdr_wa_q <= hdr_wa_q + 1'b1;
+        else out_wa_q <= out_wa_q + 1'b1;
         ser_idx_q <= ser_idx_q + 1'b1;
-        if (ser_idx_q == 3'd5) ser_busy_q <= 1'b0;
+        if (ser_idx_q == ser_last) ser_busy_q <= 1'b0;
       end
     end
   end
@@ -813,9 +837,9 @@ module kpa_accel #(
     .byte_flush_i(s_flush),
     .word_valid_i(word_valid),
     .word_ready_o(word_ready),
-    .word_waddr_i(out_wa_q),
+    .word_waddr_i(ser_hdr_q ? hdr_wa_q : out_wa_q),
     .word_data_i (ser_rec_q[64*ser_idx_q +: 64]),
-    .word_close_i(ser_idx_q == 3'd5),
+    .word_close_i(ser_idx_q == ser_last),
     .awvalid_o   (m_axi_awvalid_o),
     .awready_i   (m_axi_awready_i),
     .awaddr_o    (m_axi_awaddr_o),
@@ -855,6 +879,17 @@ module kpa_accel #(
 
   assign bad_regs = (state_q == StDecide) && !(valid_q && c_level_bytes_q >= sum_q);
 
+  // The frame's STATUS flags (the header takes them before its own write, STATUS at finish).
+  always_comb begin
+    frame_flags = st_flags_q;
+    if (dropped_q != '0) frame_flags[kpa_regmap_pkg::StatusOutOverflowBit] = 1'b1;
+    if ((det_overflow & lvl_on) != '0) frame_flags[kpa_regmap_pkg::StatusCandOverflowBit] = 1'b1;
+    if (det_drop_count != '0 || det_err[2:0] != '0)
+      frame_flags[kpa_regmap_pkg::StatusBadStreamBit] = 1'b1;
+    if (det_err[3]) frame_flags[kpa_regmap_pkg::StatusBadRegsBit] = 1'b1;
+    if (bus_err_q || bus_err) frame_flags[kpa_regmap_pkg::StatusBusErrorBit] = 1'b1;
+  end
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       cyc_q            <= '0;
@@ -882,13 +917,7 @@ module kpa_accel #(
         st_out_dropped_q <= dropped_q;
         st_stream_err_q  <= det_drop_count + 32'(det_err[0]) + 32'(det_err[1]) + 32'(det_err[2]);
         st_cycles_q      <= cyc_q + 1'b1;
-        if (dropped_q != '0) st_flags_q[kpa_regmap_pkg::StatusOutOverflowBit] <= 1'b1;
-        if ((det_overflow & lvl_on) != '0)
-          st_flags_q[kpa_regmap_pkg::StatusCandOverflowBit] <= 1'b1;
-        if (det_drop_count != '0 || det_err[2:0] != '0)
-          st_flags_q[kpa_regmap_pkg::StatusBadStreamBit] <= 1'b1;
-        if (det_err[3]) st_flags_q[kpa_regmap_pkg::StatusBadRegsBit] <= 1'b1;
-        if (bus_err_q || bus_err) st_flags_q[kpa_regmap_pkg::StatusBusErrorBit] <= 1'b1;
+        st_flags_q       <= frame_flags;
       end
     end
   end
@@ -926,7 +955,7 @@ module kpa_accel #(
   a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_awvalid_o |-> 32'(m_axi_awaddr_o[11:3]) + 32'(m_axi_awlen_o) < 512);
   // Writes stay inside the windows (whole words): level_mem and blur_mem in pass 1 (and the
-  // flush of an aborted frame), out_mem in pass 2.
+  // flush of an aborted frame), out_mem (header and records) after it.
   function automatic logic in_window(logic [63:0] a, logic [7:0] len, logic [63:0] base,
                                      logic [63:0] bytes);
     logic [63:0] lo, hi;
@@ -941,7 +970,10 @@ module kpa_accel #(
                               in_window(m_axi_awaddr_o, m_axi_awlen_o, c_blur_addr_q,
                                         64'(c_level_bytes_q)))) ||
       (state_q != StPass1 && in_window(m_axi_awaddr_o, m_axi_awlen_o, c_out_addr_q,
-                                       64'(c_out_cap_q) * 48)));
+                                       64'(HeaderWords) * 8 + 64'(c_out_cap_q) * 48)));
+  // The header is the frame's last write: no record is taken once it is under way.
+  a_header_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rec_valid && rec_ready |-> state_q != StHdrWait);
   a_no_write_refused: assert property (@(posedge clk_i) disable iff (!rst_ni)
       s_valid != '0 |-> state_q == StPass1 || state_q == StDrain);
   a_writer_no_fault: assert property (@(posedge clk_i) disable iff (!rst_ni) !writer_fault);

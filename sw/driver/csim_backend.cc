@@ -34,8 +34,7 @@ class CsimBackend : public Backend {
     const uint32_t image_bytes = hls::LevelImagesBytes(regs);
     std::vector<uint8_t> level_mem(image_bytes), blur_mem(image_bytes);
     std::unique_ptr<uint32_t[]> cand_mem(new uint32_t[size_t(regs.cand_capacity) * params.levels]);
-    std::unique_ptr<uint64_t[]> out_mem(
-        new uint64_t[size_t(regs.out_capacity) * hls::kRecordWords]);
+    std::unique_ptr<uint64_t[]> out_mem(new uint64_t[hls::OutMemWords(regs.out_capacity)]);
 
     auto in = std::make_unique<hls::FrameStream>("frame");
     for (int y = 0; y < grey.rows; ++y) {
@@ -56,7 +55,7 @@ class CsimBackend : public Backend {
     d.flags = st.flags;
     d.dropped = st.out_dropped;
     for (int k = 0; k < params.levels; ++k) d.dropped += st.cand_dropped[k];
-    ReadRecords(out_mem.get(), st.out_count, &d);
+    ReadRecords(out_mem.get() + hls::kHeaderWords, st.out_count, &d);
     if (d.dropped != 0 || (st.flags & hls::kFlagBadStream)) {
       char flags[16];
       std::snprintf(flags, sizeof flags, "0x%x", unsigned(st.flags));

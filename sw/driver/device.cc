@@ -113,7 +113,7 @@ void Device::Configure(int width, int height, const Params& params, const Buffer
   p.level = take(p.level_bytes);
   p.blur = take(p.level_bytes);
   p.cand = take(uint64_t(p.cand_capacity) * 4 * params.levels);
-  p.out = take(uint64_t(p.out_capacity) * hls::kRecordWords * 8);
+  p.out = take(hls::OutMemWords(p.out_capacity) * 8);
   p.end = at;
   if (p.end > bus_.MemoryBase() + bus_.MemoryBytes())
     throw std::invalid_argument("device memory too small for a " + std::to_string(width) + "x" +
@@ -178,6 +178,9 @@ void Device::Start() {
   if (!(ctrl & regmap::kCtrlApIdle))
     throw std::runtime_error("kpa_accel is not idle (CTRL " + Hex(ctrl) +
                              "): a frame is still running");
+  // The header is cleared so that ReadResults tells this frame's header from a stale one.
+  const uint64_t zero[hls::kHeaderWords] = {};
+  bus_.WriteMemory(plan_.out, zero, sizeof zero);
   bus_.Write32(regmap::kCtrl, regmap::kCtrlApStart);
   busy_ = true;
 }
@@ -223,8 +226,19 @@ Detection Device::ReadResults(const FrameStatus& st) {
   if (st.out_count > plan_.out_capacity)
     throw std::runtime_error("kpa_accel reports " + std::to_string(st.out_count) +
                              " records in a buffer of " + std::to_string(plan_.out_capacity));
-  std::vector<uint64_t> words(size_t(st.out_count) * hls::kRecordWords);
-  if (!words.empty()) bus_.ReadMemory(plan_.out, words.data(), words.size() * 8);
+  std::vector<uint64_t> words(hls::kHeaderWords + size_t(st.out_count) * hls::kRecordWords);
+  bus_.ReadMemory(plan_.out, words.data(), words.size() * 8);
+  // The header in memory and the status registers are two reports of one frame.
+  const hls::Header h = hls::UnpackHeader(words.data());
+  if (h.magic != hls::kHeaderMagic)
+    throw std::runtime_error("kpa_accel wrote no header at OUT_ADDR (word 1 is " + Hex(words[1]) +
+                             "): the output is not this frame's");
+  if (h.out_count != st.out_count || h.out_dropped != st.out_dropped || h.flags != st.flags)
+    throw std::runtime_error("kpa_accel's header (count " + std::to_string(h.out_count) +
+                             ", dropped " + std::to_string(h.out_dropped) + ", flags " +
+                             Hex(h.flags) + ") disagrees with its status registers (count " +
+                             std::to_string(st.out_count) + ", dropped " +
+                             std::to_string(st.out_dropped) + ", flags " + Hex(st.flags) + ")");
 
   Detection d;
   d.width = width_;
@@ -232,7 +246,7 @@ Detection Device::ReadResults(const FrameStatus& st) {
   d.params = params_;
   d.flags = st.flags;
   d.dropped = st.Dropped();
-  ReadRecords(words.data(), st.out_count, &d);
+  ReadRecords(words.data() + hls::kHeaderWords, st.out_count, &d);
   return d;
 }
 

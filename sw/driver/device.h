@@ -6,7 +6,7 @@
 //   dev.Configure(w, h, params);           // checks, lays out buffers, writes config registers
 //   dev.Submit(grey);                      // frame into device memory, ap_start
 //   FrameStatus st = dev.Wait(timeout);    // ap_done (or TimeoutError), status registers
-//   Detection d = dev.ReadResults(st);     // records from out_mem
+//   Detection d = dev.ReadResults(st);     // header and records from out_mem
 //
 // Frames after the first need only Submit + Wait + ReadResults while the size and parameters
 // stay (the configuration registers keep their values); Configure again to change them.
@@ -83,7 +83,8 @@ class Device {
   // Throws std::invalid_argument when the frame is not the configured size or not 8-bit grey,
   // std::logic_error before Configure or while a frame is in progress.
   void Submit(const cv::Mat& grey);
-  // Sets ap_start without writing a frame (the AXI4-Stream input).
+  // Clears the header at OUT_ADDR and sets ap_start without writing a frame (the AXI4-Stream
+  // input).
   void Start();
 
   // Polls CTRL until ap_done; throws TimeoutError when it does not come within `timeout`
@@ -93,8 +94,9 @@ class Device {
 
   // The records the device wrote (FrameStatus::out_count of them), in canonical order, with
   // the dropped count and flags. Throws std::runtime_error when the device refused its
-  // registers (BAD_REGS), saw a memory bus error (BUS_ERROR) or a record is not a keypoint of
-  // the configured levels.
+  // registers (BAD_REGS), saw a memory bus error (BUS_ERROR), wrote no header at OUT_ADDR
+  // (Start clears it) or one that disagrees with the status registers, or a record is not a
+  // keypoint of the configured levels.
   Detection ReadResults(const FrameStatus& status);
 
  private:

@@ -116,7 +116,7 @@ bool RegisterModel::RunFrame() {
       cand =
           bus_.HostPointer(addr(kCandAddrLo, kCandAddrHi), size_t(r.cand_capacity) * 4 * r.levels);
       out = bus_.HostPointer(addr(kOutAddrLo, kOutAddrHi),
-                             size_t(r.out_capacity) * hls::kRecordWords * 8);
+                             size_t(hls::OutMemWords(r.out_capacity)) * 8);
       ok = reinterpret_cast<uintptr_t>(cand) % 4 == 0 && reinterpret_cast<uintptr_t>(out) % 8 == 0;
     } catch (const std::out_of_range&) {
       ok = false;

@@ -212,8 +212,8 @@ void AxiMemory::Edge(const AxiMasterPins& in) {
     if (first_describe_read_ == 0 && WindowOf(in.araddr) != nullptr) first_describe_read_ = cycle_;
     const uint64_t latency = 1 + Random() % uint64_t(options_.max_latency + 1);
     ++read_bursts_;
-    reads_.push_back(Burst{in.araddr, in.arlen + 1, 0, cycle_ + latency,
-                           read_bursts_ == slverr_read_burst_});
+    reads_.push_back(
+        Burst{in.araddr, in.arlen + 1, 0, cycle_ + latency, read_bursts_ == slverr_read_burst_});
   }
   ar_pending_ = in.arvalid && !out_.arready;
   if (out_.rvalid && in.rready) {
@@ -428,7 +428,7 @@ void RtlBus::OnStart() {
   const uint64_t blur = addr(regmap::kBlurAddrLo, regmap::kBlurAddrHi);
   const uint64_t out = addr(regmap::kOutAddrLo, regmap::kOutAddrHi);
   const uint64_t level_bytes = reg(regmap::kLevelBytes);
-  const uint64_t out_bytes = reg(regmap::kOutCapacity) * hls::kRecordWords * 8;
+  const uint64_t out_bytes = hls::OutMemWords(uint32_t(reg(regmap::kOutCapacity))) * 8;
   memory_.SetWriteWindows({{"level_mem", level, level + level_bytes},
                            {"blur_mem", blur, blur + level_bytes},
                            {"out_mem", out, out + out_bytes}});

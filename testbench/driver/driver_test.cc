@@ -218,7 +218,7 @@ TEST(Driver, OutputOverflowIsCountedAndNothingIsWrittenPastTheBuffer) {
     EXPECT_EQ(d.keypoints[i], want.kept[i]) << i;
     EXPECT_EQ(cv::countNonZero(d.descriptors.row(int(i)) != want.descriptors.row(int(i))), 0);
   }
-  const uint64_t out_end = dev.Plan().out + uint64_t(o.out_capacity) * hls::kRecordWords * 8;
+  const uint64_t out_end = dev.Plan().out + hls::OutMemWords(o.out_capacity) * 8;
   std::vector<uint8_t> guard(4096);
   m.bus.ReadMemory(out_end, guard.data(), guard.size());
   EXPECT_EQ(std::count(guard.begin(), guard.end(), 0xA5), 4096) << "write past out_mem";
@@ -289,6 +289,40 @@ TEST(Driver, TimeoutWhenTheDeviceNeverSignalsDone) {
         << e.what();
   }
   EXPECT_EQ(m.bus.Model().FramesRun(), 0);
+}
+
+// The header in out_mem is checked against the status registers: a frame whose header was not
+// written (cleared by Start, left so) or disagrees is refused, with the reason.
+TEST(Driver, HeaderMustBeWrittenAndAgreeWithTheRegisters) {
+  ModelFixture m;
+  Device dev(m.bus);
+  const Params p = Make(8, 64);
+  dev.Configure(97, 131, p);
+  dev.Submit(Frames()[0]);
+  const FrameStatus st = dev.Wait(kTimeout);
+  ASSERT_GT(st.out_count, 0u);
+  uint64_t header[hls::kHeaderWords];
+  m.bus.ReadMemory(dev.Plan().out, header, sizeof header);
+  const hls::Header h = hls::UnpackHeader(header);
+  EXPECT_EQ(h.magic, hls::kHeaderMagic);
+  EXPECT_EQ(h.out_count, st.out_count);
+  EXPECT_EQ(h.out_dropped, st.out_dropped);
+  EXPECT_EQ(h.flags, st.flags);
+  ExpectExact(dev.ReadResults(st), golden::Run(Frames()[0], p), "with its header");
+
+  auto expect_refused = [&](const uint64_t(&words)[hls::kHeaderWords], const std::string& why) {
+    m.bus.WriteMemory(dev.Plan().out, words, sizeof words);
+    try {
+      dev.ReadResults(st);
+      ADD_FAILURE() << "no error for " << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  expect_refused({0, 0}, "wrote no header");
+  expect_refused({header[0] + 1, header[1]}, "disagrees with its status registers");
+  expect_refused({header[0] + (uint64_t(1) << 32), header[1]}, "disagrees");
+  expect_refused({header[0], header[1] | hls::kFlagBadStream}, "disagrees");
 }
 
 TEST(Driver, StreamInputAndMalformedStream) {

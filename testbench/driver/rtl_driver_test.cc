@@ -274,10 +274,10 @@ FrameStatus RunOne(RtlBus& bus, Device& dev, const cv::Mat& frame, const Params&
 }
 
 // Bytes the model must write for a frame: every level image, the blurred interior of each
-// (3 pixels of FAST margin dropped on each side), and the records.
+// (3 pixels of FAST margin dropped on each side), the header and the records.
 uint64_t ExpectedWrites(int width, int height, const Params& p, uint32_t records) {
   const hls::Regs r = hls::MakeRegs(width, height, p);
-  uint64_t bytes = uint64_t(records) * hls::kRecordWords * 8;
+  uint64_t bytes = (hls::kHeaderWords + uint64_t(records) * hls::kRecordWords) * 8;
   for (int k = 0; k < p.levels; ++k) {
     const uint64_t w = r.level_width[k], h = r.level_height[k];
     bytes += w * h + (w - 6) * (h - 6);
@@ -418,7 +418,7 @@ TEST(RtlBackend, OutputOverflowIsCountedAndNothingIsWrittenPastTheBuffer) {
     EXPECT_EQ(d.keypoints[i], want.kept[i]) << i;
     EXPECT_EQ(cv::countNonZero(d.descriptors.row(int(i)) != want.descriptors.row(int(i))), 0);
   }
-  const uint64_t out_end = dev.Plan().out + uint64_t(o.out_capacity) * hls::kRecordWords * 8;
+  const uint64_t out_end = dev.Plan().out + hls::OutMemWords(o.out_capacity) * 8;
   std::vector<uint8_t> guard(4096);
   bus.ReadMemory(out_end, guard.data(), guard.size());
   EXPECT_EQ(std::count(guard.begin(), guard.end(), 0xA5), 4096) << "write past out_mem";

@@ -1,11 +1,13 @@
 // The whole accelerator top (kpa_accel) against the golden model, compared as exact sets and
 // exact bytes: every keypoint (level, x, y, score, m10, m01, bin), every descriptor byte, in
-// canonical order, and the per-level candidate counts. A failure names the image, the
-// parameters and the first differing keypoint or byte. Also: output-buffer overflow (exactly
-// as many records as fit, every one exact, the exact number dropped), candidate-memory
-// overflow, a malformed stream and refused registers.
+// canonical order, the per-level candidate counts and the header in out_mem. A failure names
+// the image, the parameters and the first differing keypoint or byte. Also: output-buffer
+// overflow (exactly as many records as fit, every one exact, the exact number dropped),
+// candidate-memory overflow, a malformed stream and refused registers (out_mem untouched).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -71,6 +73,23 @@ std::string RecordDiff(const Record& r, const golden::Result& g, size_t i) {
   return "";
 }
 
+// The header at the start of out_mem reports what the status registers do, and its bytes are
+// the layout of hls/kpa_types.h: count and dropped as little-endian u32, the flags, "KPA1".
+void ExpectHeader(const test::RunOutput& k, const std::string& what) {
+  const Status& st = k.status;
+  const uint8_t* b = k.header_bytes;
+  auto u32 = [&](int at) {
+    return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 |
+           uint32_t(b[at + 3]) << 24;
+  };
+  EXPECT_EQ(u32(0), st.out_count) << what;
+  EXPECT_EQ(u32(4), st.out_dropped) << what;
+  EXPECT_EQ(u32(8), st.flags) << what;
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b + 12), 4), "KPA1") << what;
+  EXPECT_EQ(k.header.magic, kHeaderMagic) << what;
+  EXPECT_EQ(k.header.out_count, st.out_count) << what;
+}
+
 // Runs both and compares everything; returns the number of keypoints compared.
 size_t ExpectSame(const std::string& image, const cv::Mat& grey, const Params& p) {
   const std::string what = Describe(image, p);
@@ -78,6 +97,7 @@ size_t ExpectSame(const std::string& image, const cv::Mat& grey, const Params& p
   const test::RunOutput k = test::RunKernel(grey, p);
   EXPECT_EQ(k.status.flags, 0u) << what;
   EXPECT_EQ(k.status.out_dropped, 0u) << what;
+  ExpectHeader(k, what);
   for (int l = 0; l < p.levels; ++l)
     EXPECT_EQ(k.status.cand_count[l], g.candidates[l].size()) << what << " level " << l;
   const size_t n = std::min(k.records.size(), g.kept.size());
@@ -173,6 +193,7 @@ TEST(KernelOverflow, OutputBufferWritesWhatFitsAndCountsTheRest) {
     EXPECT_EQ(k.status.out_dropped, dropped) << "capacity " << capacity;
     EXPECT_EQ((k.status.flags & kFlagOutOverflow) != 0, dropped != 0) << "capacity " << capacity;
     EXPECT_EQ(k.status.flags & ~kFlagOutOverflow, 0u);
+    ExpectHeader(k, "capacity " + std::to_string(capacity));
     ASSERT_EQ(k.records.size(), size_t(capacity));
     for (size_t i = 0; i < k.records.size(); ++i)
       ASSERT_EQ(RecordDiff(k.records[i], g, i), "") << "capacity " << capacity;
@@ -187,6 +208,7 @@ TEST(KernelOverflow, CandidateMemoryFlagsCountsAndKeepsRecordsExact) {
   o.cand_capacity = 50;
   const test::RunOutput k = test::RunKernel(img, p, o);
   EXPECT_NE(k.status.flags & kFlagCandOverflow, 0u);
+  ExpectHeader(k, "cand_capacity 50");
   std::map<std::tuple<int, int, int>, size_t> golden_index;
   for (size_t i = 0; i < g.kept.size(); ++i)
     golden_index[{g.kept[i].level, g.kept[i].y, g.kept[i].x}] = i;
@@ -210,6 +232,7 @@ TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
   const test::RunOutput k = test::RunKernel(img, MakeParams(20, 4, 500, 64), o);
   EXPECT_NE(k.status.flags & kFlagBadStream, 0u);
   EXPECT_EQ(k.status.stream_errors, 1u);
+  ExpectHeader(k, "malformed stream");
 }
 
 TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
@@ -225,10 +248,14 @@ TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
     FrameStream in("frame");
     in.write(AxisPixel{});
     Status st;
-    uint64_t out[kRecordWords] = {};
+    uint64_t out[kHeaderWords + kRecordWords];
+    std::fill(std::begin(out), std::end(out), 0xCDCDCDCDCDCDCDCDull);
     kpa_accel(in, bad[i], nullptr, nullptr, nullptr, out, &st);
     EXPECT_EQ(st.flags, kFlagBadRegs) << "case " << i;
     EXPECT_EQ(st.out_count, 0u) << "case " << i;
+    EXPECT_EQ(std::count(std::begin(out), std::end(out), 0xCDCDCDCDCDCDCDCDull),
+              kHeaderWords + kRecordWords)
+        << "case " << i << ": out_mem was written";
     EXPECT_EQ(in.size(), 1) << "case " << i << ": the stream was read";
   }
 }

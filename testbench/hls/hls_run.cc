@@ -1,6 +1,7 @@
 #include "testbench/hls/hls_run.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace kpa::hls::test {
 
@@ -21,8 +22,10 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
   const uint32_t image_bytes = LevelImagesBytes(r);
   std::vector<uint8_t> level_mem(image_bytes), blur_mem(image_bytes);
   std::vector<uint32_t> cand_mem(size_t(r.cand_capacity) * params.levels + 1);
-  // Not zero-filled, as host memory would not be: only what the kernel writes is read.
-  std::unique_ptr<uint64_t[]> out_mem(new uint64_t[size_t(r.out_capacity) * kRecordWords + 1]);
+  // Filled with 0xCD, as host memory would hold anything: only what the kernel writes is read.
+  const size_t out_words = size_t(OutMemWords(r.out_capacity));
+  std::unique_ptr<uint64_t[]> out_mem(new uint64_t[out_words]);
+  std::memset(out_mem.get(), 0xCD, out_words * 8);
 
   auto in = std::make_unique<FrameStream>("frame");
   for (int y = 0; y < grey.rows; ++y)
@@ -33,11 +36,12 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
       p.last = (x == grey.cols - 1) && !(options.drop_tlast && y == 1);
       in->write(p);
     }
-  kpa_accel(*in, r, level_mem.data(), blur_mem.data(), cand_mem.data(), out_mem.get(),
-            &out.status);
+  kpa_accel(*in, r, level_mem.data(), blur_mem.data(), cand_mem.data(), out_mem.get(), &out.status);
 
   for (uint32_t i = 0; i < out.status.out_count && i < r.out_capacity; ++i)
-    out.records.push_back(UnpackRecord(&out_mem[size_t(i) * kRecordWords]));
+    out.records.push_back(UnpackRecord(&out_mem[kHeaderWords + size_t(i) * kRecordWords]));
+  std::memcpy(out.header_bytes, out_mem.get(), sizeof out.header_bytes);
+  out.header = UnpackHeader(out_mem.get());
   if (!(out.status.flags & kFlagBadRegs)) {
     for (int k = 0; k < params.levels; ++k) {
       const uint32_t off = LevelOffset(r, k);

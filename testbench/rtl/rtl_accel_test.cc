@@ -1,9 +1,9 @@
 // Co-simulation of the RTL top kpa_accel (rtl/kpa_accel.sv) through its registers, on the rtl
 // backend's bus (sw/driver/rtl_bus.h: AXI4-Lite master, checked AXI4 memory with random stalls
 // and latency, video source): every frame is compared by == with the HLS C-sim kernel
-// hls::kpa_accel run on the same registers — the output records word for word, every status
-// register, the unblurred level images and the interior of the blurred ones — and its
-// keypoints and descriptors with the golden model.
+// hls::kpa_accel run on the same registers — the header and the output records word for word,
+// every status register, the unblurred level images and the interior of the blurred ones —
+// and its keypoints and descriptors with the golden model.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -38,9 +38,8 @@ bool g_trace = false;  // +trace on the command line: a VCD a test, rtl_<test>.v
 RtlBusOptions Timing(uint64_t seed) {
   RtlBusOptions o;
   if (g_trace)
-    o.trace_path =
-        std::string("rtl_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-        ".vcd";
+    o.trace_path = std::string("rtl_") +
+                   ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".vcd";
   o.seed = seed;
   o.stall_probability = 0.25;
   o.max_latency = 10;
@@ -66,13 +65,12 @@ Csim RunCsim(const cv::Mat& grey, const Params& params, const driver::BufferPlan
   c.regs.out_capacity = plan.out_capacity;
   c.level.assign(plan.level_bytes, 0);
   c.blur.assign(plan.level_bytes, 0);
-  c.out.assign(size_t(plan.out_capacity) * hls::kRecordWords, 0);
+  c.out.assign(size_t(hls::OutMemWords(plan.out_capacity)), 0);
   std::vector<uint32_t> cand(size_t(plan.cand_capacity) * params.levels, 0);
   if (beats.empty()) beats = testdriver::Beats(grey);
   auto in = std::make_unique<hls::FrameStream>("frame");
   for (const hls::AxisPixel& b : beats) in->write(b);
-  hls::kpa_accel(*in, c.regs, c.level.data(), c.blur.data(), cand.data(), c.out.data(),
-                 &c.status);
+  hls::kpa_accel(*in, c.regs, c.level.data(), c.blur.data(), cand.data(), c.out.data(), &c.status);
   return c;
 }
 
@@ -91,17 +89,20 @@ void ExpectStatus(const FrameStatus& st, const hls::Status& want, int levels,
   }
 }
 
-// The output records, the level images and the blurred interiors in device memory equal the
-// kernel's.
+// The header and the output records, the level images and the blurred interiors in device
+// memory equal the kernel's.
 void ExpectMemory(RtlBus& bus, const driver::BufferPlan& plan, const Csim& c, uint32_t records,
                   const std::string& what) {
-  std::vector<uint64_t> out(size_t(records) * hls::kRecordWords);
-  if (!out.empty()) bus.ReadMemory(plan.out, out.data(), out.size() * 8);
+  std::vector<uint64_t> out(hls::kHeaderWords + size_t(records) * hls::kRecordWords);
+  bus.ReadMemory(plan.out, out.data(), out.size() * 8);
   for (size_t i = 0; i < out.size(); ++i) {
     if (out[i] != c.out[i]) {
-      ADD_FAILURE() << what << ": record " << i / hls::kRecordWords << " word "
-                    << i % hls::kRecordWords << " is 0x" << std::hex << out[i] << ", C-sim 0x"
-                    << c.out[i];
+      const size_t r = i - hls::kHeaderWords;
+      ADD_FAILURE() << what << ": "
+                    << (i < hls::kHeaderWords ? "header"
+                                              : "record " + std::to_string(r / hls::kRecordWords))
+                    << " word " << (i < hls::kHeaderWords ? i : r % hls::kRecordWords) << " is 0x"
+                    << std::hex << out[i] << ", C-sim 0x" << c.out[i];
       break;
     }
   }
@@ -278,11 +279,20 @@ TEST(RtlAccel, MalformedStreamEndsTheFrameFlagged) {
   EXPECT_EQ(st.flags, hls::kFlagBadStream);
   EXPECT_EQ(st.out_count, 0u);
   EXPECT_GE(st.stream_errors, 1u);
+  // The aborted frame still has its header: no records, BAD_STREAM.
+  uint64_t header[hls::kHeaderWords];
+  bus.ReadMemory(dev.Plan().out, header, sizeof header);
+  const hls::Header h = hls::UnpackHeader(header);
+  EXPECT_EQ(h.magic, hls::kHeaderMagic);
+  EXPECT_EQ(h.out_count, 0u);
+  EXPECT_EQ(h.out_dropped, 0u);
+  EXPECT_EQ(h.flags, hls::kFlagBadStream);
   const size_t left = bus.StreamBeatsLeft();
   EXPECT_GT(left, 0u);
   Csim c = RunCsim(grey, p, dev.Plan());
   c.status.flags |= hls::kFlagBadStream;
   c.status.stream_errors = uint32_t(left);
+  hls::PackHeader(c.status.out_count, c.status.out_dropped, c.status.flags, c.out.data());
   bus.QueueStream(testdriver::Beats(grey));
   dev.Start();
   const FrameStatus good = dev.Wait(kTimeout);
