@@ -66,3 +66,9 @@ add_test(NAME rtl_lint_accel
   COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module kpa_accel
           ${KPA_RTL_ACCEL_SOURCES})
 set_tests_properties(rtl_lint_accel PROPERTIES LABELS rtl)
+
+# The pin-reducing wrapper that `scripts/fpga-report --accel --quick` places and routes.
+add_test(NAME rtl_lint_accel_synth_top
+  COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module kpa_accel_synth_top
+          ${KPA_RTL_ACCEL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_synth_top.sv)
+set_tests_properties(rtl_lint_accel_synth_top PROPERTIES LABELS rtl)
