@@ -11,8 +11,11 @@
 //
 // Run-time inputs (driven by the register file, hls/kpa_types.h Regs): level sizes
 // (kpa::LevelExtent, level 0 = the frame), levels, FAST threshold, features per level
-// (kpa::SplitFeatures) and the candidate memory capacity. The pyramid taps are computed from
-// the level sizes (kpa_resize_dda); after a size change the next frame waits ~22 cycles.
+// (kpa::SplitFeatures) and the candidate memory capacity. They are registered: taken while
+// the block is idle and no start of frame can be accepted, held from a start of frame until
+// the block is idle again. A change holds the next start of frame for two cycles (seen, then
+// taken); the pyramid taps are computed from the level sizes (kpa_resize_dda), so after a
+// size change the next frame waits ~24 cycles.
 //
 // Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
 // pixel: a flush of FlushCycles, the 258-cycle histogram scan, MaxLevels cycles to sum the
@@ -89,23 +92,6 @@ module kpa_detect #(
     level_max = int'(num / den) + 2;
   endfunction
 
-  // ------------------------------------------------------------------------------------------
-  // Input spill register and frame checks.
-  // ------------------------------------------------------------------------------------------
-  logic       sp_valid, sp_ready, sp_sof, sp_eol;
-  logic [7:0] sp_pix;
-
-  kpa_spill #(.Width(10)) u_in_spill (
-    .clk_i,
-    .rst_ni,
-    .in_valid_i (s_axis_tvalid_i),
-    .in_ready_o (s_axis_tready_o),
-    .in_data_i  ({s_axis_tuser_i, s_axis_tlast_i, s_axis_tdata_i}),
-    .out_valid_o(sp_valid),
-    .out_ready_i(sp_ready),
-    .out_data_o ({sp_sof, sp_eol, sp_pix})
-  );
-
   typedef enum logic [2:0] {
     StIdle,
     StRun,
@@ -125,12 +111,61 @@ module kpa_detect #(
   logic       v_in_frame;
   logic [7:0] v_pix;
 
+  // A start of frame may be accepted (registered, see "Start enable" below).
+  logic       start_en_q;
+
+  // ------------------------------------------------------------------------------------------
+  // Run-time inputs, registered. cfg_q takes the inputs in every cycle in which no start of
+  // frame can be accepted while idle (start_en_q low, no frame entered), and holds them from
+  // the start until the block is idle again, so a frame always runs on one configuration.
+  // A difference between the inputs and cfg_q keeps start_en_q low, which lets cfg_q take
+  // them; the cycle after cfg_q changed (cfg_new_q) keeps it low too, while the levels' taps
+  // see the new sizes.
+  // ------------------------------------------------------------------------------------------
+  localparam int unsigned CfgWidth = 4 + 8 + 2 * MaxLevels * CoordWidth + MaxLevels * 16 +
+                                     CountWidth;
+
+  logic [3:0]                      c_levels;
+  logic [7:0]                      c_threshold;
+  logic [MaxLevels*CoordWidth-1:0] c_width, c_height;
+  logic [MaxLevels*16-1:0]         c_features;
+  logic [CountWidth-1:0]           c_capacity;
+  logic [CfgWidth-1:0]             cfg_in, cfg_q;
+  logic                            cfg_load, cfg_diff, cfg_new_q;
+
+  assign cfg_in   = {levels_i, threshold_i, level_width_i, level_height_i, features_i,
+                     capacity_i};
+  assign cfg_diff = (cfg_in != cfg_q);
+  assign cfg_load = (state_q == StIdle) && !start_en_q && !v_in_frame;
+  assign {c_levels, c_threshold, c_width, c_height, c_features, c_capacity} = cfg_q;
+
+  always_ff @(posedge clk_i) begin
+    if (cfg_load) cfg_q <= cfg_in;
+  end
+
+  // ------------------------------------------------------------------------------------------
+  // Input spill register and frame checks.
+  // ------------------------------------------------------------------------------------------
+  logic       sp_valid, sp_ready, sp_sof, sp_eol;
+  logic [7:0] sp_pix;
+
+  kpa_spill #(.Width(10)) u_in_spill (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (s_axis_tvalid_i),
+    .in_ready_o (s_axis_tready_o),
+    .in_data_i  ({s_axis_tuser_i, s_axis_tlast_i, s_axis_tdata_i}),
+    .out_valid_o(sp_valid),
+    .out_ready_i(sp_ready),
+    .out_data_o ({sp_sof, sp_eol, sp_pix})
+  );
+
   kpa_video_in u_video_in (
     .clk_i,
     .rst_ni,
-    .width_i    (level_width_i[0 +: CoordWidth]),
-    .height_i   (level_height_i[0 +: CoordWidth]),
-    .enable_i   ((state_q == StIdle) && taps_ready),
+    .width_i    (c_width[0 +: CoordWidth]),
+    .height_i   (c_height[0 +: CoordWidth]),
+    .enable_i   (start_en_q),
     .in_valid_i (sp_valid),
     .in_ready_o (sp_ready),
     .in_pix_i   (sp_pix),
@@ -154,8 +189,9 @@ module kpa_detect #(
   logic [MaxLevels-1:0]          lvl_valid;
   logic [7:0]                    lvl_pix [MaxLevels];
   logic [MaxLevels-1:0]          lvl_on;
-  logic [MaxLevels-1:0]          lvl_ready;
-  logic                          taps_ready;
+  logic [MaxLevels-1:0]          lvl_ready;        // the level's taps are ready (assertion)
+  logic [MaxLevels-1:0]          lvl_ready_ahead;  // ... next cycle, from flip-flops
+  logic                          taps_ready, taps_ready_ahead;
   logic [MaxLevels-1:0]          fast_complete, fast_overrun;
   logic [MaxLevels-1:0]          cand_valid;
   logic [CoordWidth-1:0]         cand_x [MaxLevels];
@@ -179,33 +215,35 @@ module kpa_detect #(
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
 
-    assign lvl_on[k] = (4'(k) < levels_i);
+    assign lvl_on[k] = (4'(k) < c_levels);
 
     if (k > 0) begin : g_down
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
         .clk_i,
         .rst_ni,
-        .src_width_i (level_width_i[CoordWidth*(k-1) +: CoordWidth]),
-        .src_height_i(level_height_i[CoordWidth*(k-1) +: CoordWidth]),
-        .dst_width_i (level_width_i[CoordWidth*k +: CoordWidth]),
-        .dst_height_i(level_height_i[CoordWidth*k +: CoordWidth]),
-        .ready_o     (lvl_ready[k]),
-        .start_i     (v_start && lvl_on[k]),
-        .in_valid_i  (lvl_valid[k-1] && lvl_on[k]),
-        .in_pix_i    (lvl_pix[k-1]),
-        .out_valid_o (lvl_valid[k]),
-        .out_pix_o   (lvl_pix[k])
+        .src_width_i  (c_width[CoordWidth*(k-1) +: CoordWidth]),
+        .src_height_i (c_height[CoordWidth*(k-1) +: CoordWidth]),
+        .dst_width_i  (c_width[CoordWidth*k +: CoordWidth]),
+        .dst_height_i (c_height[CoordWidth*k +: CoordWidth]),
+        .ready_o      (lvl_ready[k]),
+        .ready_ahead_o(lvl_ready_ahead[k]),
+        .start_i      (v_start && lvl_on[k]),
+        .in_valid_i   (lvl_valid[k-1] && lvl_on[k]),
+        .in_pix_i     (lvl_pix[k-1]),
+        .out_valid_o  (lvl_valid[k]),
+        .out_pix_o    (lvl_pix[k])
       );
     end else begin : g_frame
-      assign lvl_ready[k] = 1'b1;
+      assign lvl_ready[k]       = 1'b1;
+      assign lvl_ready_ahead[k] = 1'b1;
     end
 
     kpa_fast #(.MaxWidth(LvlWidth)) u_fast (
       .clk_i,
       .rst_ni,
-      .width_i     (level_width_i[CoordWidth*k +: CoordWidth]),
-      .height_i    (level_height_i[CoordWidth*k +: CoordWidth]),
-      .threshold_i,
+      .width_i     (c_width[CoordWidth*k +: CoordWidth]),
+      .height_i    (c_height[CoordWidth*k +: CoordWidth]),
+      .threshold_i (c_threshold),
       .start_i     (v_start),
       .in_valid_i  (lvl_valid[k] && lvl_on[k]),
       .in_pix_i    (lvl_pix[k]),
@@ -220,8 +258,8 @@ module kpa_detect #(
     kpa_select #(.CandDepth(CandDepth)) u_select (
       .clk_i,
       .rst_ni,
-      .capacity_i,
-      .features_i  (features_i[16*k +: 16]),
+      .capacity_i  (c_capacity),
+      .features_i  (c_features[16*k +: 16]),
       .start_i     (v_start),
       .cand_valid_i(cand_valid[k]),
       .cand_x_i    (cand_x[k]),
@@ -248,7 +286,8 @@ module kpa_detect #(
     assign cutoff_o[9*k +: 9] = sel_keep_none[k] ? 9'd256 : {1'b0, sel_cutoff[k]};
   end
 
-  assign taps_ready = &(lvl_ready | ~lvl_on);
+  assign taps_ready       = &(lvl_ready | ~lvl_on);
+  assign taps_ready_ahead = &(lvl_ready_ahead | ~lvl_on);
 
   always_comb begin
     cand_dropped_o = '0;
@@ -299,6 +338,23 @@ module kpa_detect #(
       if (v_start) good_q <= 1'b1;
       if (v_abort) good_q <= 1'b0;
       if (state_q == StFlush && state_d == StScan && !levels_ok) good_q <= 1'b0;
+    end
+  end
+
+  // Start enable: a start of frame may be accepted in the next cycle when the block is idle
+  // and stays idle, cfg_q neither differs from the inputs nor changed in this cycle, and every
+  // enabled level's taps will be ready. From flip-flops, so that the input handshake
+  // (kpa_video_in's ready, the spill's output) does not wait for the readiness of all levels;
+  // a start comes one cycle later after the block becomes idle than with a combinational
+  // enable.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      start_en_q <= 1'b0;
+      cfg_new_q  <= 1'b0;
+    end else begin
+      start_en_q <= (state_q == StIdle) && !v_start && !cfg_diff && !cfg_new_q &&
+                    taps_ready_ahead;
+      cfg_new_q  <= cfg_load && cfg_diff;
     end
   end
 
@@ -400,7 +456,7 @@ module kpa_detect #(
           em_idx_q <= em_idx_q + 1'b1;
         end else if (!em_end_q && em_cnt_ok_q && !em_more) begin
           em_idx_q <= '0;
-          if ({1'b0, em_lvl_q} == levels_i - 1'b1) begin
+          if ({1'b0, em_lvl_q} == c_levels - 1'b1) begin
             em_end_q <= 1'b1;
           end else begin
             em_lvl_q    <= em_lvl_q + 1'b1;
@@ -464,10 +520,16 @@ module kpa_detect #(
   a_pix_in_run: assert property (@(posedge clk_i) disable iff (!rst_ni)
       v_pix_valid |-> state_q == StRun || state_q == StFlush);
   a_frame_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_start |-> 32'(level_width_i[0 +: CoordWidth]) <= 32'(MaxWidth) &&
-                  32'(level_height_i[0 +: CoordWidth]) <= 32'(MaxHeight));
+      v_start |-> 32'(c_width[0 +: CoordWidth]) <= 32'(MaxWidth) &&
+                  32'(c_height[0 +: CoordWidth]) <= 32'(MaxHeight));
   a_levels: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_start |-> levels_i >= 4'd1 && 32'(levels_i) <= 32'(MaxLevels));
+      v_start |-> c_levels >= 4'd1 && 32'(c_levels) <= 32'(MaxLevels));
+  // The registered start enable: the taps of every enabled level are ready at the start, and
+  // the configuration does not change while a frame is in flight.
+  a_taps_at_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      v_start |-> taps_ready);
+  a_cfg_held: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      state_q != StIdle || v_in_frame |=> $stable(cfg_q));
   a_out_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axis_tvalid_o && !m_axis_tready_i |=> $stable({m_axis_tdata_o, m_axis_tlast_o}));
   a_in_frame_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)

@@ -14,7 +14,8 @@
 // registered before use.
 //
 // Latency 6 cycles, throughput one pixel a cycle. ready_o is low for about 25 cycles after
-// the sizes change (tap set-up).
+// the sizes change (tap set-up); ready_ahead_o is its value of the next cycle from flip-flops
+// only, valid while the sizes do not change (kpa_resize_dda).
 module kpa_downscale #(
   parameter int unsigned MaxDstWidth = 1600,
   localparam int unsigned CoordWidth = 11,
@@ -27,6 +28,7 @@ module kpa_downscale #(
   input  logic [CoordWidth-1:0] dst_width_i,
   input  logic [CoordWidth-1:0] dst_height_i,
   output logic                  ready_o,
+  output logic                  ready_ahead_o,
   // Frame start: resets the position counters before the first source pixel.
   input  logic                  start_i,
   input  logic                  in_valid_i,
@@ -45,36 +47,39 @@ module kpa_downscale #(
   logic                   hemit, vemit_row;
   logic [CoordWidth-1:0]  htrig, vtrig;
   logic [8:0]             hw, vw;
-  logic                   hready, vready;
+  logic                   hready, vready, hready_ahead, vready_ahead;
 
-  assign last_col  = (col_q == src_width_i - 1'b1);
-  assign last_row  = (row_q == src_height_i - 1'b1);
-  assign hemit     = in_valid_i && (col_q == htrig);
-  assign vemit_row = (row_q == vtrig);
-  assign ready_o   = hready && vready;
+  assign last_col      = (col_q == src_width_i - 1'b1);
+  assign last_row      = (row_q == src_height_i - 1'b1);
+  assign hemit         = in_valid_i && (col_q == htrig);
+  assign vemit_row     = (row_q == vtrig);
+  assign ready_o       = hready && vready;
+  assign ready_ahead_o = hready_ahead && vready_ahead;
 
   kpa_resize_dda u_hdda (
     .clk_i,
     .rst_ni,
-    .src_i    (src_width_i),
-    .dst_i    (dst_width_i),
-    .ready_o  (hready),
-    .restart_i(start_i || (in_valid_i && last_col)),
-    .advance_i(hemit && !start_i),
-    .trigger_o(htrig),
-    .weight_o (hw)
+    .src_i        (src_width_i),
+    .dst_i        (dst_width_i),
+    .ready_o      (hready),
+    .ready_ahead_o(hready_ahead),
+    .restart_i    (start_i || (in_valid_i && last_col)),
+    .advance_i    (hemit && !start_i),
+    .trigger_o    (htrig),
+    .weight_o     (hw)
   );
 
   kpa_resize_dda u_vdda (
     .clk_i,
     .rst_ni,
-    .src_i    (src_height_i),
-    .dst_i    (dst_height_i),
-    .ready_o  (vready),
-    .restart_i(start_i || (in_valid_i && last_col && last_row)),
-    .advance_i(in_valid_i && last_col && vemit_row && !start_i),
-    .trigger_o(vtrig),
-    .weight_o (vw)
+    .src_i        (src_height_i),
+    .dst_i        (dst_height_i),
+    .ready_o      (vready),
+    .ready_ahead_o(vready_ahead),
+    .restart_i    (start_i || (in_valid_i && last_col && last_row)),
+    .advance_i    (in_valid_i && last_col && vemit_row && !start_i),
+    .trigger_o    (vtrig),
+    .weight_o     (vw)
   );
 
   always_ff @(posedge clk_i or negedge rst_ni) begin

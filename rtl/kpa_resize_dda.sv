@@ -15,6 +15,9 @@
 // 128 S = Q D + R in 18 cycles, then the tap pipeline's state at index 0 is computed in two
 // more; ready_o is low meanwhile (22 cycles). restart_i loads index 0, advance_i moves to the
 // next index; both take one cycle, so a tap can be used every cycle.
+// ready_ahead_o is ready_o of the next cycle, from flip-flops only, for a user that decides a
+// cycle ahead: it holds when src_i and dst_i keep the values they had in the cycle before
+// (it does not see a change in the current cycle; that user must track changes itself).
 //
 // Timing: the tap pipeline runs two indices ahead: the DDA state of index d+2 (next_q), the
 // rounding bit of index d+1 (part_q), and the tap of index d (tap_q); each register is one
@@ -27,6 +30,7 @@ module kpa_resize_dda #(
   input  logic [CoordWidth-1:0] src_i,
   input  logic [CoordWidth-1:0] dst_i,
   output logic                  ready_o,
+  output logic                  ready_ahead_o,
   input  logic                  restart_i,
   input  logic                  advance_i,
   output logic [CoordWidth-1:0] trigger_o,
@@ -235,6 +239,9 @@ module kpa_resize_dda #(
     else ready_q <= const_ok_q && init_ph_q != 2'd0 && !changed;
   end
   assign ready_o = ready_q && !changed;
+  // ready_q's next value when there was no change this cycle (changed also clears const_ok_q
+  // and init_ph_q, so the cycle after a change says not ready).
+  assign ready_ahead_o = const_ok_q && init_ph_q != 2'd0;
 
   // ------------------------------------------------------------------------------------------
   // Taps: tap_q is index d, part_q the rounding of index d+1, next_q the state of index d+2.
