@@ -29,7 +29,8 @@ module kpa_downscale #(
   input  logic [CoordWidth-1:0] dst_height_i,
   output logic                  ready_o,
   output logic                  ready_ahead_o,
-  // Frame start: resets the position counters before the first source pixel.
+  // Frame start: resets the position counters before the first source pixel and takes the
+  // source sizes (held until the frame's last pixel).
   input  logic                  start_i,
   input  logic                  in_valid_i,
   input  logic [7:0]            in_pix_i,
@@ -48,9 +49,19 @@ module kpa_downscale #(
   logic [CoordWidth-1:0]  htrig, vtrig;
   logic [8:0]             hw, vw;
   logic                   hready, vready, hready_ahead, vready_ahead;
+  logic [CoordWidth-1:0]  src_w_m1_q, src_h_m1_q;  // S - 1 of both axes, taken at start_i
 
-  assign last_col      = (col_q == src_width_i - 1'b1);
-  assign last_row      = (row_q == src_height_i - 1'b1);
+  // The last column and row compare with registered S - 1 (no subtraction before the
+  // comparison that moves the taps).
+  always_ff @(posedge clk_i) begin
+    if (start_i) begin
+      src_w_m1_q <= src_width_i - 1'b1;
+      src_h_m1_q <= src_height_i - 1'b1;
+    end
+  end
+
+  assign last_col      = (col_q == src_w_m1_q);
+  assign last_row      = (row_q == src_h_m1_q);
   assign hemit         = in_valid_i && (col_q == htrig);
   assign vemit_row     = (row_q == vtrig);
   assign ready_o       = hready && vready;

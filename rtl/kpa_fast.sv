@@ -12,6 +12,8 @@
 // cannot both be strict maxima). Latency from a pixel to the candidate it completes: 12 cycles.
 // The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
 // flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
+// width_i and height_i are held from start_i to the end of the level (width - 1 is taken at
+// start_i).
 module kpa_fast #(
   parameter int unsigned MaxWidth = 1920,
   localparam int unsigned CoordWidth = 11
@@ -43,6 +45,8 @@ module kpa_fast #(
   logic                  done;   // all width*height pixels have arrived
   logic                  overrun_q;
 
+  logic [CoordWidth-1:0] w_m1_q;  // width_i - 1, taken at start_i
+
   assign done       = (y_q == height_i);
   assign complete_o = done;
   assign overrun_o  = overrun_q;
@@ -59,13 +63,17 @@ module kpa_fast #(
     end else if (in_valid_i) begin
       if (done) begin
         overrun_q <= 1'b1;
-      end else if (x_q == width_i - 1'b1) begin
+      end else if (x_q == w_m1_q) begin
         x_q <= '0;
         y_q <= y_q + 1'b1;
       end else begin
         x_q <= x_q + 1'b1;
       end
     end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (start_i) w_m1_q <= width_i - 1'b1;
   end
 
   // ------------------------------------------------------------------------------------------

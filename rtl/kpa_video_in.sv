@@ -42,9 +42,19 @@ module kpa_video_in #(
   logic [CoordWidth-1:0] x_q, y_q;
   logic                  fire;
   logic                  last_col, last_row;
+  logic [CoordWidth-1:0] w_m1_q, h_m1_q;  // width_i - 1, height_i - 1, held inside a frame
 
-  assign last_col   = (x_q == width_i - 1'b1);
-  assign last_row   = (y_q == height_i - 1'b1);
+  // Outside a frame the registers follow the sizes; inside, they hold the values of the cycle
+  // that started it (the sizes are stable then), so no subtraction precedes the comparisons.
+  always_ff @(posedge clk_i) begin
+    if (!in_frame_q) begin
+      w_m1_q <= width_i - 1'b1;
+      h_m1_q <= height_i - 1'b1;
+    end
+  end
+
+  assign last_col   = (x_q == w_m1_q);
+  assign last_row   = (y_q == h_m1_q);
   assign in_ready_o = in_frame_q ? !in_sof_i : (!in_sof_i || enable_i);
   assign fire       = in_valid_i && in_ready_o;
   assign in_frame_o = in_frame_q;
