@@ -115,32 +115,47 @@ module kpa_detect #(
   logic       start_en_q;
 
   // ------------------------------------------------------------------------------------------
-  // Run-time inputs, registered. cfg_q takes the inputs in every cycle in which no start of
-  // frame can be accepted while idle (start_en_q low, no frame entered), and holds them from
-  // the start until the block is idle again, so a frame always runs on one configuration.
-  // A difference between the inputs and cfg_q keeps start_en_q low, which lets cfg_q take
-  // them; the cycle after cfg_q changed (cfg_new_q) keeps it low too, while the levels' taps
-  // see the new sizes.
+  // Run-time inputs, registered. The inputs are compared with cfg_q in groups of 16 bits, one
+  // flip-flop a group (cfg_diff_q: the previous cycle's inputs differed from cfg_q). cfg_q
+  // takes the inputs while idle, no start of frame can be accepted (start_en_q low, no frame
+  // entered) and a difference was seen, and holds them from a start until the block is idle
+  // again, so a frame always runs on one configuration. A difference keeps start_en_q low
+  // until the comparison finds cfg_q equal to the inputs; by then the levels' taps have seen
+  // the new sizes.
   // ------------------------------------------------------------------------------------------
   localparam int unsigned CfgWidth = 4 + 8 + 2 * MaxLevels * CoordWidth + MaxLevels * 16 +
                                      CountWidth;
+  localparam int unsigned CfgGroups = (CfgWidth + 15) / 16;
 
   logic [3:0]                      c_levels;
   logic [7:0]                      c_threshold;
   logic [MaxLevels*CoordWidth-1:0] c_width, c_height;
   logic [MaxLevels*16-1:0]         c_features;
   logic [CountWidth-1:0]           c_capacity;
-  logic [CfgWidth-1:0]             cfg_in, cfg_q;
-  logic                            cfg_load, cfg_diff, cfg_new_q;
+  logic [16*CfgGroups-1:0]         cfg_in, cfg_q;  // the top bits beyond CfgWidth are 0
+  logic [CfgGroups-1:0]            cfg_diff_q;
+  logic                            cfg_stale, cfg_load;
 
-  assign cfg_in   = {levels_i, threshold_i, level_width_i, level_height_i, features_i,
-                     capacity_i};
-  assign cfg_diff = (cfg_in != cfg_q);
-  assign cfg_load = (state_q == StIdle) && !start_en_q && !v_in_frame;
-  assign {c_levels, c_threshold, c_width, c_height, c_features, c_capacity} = cfg_q;
+  assign cfg_in    = (16*CfgGroups)'({levels_i, threshold_i, level_width_i, level_height_i,
+                                      features_i, capacity_i});
+  assign cfg_stale = |cfg_diff_q;
+  assign cfg_load  = (state_q == StIdle) && !start_en_q && !v_in_frame && cfg_stale;
+  assign {c_levels, c_threshold, c_width, c_height, c_features, c_capacity} =
+      cfg_q[CfgWidth-1:0];
 
   always_ff @(posedge clk_i) begin
     if (cfg_load) cfg_q <= cfg_in;
+  end
+
+  // Reset to "differs": the first cycles after reset take the inputs.
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      cfg_diff_q <= '1;
+    end else begin
+      for (int g = 0; g < int'(CfgGroups); g++) begin
+        cfg_diff_q[g] <= (cfg_in[16*g +: 16] != cfg_q[16*g +: 16]);
+      end
+    end
   end
 
   // ------------------------------------------------------------------------------------------
@@ -341,20 +356,23 @@ module kpa_detect #(
     end
   end
 
-  // Start enable: a start of frame may be accepted in the next cycle when the block is idle
-  // and stays idle, cfg_q neither differs from the inputs nor changed in this cycle, and every
-  // enabled level's taps will be ready. From flip-flops, so that the input handshake
-  // (kpa_video_in's ready, the spill's output) does not wait for the readiness of all levels;
-  // a start comes one cycle later after the block becomes idle than with a combinational
-  // enable.
+  // Start enable: a start of frame may be accepted in the next cycle when the block has been
+  // idle for a cycle and stays idle, the last comparison found cfg_q equal to the inputs (so
+  // cfg_q did not change in this cycle and is not taken in it), and every enabled level's taps
+  // will be ready. From flip-flops, so that the input handshake (kpa_video_in's ready, the
+  // spill's output) does not wait for the readiness of all levels. The idle cycle first lets
+  // the comparison see inputs changed as the block became idle; a start comes two cycles later
+  // after the block becomes idle than with a combinational enable.
+  logic idle_q;
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       start_en_q <= 1'b0;
-      cfg_new_q  <= 1'b0;
+      idle_q     <= 1'b0;
     end else begin
-      start_en_q <= (state_q == StIdle) && !v_start && !cfg_diff && !cfg_new_q &&
+      start_en_q <= (state_q == StIdle) && idle_q && !v_start && !cfg_stale &&
                     taps_ready_ahead;
-      cfg_new_q  <= cfg_load && cfg_diff;
+      idle_q     <= (state_q == StIdle);
     end
   end
 
