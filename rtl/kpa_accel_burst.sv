@@ -12,7 +12,8 @@ module kpa_accel_burst #(
   parameter int unsigned DataDepth = 32,
   parameter int unsigned CmdDepth  = 8,
   parameter int unsigned MaxBeats  = 16,
-  parameter int unsigned Margin    = 8    // words of room below which full_soon_o rises
+  parameter int unsigned Margin    = 8,   // words of room below which full_soon_o rises
+  parameter int unsigned CmdMargin = 2    // bursts of room below which full_soon_o rises
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
@@ -32,7 +33,7 @@ module kpa_accel_burst #(
   output logic [7:0]  dat_strb_o,
   output logic        empty_o,     // no open burst, nothing queued
   output logic        urgent_o,    // the data FIFO is at least half full
-  output logic        full_soon_o, // fewer than Margin words (or 2 bursts) of room left
+  output logic        full_soon_o, // at most Margin words (or CmdMargin bursts) of room left
   output logic        fault_o      // a word or close arrived while not ready (sticky)
 );
 
@@ -111,7 +112,8 @@ module kpa_accel_burst #(
 
   assign empty_o  = !open_q && (dat_usage == '0) && (cmd_usage == '0);
   assign urgent_o = 32'(dat_usage) >= DataDepth / 2;
-  assign full_soon_o = (32'(dat_usage) + Margin >= DataDepth) || (32'(cmd_usage) + 2 >= CmdDepth);
+  assign full_soon_o = (32'(dat_usage) + Margin >= DataDepth) ||
+                       (32'(cmd_usage) + CmdMargin >= CmdDepth);
   assign fault_o = fault_q;
 
 `ifndef SYNTHESIS

@@ -14,16 +14,21 @@
 // about 3.0 + 2.7 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels
 // are 3.0 times the frame, the blurred interiors a little less). The byte ports cannot be
 // stalled once their pixels exist (the detection pipeline has no back-pressure); instead hold_o
-// rises while any byte port has fewer than Margin (8) words of room, and the top then stops
-// the input of kpa_detect: after the input stops, each stream carries at most the pixels in
-// flight in the pipeline (the blur's 42 cycles and the few of the input stages: under the
-// Margin of 8 words), so a FIFO never overflows (asserted; in hardware fault_o, sticky, sets
-// STATUS.BUS_ERROR of every later frame).
+// rises while any byte port has at most Margin (9) words or CmdMargin (3) bursts of room, and
+// the top then stops the input of kpa_detect. hold_o is a flip-flop (the OR over the ports is
+// not on the input handshake's path), so it comes a cycle after the condition: after the
+// input stops, each stream carries at most that cycle's pixel and the pixels in flight in the
+// pipeline (the blur's 42 cycles and the few of the input stages), at most a byte a cycle a
+// port: under 8 words, and the ninth word of Margin covers the packer's partial word. So a
+// FIFO never overflows (asserted; in hardware fault_o, sticky, sets STATUS.BUS_ERROR of every
+// later frame).
 module kpa_mem_writer #(
   parameter int unsigned NumBytePorts = 16,
   parameter int unsigned DataDepth    = 32,
   parameter int unsigned CmdDepth     = 8,
   parameter int unsigned MaxBeats     = 16,
+  parameter int unsigned Margin       = 9,   // see the header
+  parameter int unsigned CmdMargin    = 3,
   localparam int unsigned NumPorts    = NumBytePorts + 1,
   localparam int unsigned SelWidth    = $clog2(NumPorts)
 ) (
@@ -55,7 +60,8 @@ module kpa_mem_writer #(
   input  logic [1:0]                bresp_i,
   // Status.
   output logic                      idle_o,       // nothing held, queued or unacknowledged
-  output logic                      hold_o,       // a byte port is close to full: stop input
+  output logic                      hold_o,       // a byte port is close to full: stop input (a
+                                                  // flip-flop, a cycle after the condition)
   output logic                      fault_o,      // a byte port found its FIFO full (sticky)
   output logic                      bresp_err_o   // a B response other than OKAY this cycle
 );
@@ -95,7 +101,10 @@ module kpa_mem_writer #(
   assign word_ready_o          = p_ready[NumBytePorts];
 
   for (genvar i = 0; i < NumPorts; i++) begin : g_burst
-    kpa_accel_burst #(.DataDepth(DataDepth), .CmdDepth(CmdDepth), .MaxBeats(MaxBeats)) u_burst (
+    kpa_accel_burst #(
+      .DataDepth(DataDepth), .CmdDepth(CmdDepth), .MaxBeats(MaxBeats), .Margin(Margin),
+      .CmdMargin(CmdMargin)
+    ) u_burst (
       .clk_i,
       .rst_ni,
       .in_valid_i (p_valid[i]),
@@ -139,21 +148,28 @@ module kpa_mem_writer #(
   logic [31:0]         outstanding_q;
   logic [$clog2(WqDepth + 1)-1:0] wq_usage;
 
-  logic [NumPorts-1:0] want;
+  // The first wanting port after last_q, else the first wanting port at or below it: the
+  // round robin from last_q + 1 (mod NumPorts), as two lowest-index searches over a mask of
+  // the ports above last_q (no adder, no modulo on the path into take).
+  logic [NumPorts-1:0] want, above, want_hi;
   assign want = ((cmd_valid & urgent) != '0) ? (cmd_valid & urgent) : cmd_valid;
+  assign above[0] = 1'b0;
+  for (genvar i = 1; i < NumPorts; i++) begin : g_above
+    assign above[i] = (SelWidth'(i) > last_q);
+  end
+  assign want_hi = want & above;
+  logic [SelWidth-1:0] pick_lo, pick_hi;
   always_comb begin
-    pick     = '0;
-    pick_any = 1'b0;
-    for (int j = NumPorts; j >= 1; j--) begin
-      // Candidate last_q + j (mod NumPorts); the lowest j wins (assigned last).
-      logic [SelWidth-1:0] c;
-      c = SelWidth'((32'(last_q) + 32'(j)) % NumPorts);
-      if (want[c]) begin
-        pick     = c;
-        pick_any = 1'b1;
-      end
+    // Lowest index of each (assigned last wins).
+    pick_lo = '0;
+    pick_hi = '0;
+    for (int i = NumPorts - 1; i >= 0; i--) begin
+      if (want[i]) pick_lo = SelWidth'(i);
+      if (want_hi[i]) pick_hi = SelWidth'(i);
     end
   end
+  assign pick     = (want_hi != '0) ? pick_hi : pick_lo;
+  assign pick_any = (want != '0);
 
   assign take = pick_any && (!aw_pend_q || awready_i) && wq_ready;
 
@@ -211,7 +227,12 @@ module kpa_mem_writer #(
 
   assign idle_o      = !aw_pend_q && !wq_valid && (&p_empty) && !(|pk_pending) &&
                        (outstanding_q == '0);
-  assign hold_o = |full_soon[NumBytePorts-1:0];
+  logic hold_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) hold_q <= 1'b0;
+    else hold_q <= |full_soon[NumBytePorts-1:0];
+  end
+  assign hold_o = hold_q;
   // The word port waits for room (in_ready_o): it cannot fault.
   assign fault_o     = |p_fault[NumBytePorts-1:0];
   logic unused_word_fault;
