@@ -49,19 +49,27 @@ module kpa_downscale #(
   logic [CoordWidth-1:0]  htrig, vtrig;
   logic [8:0]             hw, vw;
   logic                   hready, vready, hready_ahead, vready_ahead;
-  logic [CoordWidth-1:0]  src_w_m1_q, src_h_m1_q;  // S - 1 of both axes, taken at start_i
+  logic [CoordWidth-1:0]  src_w_m2_q, src_h_m2_q;  // S - 2 of both axes, taken at start_i
+  logic                   last_col_q, last_row_q, vemit_row_q;
 
-  // The last column and row compare with registered S - 1 (no subtraction before the
-  // comparison that moves the taps).
+  // The taps move on flip-flops: last_col_q and last_row_q say that col_q and row_q are the
+  // last column and row (set with the counters, from registered S - 2: the comparison is a
+  // cycle ahead), and vemit_row_q, for the vertical taps' advance, that row_q is the vertical
+  // trigger. vemit_row_q is the comparison of the cycle before, which is current at every
+  // last column: row_q and the vertical taps change only at a last column and the source is
+  // at least 2 columns wide, so a row's last column comes at least a cycle after the row's
+  // first (asserted). The pixels' own vertical flag (vemit_row, into the pipeline registers)
+  // is the comparison of the cycle.
   always_ff @(posedge clk_i) begin
     if (start_i) begin
-      src_w_m1_q <= src_width_i - 1'b1;
-      src_h_m1_q <= src_height_i - 1'b1;
+      src_w_m2_q <= src_width_i - CoordWidth'(2);
+      src_h_m2_q <= src_height_i - CoordWidth'(2);
     end
+    vemit_row_q <= vemit_row;
   end
 
-  assign last_col      = (col_q == src_w_m1_q);
-  assign last_row      = (row_q == src_h_m1_q);
+  assign last_col      = last_col_q;
+  assign last_row      = last_row_q;
   assign hemit         = in_valid_i && (col_q == htrig);
   assign vemit_row     = (row_q == vtrig);
   assign ready_o       = hready && vready;
@@ -88,28 +96,35 @@ module kpa_downscale #(
     .ready_o      (vready),
     .ready_ahead_o(vready_ahead),
     .restart_i    (start_i || (in_valid_i && last_col && last_row)),
-    .advance_i    (in_valid_i && last_col && vemit_row && !start_i),
+    .advance_i    (in_valid_i && last_col && vemit_row_q && !start_i),
     .trigger_o    (vtrig),
     .weight_o     (vw)
   );
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      col_q  <= '0;
-      row_q  <= '0;
-      hidx_q <= '0;
+      col_q      <= '0;
+      row_q      <= '0;
+      hidx_q     <= '0;
+      last_col_q <= 1'b0;
+      last_row_q <= 1'b0;
     end else if (start_i) begin
-      col_q  <= '0;
-      row_q  <= '0;
-      hidx_q <= '0;
+      col_q      <= '0;
+      row_q      <= '0;
+      hidx_q     <= '0;
+      last_col_q <= 1'b0;  // S >= 2 (asserted)
+      last_row_q <= (src_height_i == CoordWidth'(1));
     end else if (in_valid_i) begin
       if (last_col) begin
-        col_q  <= '0;
-        hidx_q <= '0;
-        row_q  <= last_row ? '0 : row_q + 1'b1;
+        col_q      <= '0;
+        hidx_q     <= '0;
+        last_col_q <= 1'b0;
+        row_q      <= last_row ? '0 : row_q + 1'b1;
+        last_row_q <= last_row ? (src_h_m2_q == '1) : (row_q == src_h_m2_q);
       end else begin
-        col_q  <= col_q + 1'b1;
-        hidx_q <= hidx_q + DstColWidth'(hemit);
+        col_q      <= col_q + 1'b1;
+        hidx_q     <= hidx_q + DstColWidth'(hemit);
+        last_col_q <= (col_q == src_w_m2_q);
       end
     end
   end
@@ -236,6 +251,16 @@ module kpa_downscale #(
       hemit |-> 32'(hidx_q) < 32'(MaxDstWidth));
   a_dst_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i |-> 32'(dst_width_i) <= 32'(MaxDstWidth));
+  // The registered flags and trigger match: sources of at least 2 columns; the flags are the
+  // comparisons with the sizes held since the frame's start.
+  a_src_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      start_i |-> src_width_i >= CoordWidth'(2) && src_height_i >= CoordWidth'(1));
+  a_last_col: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i && !start_i |-> last_col == (col_q == src_w_m2_q + 1'b1));
+  a_last_row: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i && !start_i |-> last_row == (row_q == src_h_m2_q + 1'b1));
+  a_vemit_row: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i && last_col && !start_i |-> vemit_row_q == vemit_row);
 `endif
 
 endmodule

@@ -42,19 +42,22 @@ module kpa_video_in #(
   logic [CoordWidth-1:0] x_q, y_q;
   logic                  fire;
   logic                  last_col, last_row;
-  logic [CoordWidth-1:0] w_m1_q, h_m1_q;  // width_i - 1, height_i - 1, held inside a frame
+  logic [CoordWidth-1:0] w_m2_q, h_m2_q;  // width_i - 2, height_i - 2, held inside a frame
+  logic                  last_col_q, last_row_q;
 
   // Outside a frame the registers follow the sizes; inside, they hold the values of the cycle
-  // that started it (the sizes are stable then), so no subtraction precedes the comparisons.
+  // that started it (the sizes are stable then). last_col_q and last_row_q say that x_q and
+  // y_q are the last column and row: they are set with the counters, from the comparison with
+  // the sizes minus 2 a cycle ahead, so the input-side events start from flip-flops.
   always_ff @(posedge clk_i) begin
     if (!in_frame_q) begin
-      w_m1_q <= width_i - 1'b1;
-      h_m1_q <= height_i - 1'b1;
+      w_m2_q <= width_i - CoordWidth'(2);
+      h_m2_q <= height_i - CoordWidth'(2);
     end
   end
 
-  assign last_col   = (x_q == w_m1_q);
-  assign last_row   = (y_q == h_m1_q);
+  assign last_col   = last_col_q;
+  assign last_row   = last_row_q;
   assign in_ready_o = in_frame_q ? !in_sof_i : (!in_sof_i || enable_i);
   assign fire       = in_valid_i && in_ready_o;
   assign in_frame_o = in_frame_q;
@@ -101,19 +104,26 @@ module kpa_video_in #(
       in_frame_q <= 1'b0;
       x_q        <= '0;
       y_q        <= '0;
+      last_col_q <= 1'b0;
+      last_row_q <= 1'b0;
     end else begin
       if (ev_start) begin
         in_frame_q <= 1'b1;
         x_q        <= CoordWidth'(1);
         y_q        <= '0;
+        last_col_q <= (width_i == CoordWidth'(2));   // column 1 is the last
+        last_row_q <= (height_i == CoordWidth'(1));
       end else if (ev_short || ev_long || ev_sof || ev_last) begin
         in_frame_q <= 1'b0;
       end else if (ev_pix) begin
         if (last_col) begin
-          x_q <= '0;
-          y_q <= y_q + 1'b1;
+          x_q        <= '0;
+          y_q        <= y_q + 1'b1;
+          last_col_q <= 1'b0;           // width >= 2
+          last_row_q <= (y_q == h_m2_q);
         end else begin
-          x_q <= x_q + 1'b1;
+          x_q        <= x_q + 1'b1;
+          last_col_q <= (x_q == w_m2_q);
         end
       end
     end
@@ -176,6 +186,9 @@ module kpa_video_in #(
       ev_start |-> width_i >= CoordWidth'(2) && height_i >= CoordWidth'(1));
   a_x_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_frame_q |-> x_q < width_i && y_q < height_i);
+  // The registered flags are the comparisons with the sizes.
+  a_last_flags: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_frame_q |-> last_col == (x_q == width_i - 1'b1) && last_row == (y_q == height_i - 1'b1));
   // The source keeps a beat stable until it is accepted (AXI4-Stream rule).
   a_in_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && !in_ready_o |=> in_valid_i && $stable({in_pix_i, in_sof_i, in_eol_i}));
