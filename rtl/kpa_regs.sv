@@ -15,7 +15,10 @@
 // are ignored, as the register model does (sw/driver/register_model.cc).
 //
 // One write and one read in flight: AW and W are taken independently, the write is done when
-// both are held and no B is pending; a read answers the cycle after AR.
+// both are held and no B is pending. A read takes its address into a register with AR, is
+// decoded the cycle after (that is when CTRL's read clears AP_DONE and AP_READY and CYCLES_LO's
+// latches CYCLES_HI) and answers the cycle after that: no address decode runs from the AR
+// pins, so the read mux is register to register.
 module kpa_regs
   import kpa_regmap_pkg::*;
 #(
@@ -263,36 +266,37 @@ module kpa_regs
   // ------------------------------------------------------------------------------------------
   // Read channel.
   // ------------------------------------------------------------------------------------------
-  logic        rvalid_q;
+  logic        rvalid_q, rd_pend_q;
+  logic [9:0]  araddr_q;
   logic [31:0] rdata_q;
   logic [1:0]  rresp_q;
   logic [31:0] cycles_hi_q;
   logic        rd_do;
   logic [31:0] rd_val;
 
-  assign arready_o = !rvalid_q;
-  assign rd_do     = arvalid_i && arready_o;
-  assign rd_ctrl   = rd_do && (araddr_i == CtrlOffset);
+  assign arready_o = !rvalid_q && !rd_pend_q;
+  assign rd_do     = rd_pend_q;   // the decode cycle of the read in araddr_q
+  assign rd_ctrl   = rd_do && (araddr_q == CtrlOffset);
   assign rvalid_o  = rvalid_q;
   assign rdata_o   = rdata_q;
   assign rresp_o   = rresp_q;
 
   always_comb begin
     cfg_e c;
-    c      = cfg_of(araddr_i);
+    c      = cfg_of(araddr_q);
     rd_val = '0;
     if (c != CfgNone) rd_val = cfg_q[c];
-    if (in_array(araddr_i, LevelWidthOffset)) rd_val = lw_q[elem(araddr_i, LevelWidthOffset)];
-    if (in_array(araddr_i, LevelHeightOffset)) rd_val = lh_q[elem(araddr_i, LevelHeightOffset)];
-    if (in_array(araddr_i, LevelFeaturesOffset))
-      rd_val = lf_q[elem(araddr_i, LevelFeaturesOffset)];
-    if (in_array(araddr_i, CandCountOffset))
-      rd_val = cand_count_i[32*elem(araddr_i, CandCountOffset) +: 32];
-    if (in_array(araddr_i, CandDroppedOffset))
-      rd_val = cand_dropped_i[32*elem(araddr_i, CandDroppedOffset) +: 32];
-    if (in_array(araddr_i, CutoffOffset)) rd_val = cutoff_i[32*elem(araddr_i, CutoffOffset) +: 32];
-    if (in_array(araddr_i, KeptOffset)) rd_val = kept_i[32*elem(araddr_i, KeptOffset) +: 32];
-    unique case (araddr_i)
+    if (in_array(araddr_q, LevelWidthOffset)) rd_val = lw_q[elem(araddr_q, LevelWidthOffset)];
+    if (in_array(araddr_q, LevelHeightOffset)) rd_val = lh_q[elem(araddr_q, LevelHeightOffset)];
+    if (in_array(araddr_q, LevelFeaturesOffset))
+      rd_val = lf_q[elem(araddr_q, LevelFeaturesOffset)];
+    if (in_array(araddr_q, CandCountOffset))
+      rd_val = cand_count_i[32*elem(araddr_q, CandCountOffset) +: 32];
+    if (in_array(araddr_q, CandDroppedOffset))
+      rd_val = cand_dropped_i[32*elem(araddr_q, CandDroppedOffset) +: 32];
+    if (in_array(araddr_q, CutoffOffset)) rd_val = cutoff_i[32*elem(araddr_q, CutoffOffset) +: 32];
+    if (in_array(araddr_q, KeptOffset)) rd_val = kept_i[32*elem(araddr_q, KeptOffset) +: 32];
+    unique case (araddr_q)
       CtrlOffset: begin
         rd_val[CtrlApStartBit]     = ap_start_q;
         rd_val[CtrlApDoneBit]      = ap_done_q;
@@ -319,17 +323,24 @@ module kpa_regs
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
+      rd_pend_q   <= 1'b0;
+      araddr_q    <= '0;
       rvalid_q    <= 1'b0;
       rdata_q     <= '0;
       rresp_q     <= RespOkay;
       cycles_hi_q <= '0;
     end else begin
+      if (arvalid_i && arready_o) begin
+        rd_pend_q <= 1'b1;
+        araddr_q  <= araddr_i;
+      end
       if (rvalid_q && rready_i) rvalid_q <= 1'b0;
       if (rd_do) begin
-        rvalid_q <= 1'b1;
-        rdata_q  <= known(araddr_i) ? rd_val : '0;
-        rresp_q  <= known(araddr_i) ? RespOkay : RespSlvErr;
-        if (araddr_i == CyclesLoOffset) cycles_hi_q <= cycles_i[63:32];
+        rd_pend_q <= 1'b0;
+        rvalid_q  <= 1'b1;
+        rdata_q   <= known(araddr_q) ? rd_val : '0;
+        rresp_q   <= known(araddr_q) ? RespOkay : RespSlvErr;
+        if (araddr_q == CyclesLoOffset) cycles_hi_q <= cycles_i[63:32];
       end
     end
   end
