@@ -29,7 +29,7 @@ module kpa_detect #(
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,   // candidate memory entries per level
-  parameter int unsigned OutDepth  = 4,      // output FIFO entries
+  parameter int unsigned OutDepth  = 5,      // output FIFO entries
   localparam int unsigned CoordWidth = 11,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
   localparam int unsigned IdxWidth   = $clog2(CandDepth),
@@ -414,6 +414,9 @@ module kpa_detect #(
   logic                  em_issue;
   logic                  rd_valid_q;    // a candidate memory returns a record
   logic [2:0]            rd_lvl_q;
+  logic [RecWidth-1:0]   sel_rd_q [MaxLevels];  // each memory's output, registered by it
+  logic                  rd2_valid_q;   // sel_rd_q[rd2_lvl_q] holds that record
+  logic [2:0]            rd2_lvl_q;
   logic                  rec_valid_q;   // rec_q holds that record, registered
   logic [2:0]            rec_lvl_q;
   logic [RecWidth-1:0]   rec_q;
@@ -428,10 +431,14 @@ module kpa_detect #(
   logic                  fifo_max_en;
   logic [UsageWidth-1:0] fifo_max_q;
 
-  // Two records may be in flight between the read and the FIFO (rd_valid_q, rec_valid_q).
+  // Three records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
+  // rec_valid_q): each level's memory output is registered beside it before the level
+  // multiplexer, so no block-RAM output travels to the FIFO in one cycle. With the sink always
+  // ready the FIFO holds one record, so OutDepth 5 keeps a read every cycle.
   assign em_more  = em_cnt_ok_q && (em_idx_q < em_cnt_q);
   assign em_issue = (state_q == StEmit) && !em_end_q && em_more &&
-                    (32'(fifo_usage) + 32'(rd_valid_q) + 32'(rec_valid_q) < 32'(OutDepth));
+                    (32'(fifo_usage) + 32'(rd_valid_q) + 32'(rd2_valid_q) + 32'(rec_valid_q) <
+                     32'(OutDepth));
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_rd
     assign sel_rd_en[k] = em_issue && (em_lvl_q == 3'(k));
@@ -445,6 +452,8 @@ module kpa_detect #(
       em_cnt_ok_q  <= 1'b0;
       rd_valid_q   <= 1'b0;
       rd_lvl_q     <= '0;
+      rd2_valid_q  <= 1'b0;
+      rd2_lvl_q    <= '0;
       rec_valid_q  <= 1'b0;
       rec_lvl_q    <= '0;
       total_kept_q <= '0;
@@ -454,8 +463,10 @@ module kpa_detect #(
     end else begin
       rd_valid_q  <= em_issue;
       rd_lvl_q    <= em_lvl_q;
-      rec_valid_q <= rd_valid_q;
-      rec_lvl_q   <= rd_lvl_q;
+      rd2_valid_q <= rd_valid_q;
+      rd2_lvl_q   <= rd_lvl_q;
+      rec_valid_q <= rd2_valid_q;
+      rec_lvl_q   <= rd2_lvl_q;
       em_cnt_ok_q <= 1'b1;
       if (state_q == StScan) begin
         em_lvl_q     <= '0;
@@ -491,16 +502,18 @@ module kpa_detect #(
 
   always_ff @(posedge clk_i) begin
     em_cnt_q     <= sel_count[em_lvl_q];
-    rec_q        <= sel_rd_data[rd_lvl_q];
-    rec_cutoff_q <= sel_cutoff[rd_lvl_q];
-    rec_none_q   <= sel_keep_none[rd_lvl_q];
+    for (int k = 0; k < MaxLevels; k++) sel_rd_q[k] <= sel_rd_data[k];
+    rec_q        <= sel_rd_q[rd2_lvl_q];
+    rec_cutoff_q <= sel_cutoff[rd2_lvl_q];
+    rec_none_q   <= sel_keep_none[rd2_lvl_q];
   end
 
   assign push      = rec_valid_q && !rec_none_q && (rec_q[2*CoordWidth +: 8] >= rec_cutoff_q);
   assign push_data = {16'd0, rec_q[2*CoordWidth +: 8], 5'd0, rec_lvl_q,
                       5'd0, rec_q[CoordWidth +: CoordWidth],
                       5'd0, rec_q[0 +: CoordWidth]};
-  assign em_done   = em_end_q && !rd_valid_q && !rec_valid_q && (fifo_usage == '0);
+  assign em_done   = em_end_q && !rd_valid_q && !rd2_valid_q && !rec_valid_q &&
+                     (fifo_usage == '0);
 
   kpa_fifo #(.Width(65), .Depth(OutDepth), .CreditOnly(1'b1)) u_out_fifo (
     .clk_i,
