@@ -7,6 +7,7 @@ set(KPA_RTL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_ram.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_spill.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_fifo.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_raster_pos.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_video_in.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_resize_dda.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_downscale.sv

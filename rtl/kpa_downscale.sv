@@ -41,7 +41,7 @@ module kpa_downscale #(
   // ------------------------------------------------------------------------------------------
   // Source position and taps.
   // ------------------------------------------------------------------------------------------
-  logic [CoordWidth-1:0]  col_q, row_q;
+  logic [CoordWidth-1:0]  col, row;
   logic [DstColWidth-1:0] hidx_q;       // index of the next horizontal output in the row
   logic [7:0]             prev_q;
   logic                   last_col, last_row;
@@ -49,29 +49,35 @@ module kpa_downscale #(
   logic [CoordWidth-1:0]  htrig, vtrig;
   logic [8:0]             hw, vw;
   logic                   hready, vready, hready_ahead, vready_ahead;
-  logic [CoordWidth-1:0]  src_w_m2_q, src_h_m2_q;  // S - 2 of both axes, taken at start_i
-  logic                   last_col_q, last_row_q, vemit_row_q;
+  logic                   vemit_row_q;
 
-  // The taps move on flip-flops: last_col_q and last_row_q say that col_q and row_q are the
-  // last column and row (set with the counters, from registered S - 2: the comparison is a
-  // cycle ahead), and vemit_row_q, for the vertical taps' advance, that row_q is the vertical
-  // trigger. vemit_row_q is the comparison of the cycle before, which is current at every
-  // last column: row_q and the vertical taps change only at a last column and the source is
-  // at least 2 columns wide, so a row's last column comes at least a cycle after the row's
-  // first (asserted). The pixels' own vertical flag (vemit_row, into the pipeline registers)
-  // is the comparison of the cycle.
+  // The taps move on flip-flops: last_col and last_row come from kpa_raster_pos, and
+  // vemit_row_q, for the vertical taps' advance, says that row is the vertical trigger.
+  // vemit_row_q is the comparison of the cycle before, which is current at every last column:
+  // row and the vertical taps change only at a last column and the source is at least 2
+  // columns wide, so a row's last column comes at least a cycle after the row's first
+  // (asserted). The pixels' own vertical flag (vemit_row, into the pipeline registers) is the
+  // comparison of the cycle.
   always_ff @(posedge clk_i) begin
-    if (start_i) begin
-      src_w_m2_q <= src_width_i - CoordWidth'(2);
-      src_h_m2_q <= src_height_i - CoordWidth'(2);
-    end
     vemit_row_q <= vemit_row;
   end
 
-  assign last_col      = last_col_q;
-  assign last_row      = last_row_q;
-  assign hemit         = in_valid_i && (col_q == htrig);
-  assign vemit_row     = (row_q == vtrig);
+  // Source position; start_i takes the source sizes, and a pixel of that cycle is ignored.
+  kpa_raster_pos #(.CoordWidth(CoordWidth)) u_pos (
+    .clk_i,
+    .rst_ni,
+    .width_i   (src_width_i),
+    .height_i  (src_height_i),
+    .start_i,
+    .advance_i (in_valid_i && !start_i),
+    .x_o       (col),
+    .y_o       (row),
+    .last_col_o(last_col),
+    .last_row_o(last_row)
+  );
+
+  assign hemit         = in_valid_i && (col == htrig);
+  assign vemit_row     = (row == vtrig);
   assign ready_o       = hready && vready;
   assign ready_ahead_o = hready_ahead && vready_ahead;
 
@@ -102,31 +108,9 @@ module kpa_downscale #(
   );
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      col_q      <= '0;
-      row_q      <= '0;
-      hidx_q     <= '0;
-      last_col_q <= 1'b0;
-      last_row_q <= 1'b0;
-    end else if (start_i) begin
-      col_q      <= '0;
-      row_q      <= '0;
-      hidx_q     <= '0;
-      last_col_q <= 1'b0;  // S >= 2 (asserted)
-      last_row_q <= (src_height_i == CoordWidth'(1));
-    end else if (in_valid_i) begin
-      if (last_col) begin
-        col_q      <= '0;
-        hidx_q     <= '0;
-        last_col_q <= 1'b0;
-        row_q      <= last_row ? '0 : row_q + 1'b1;
-        last_row_q <= last_row ? (src_h_m2_q == '1) : (row_q == src_h_m2_q);
-      end else begin
-        col_q      <= col_q + 1'b1;
-        hidx_q     <= hidx_q + DstColWidth'(hemit);
-        last_col_q <= (col_q == src_w_m2_q);
-      end
-    end
+    if (!rst_ni) hidx_q <= '0;
+    else if (start_i) hidx_q <= '0;
+    else if (in_valid_i) hidx_q <= last_col ? '0 : hidx_q + DstColWidth'(hemit);
   end
 
   always_ff @(posedge clk_i) begin
@@ -252,13 +236,12 @@ module kpa_downscale #(
   a_dst_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i |-> 32'(dst_width_i) <= 32'(MaxDstWidth));
   // The registered flags and trigger match: sources of at least 2 columns; the flags are the
-  // comparisons with the sizes held since the frame's start.
+  // comparisons with the sizes, which are held from start_i to the frame's last pixel.
   a_src_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
       start_i |-> src_width_i >= CoordWidth'(2) && src_height_i >= CoordWidth'(1));
-  a_last_col: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      in_valid_i && !start_i |-> last_col == (col_q == src_w_m2_q + 1'b1));
-  a_last_row: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      in_valid_i && !start_i |-> last_row == (row_q == src_h_m2_q + 1'b1));
+  a_last_flags: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      in_valid_i && !start_i |->
+          last_col == (col == src_width_i - 1'b1) && last_row == (row == src_height_i - 1'b1));
   a_vemit_row: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && last_col && !start_i |-> vemit_row_q == vemit_row);
 `endif

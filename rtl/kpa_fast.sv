@@ -12,8 +12,8 @@
 // cannot both be strict maxima). Latency from a pixel to the candidate it completes: 12 cycles.
 // The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
 // flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
-// width_i and height_i are held from start_i to the end of the level (width - 1 is taken at
-// start_i).
+// width_i and height_i are held from start_i to the end of the level (kpa_raster_pos takes
+// them at start_i; the border drop reads them directly).
 module kpa_fast #(
   parameter int unsigned MaxWidth = 1920,
   localparam int unsigned CoordWidth = 11
@@ -41,39 +41,41 @@ module kpa_fast #(
   // ------------------------------------------------------------------------------------------
   // Position of the arriving pixel.
   // ------------------------------------------------------------------------------------------
-  logic [CoordWidth-1:0] x_q, y_q;
-  logic                  done;   // all width*height pixels have arrived
+  logic [CoordWidth-1:0] x_pos, y_pos;
+  logic                  last_col, last_row;
+  logic                  take;       // a pixel of the level arrives
+  logic                  done_q;     // all width*height pixels have arrived
   logic                  overrun_q;
 
-  logic [CoordWidth-1:0] w_m1_q;  // width_i - 1, taken at start_i
-
-  assign done       = (y_q == height_i);
-  assign complete_o = done;
+  assign take       = in_valid_i && !done_q && !start_i;
+  assign complete_o = done_q;
   assign overrun_o  = overrun_q;
+
+  // A pixel that comes with start_i is not part of the level.
+  kpa_raster_pos #(.CoordWidth(CoordWidth)) u_pos (
+    .clk_i,
+    .rst_ni,
+    .width_i,
+    .height_i,
+    .start_i,
+    .advance_i (take),
+    .x_o       (x_pos),
+    .y_o       (y_pos),
+    .last_col_o(last_col),
+    .last_row_o(last_row)
+  );
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      x_q       <= '0;
-      y_q       <= '0;
+      done_q    <= 1'b0;
       overrun_q <= 1'b0;
     end else if (start_i) begin
-      x_q       <= '0;
-      y_q       <= '0;
+      done_q    <= 1'b0;
       overrun_q <= 1'b0;
     end else if (in_valid_i) begin
-      if (done) begin
-        overrun_q <= 1'b1;
-      end else if (x_q == w_m1_q) begin
-        x_q <= '0;
-        y_q <= y_q + 1'b1;
-      end else begin
-        x_q <= x_q + 1'b1;
-      end
+      if (done_q) overrun_q <= 1'b1;
+      else if (last_col && last_row) done_q <= 1'b1;
     end
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (start_i) w_m1_q <= width_i - 1'b1;
   end
 
   // ------------------------------------------------------------------------------------------
@@ -86,13 +88,13 @@ module kpa_fast #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) a_valid_q <= 1'b0;
-    else a_valid_q <= in_valid_i && !done && !start_i;
+    else a_valid_q <= take;
   end
 
   always_ff @(posedge clk_i) begin
     a_pix_q <= in_pix_i;
-    a_x_q   <= x_q;
-    a_y_q   <= y_q;
+    a_x_q   <= x_pos;
+    a_y_q   <= y_pos;
   end
 
   kpa_ram #(.Width(48), .Depth(MaxWidth)) u_pix_lines (
@@ -101,7 +103,7 @@ module kpa_fast #(
     .waddr_i(a_x_q[AddrWidth-1:0]),
     .wdata_i({a_pix_q, col_rdata[47:8]}),
     .re_i   (in_valid_i),
-    .raddr_i(x_q[AddrWidth-1:0]),
+    .raddr_i(x_pos[AddrWidth-1:0]),
     .rdata_o(col_rdata)
   );
 
@@ -259,7 +261,7 @@ module kpa_fast #(
 `ifndef SYNTHESIS
   // Line lengths and frame size as programmed: no level pixel after the level is complete.
   a_no_overrun: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      in_valid_i && !start_i |-> !done);
+      in_valid_i && !start_i |-> !done_q);
   // Two candidates are never on consecutive cycles (the histogram update relies on it).
   a_cand_spacing: assert property (@(posedge clk_i) disable iff (!rst_ni)
       cand_valid_o |=> !cand_valid_o);

@@ -39,25 +39,10 @@ module kpa_video_in #(
 );
 
   logic                  in_frame_q;
-  logic [CoordWidth-1:0] x_q, y_q;
+  logic [CoordWidth-1:0] pos_x, pos_y;
   logic                  fire;
   logic                  last_col, last_row;
-  logic [CoordWidth-1:0] w_m2_q, h_m2_q;  // width_i - 2, height_i - 2, held inside a frame
-  logic                  last_col_q, last_row_q;
 
-  // Outside a frame the registers follow the sizes; inside, they hold the values of the cycle
-  // that started it (the sizes are stable then). last_col_q and last_row_q say that x_q and
-  // y_q are the last column and row: they are set with the counters, from the comparison with
-  // the sizes minus 2 a cycle ahead, so the input-side events start from flip-flops.
-  always_ff @(posedge clk_i) begin
-    if (!in_frame_q) begin
-      w_m2_q <= width_i - CoordWidth'(2);
-      h_m2_q <= height_i - CoordWidth'(2);
-    end
-  end
-
-  assign last_col   = last_col_q;
-  assign last_row   = last_row_q;
   assign in_ready_o = in_frame_q ? !in_sof_i : (!in_sof_i || enable_i);
   assign fire       = in_valid_i && in_ready_o;
   assign in_frame_o = in_frame_q;
@@ -99,34 +84,25 @@ module kpa_video_in #(
     end
   end
 
+  // Position of the next beat, with the last column and row as flip-flops (the input-side
+  // events start from them). The start beat is pixel (0, 0); the sizes are taken with it.
+  kpa_raster_pos #(.CoordWidth(CoordWidth)) u_pos (
+    .clk_i,
+    .rst_ni,
+    .width_i,
+    .height_i,
+    .start_i   (ev_start),
+    .advance_i (ev_pix),
+    .x_o       (pos_x),
+    .y_o       (pos_y),
+    .last_col_o(last_col),
+    .last_row_o(last_row)
+  );
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      in_frame_q <= 1'b0;
-      x_q        <= '0;
-      y_q        <= '0;
-      last_col_q <= 1'b0;
-      last_row_q <= 1'b0;
-    end else begin
-      if (ev_start) begin
-        in_frame_q <= 1'b1;
-        x_q        <= CoordWidth'(1);
-        y_q        <= '0;
-        last_col_q <= (width_i == CoordWidth'(2));   // column 1 is the last
-        last_row_q <= (height_i == CoordWidth'(1));
-      end else if (ev_short || ev_long || ev_sof || ev_last) begin
-        in_frame_q <= 1'b0;
-      end else if (ev_pix) begin
-        if (last_col) begin
-          x_q        <= '0;
-          y_q        <= y_q + 1'b1;
-          last_col_q <= 1'b0;           // width >= 2
-          last_row_q <= (y_q == h_m2_q);
-        end else begin
-          x_q        <= x_q + 1'b1;
-          last_col_q <= (x_q == w_m2_q);
-        end
-      end
-    end
+    if (!rst_ni) in_frame_q <= 1'b0;
+    else if (ev_start) in_frame_q <= 1'b1;
+    else if (ev_short || ev_long || ev_sof || ev_last) in_frame_q <= 1'b0;
   end
 
   // Outputs: start one cycle after acceptance, the pixel one cycle later still.
@@ -185,10 +161,11 @@ module kpa_video_in #(
   a_min_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
       ev_start |-> width_i >= CoordWidth'(2) && height_i >= CoordWidth'(1));
   a_x_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      in_frame_q |-> x_q < width_i && y_q < height_i);
+      in_frame_q |-> pos_x < width_i && pos_y < height_i);
   // The registered flags are the comparisons with the sizes.
   a_last_flags: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      in_frame_q |-> last_col == (x_q == width_i - 1'b1) && last_row == (y_q == height_i - 1'b1));
+      in_frame_q |->
+          last_col == (pos_x == width_i - 1'b1) && last_row == (pos_y == height_i - 1'b1));
   // The source keeps a beat stable until it is accepted (AXI4-Stream rule).
   a_in_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && !in_ready_o |=> in_valid_i && $stable({in_pix_i, in_sof_i, in_eol_i}));
