@@ -375,6 +375,7 @@ module kpa_accel #(
     .start_i  (rd_start),
     .addr_i   (c_frame_addr_q),
     .width_i  (c_lw_q[0][CoordWidth-1:0]),
+    .height_i (c_lh_q[0][CoordWidth-1:0]),
     .bytes_i  (32'(lvl_area_q[0])),
     .arvalid_o(rd_arvalid),
     .arready_i(m_axi_arready_i && (state_q != StPass2)),

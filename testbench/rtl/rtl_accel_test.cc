@@ -156,6 +156,38 @@ TEST(RtlAccel, RandomScene97x131FromMemory) {
   RunAndCompare(testutil::RandomScene(97, 131, 7), p, 1, true, "97x131");
 }
 
+// The frame reader takes any byte address: frames at byte offsets 5 (the head word's fifth
+// byte first), 64 + 3 (bursts meet 4 KiB boundaries half-way through their 16 beats) and
+// 4096 - 3 (the first burst is one word before a boundary), each against C-sim and golden.
+TEST(RtlAccel, UnalignedFramesFromMemory) {
+  const cv::Mat grey = testutil::RandomScene(97, 131, 8);
+  Params p;
+  p.features = 200;
+  uint64_t seed = 11;
+  for (const uint64_t offset : {uint64_t(5), uint64_t(64 + 3), uint64_t(4096 - 3)}) {
+    const std::string what = "97x131 at frame address + " + std::to_string(offset);
+    RtlBus bus(Timing(seed++));
+    Device dev(bus);
+    BufferOptions opt;
+    opt.guard_bytes = 4096;  // room after the frame buffer for the shifted frame
+    dev.Configure(grey.cols, grey.rows, p, opt);
+    const uint64_t frame = dev.Plan().frame + offset;
+    ASSERT_LE(frame + uint64_t(grey.total()), dev.Plan().level) << what;
+    for (int y = 0; y < grey.rows; ++y)
+      bus.WriteMemory(frame + uint64_t(y) * uint64_t(grey.cols), grey.ptr<uint8_t>(y),
+                      size_t(grey.cols));
+    bus.Write32(regmap::kFrameAddrLo, uint32_t(frame));
+    bus.Write32(regmap::kFrameAddrHi, uint32_t(frame >> 32));
+    const Csim c = RunCsim(grey, p, dev.Plan());
+    dev.Start();
+    const FrameStatus st = dev.Wait(kTimeout);
+    ExpectStatus(st, c.status, p.levels, what);
+    ExpectMemory(bus, dev.Plan(), c, std::min(st.out_count, c.status.out_count), what);
+    EXPECT_GT(c.status.out_count, 0u) << what;
+    testdriver::ExpectExact(dev.ReadResults(st), golden::Run(grey, p), what);
+  }
+}
+
 TEST(RtlAccel, RandomScene641x479FromMemory32Bins) {
   Params p;
   p.features = 1000;
