@@ -434,11 +434,21 @@ module kpa_detect #(
   // Three records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
   // rec_valid_q): each level's memory output is registered beside it before the level
   // multiplexer, so no block-RAM output travels to the FIFO in one cycle. With the sink always
-  // ready the FIFO holds one record, so OutDepth 5 keeps a read every cycle.
+  // ready the FIFO holds one record, so OutDepth 5 keeps a read every cycle. The credit is one
+  // counter, em_free_q = OutDepth - FIFO usage - records in flight: a read takes a place, a
+  // record leaving the FIFO or dropped by the cut-off gives it back.
+  logic [UsageWidth-1:0] em_free_q;
+  logic                  em_pop, em_drop;  // a record leaves the FIFO; one fails the cut-off
+  assign em_pop  = m_axis_tvalid_o && m_axis_tready_i;
+  assign em_drop = rec_valid_q && !push;
   assign em_more  = em_cnt_ok_q && (em_idx_q < em_cnt_q);
-  assign em_issue = (state_q == StEmit) && !em_end_q && em_more &&
-                    (32'(fifo_usage) + 32'(rd_valid_q) + 32'(rd2_valid_q) + 32'(rec_valid_q) <
-                     32'(OutDepth));
+  assign em_issue = (state_q == StEmit) && !em_end_q && em_more && (em_free_q != '0);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) em_free_q <= UsageWidth'(OutDepth);
+    else em_free_q <= em_free_q - UsageWidth'(em_issue) + UsageWidth'(em_pop) +
+                      UsageWidth'(em_drop);
+  end
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_rd
     assign sel_rd_en[k] = em_issue && (em_lvl_q == 3'(k));
@@ -542,6 +552,9 @@ module kpa_detect #(
 `ifndef SYNTHESIS
   // Credit keeps the emitter from ever offering a record to a full FIFO.
   a_no_push_full: assert property (@(posedge clk_i) disable iff (!rst_ni) push |-> push_ready);
+  a_em_credit: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      32'(em_free_q) + 32'(fifo_usage) + 32'(rd_valid_q) + 32'(rd2_valid_q) +
+          32'(rec_valid_q) == 32'(OutDepth));
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
