@@ -410,8 +410,10 @@ module kpa_detect #(
   logic                  em_end_q;      // all levels read
   logic [CountWidth-1:0] em_cnt_q;      // sel_count[em_lvl_q], registered
   logic                  em_cnt_ok_q;   // em_cnt_q belongs to em_lvl_q
-  logic                  em_more;       // candidates left to read on this level
+  logic                  em_more_q;     // candidates left to read on this level, registered
+  logic                  em_switch;     // this level is read: go to the next or end
   logic                  em_issue;
+  logic [MaxLevels-1:0]  em_rd_on_q;    // level k's memory reads every cycle (see below)
   logic                  rd_valid_q;    // a candidate memory returns a record
   logic [2:0]            rd_lvl_q;
   logic [RecWidth-1:0]   sel_rd_q [MaxLevels];  // each memory's output, registered by it
@@ -437,12 +439,20 @@ module kpa_detect #(
   // ready the FIFO holds one record, so OutDepth 5 keeps a read every cycle. The credit is one
   // counter, em_free_q = OutDepth - FIFO usage - records in flight: a read takes a place, a
   // record leaving the FIFO or dropped by the cut-off gives it back.
+  //
+  // The read decision starts at flip-flops: em_more_q is em_cnt_ok_q && em_idx_q < em_cnt_q,
+  // computed a cycle ahead (from em_idx_q + 1 on a read, from sel_count != 0 in the cycle
+  // after a level change, when the index is 0). The memories are far apart on the chip, so
+  // their read enables are flip-flops too: em_rd_on_q[k] holds level k's memory reading on
+  // every cycle while the emitter is on level k (from StSum for level 0), and a read only
+  // takes the output of the cycles it issued. The other reads are of no effect (the address
+  // wraps: CandDepth is a power of two); em_issue implies em_rd_on_q[em_lvl_q] (asserted).
   logic [UsageWidth-1:0] em_free_q;
   logic                  em_pop, em_drop;  // a record leaves the FIFO; one fails the cut-off
-  assign em_pop  = m_axis_tvalid_o && m_axis_tready_i;
-  assign em_drop = rec_valid_q && !push;
-  assign em_more  = em_cnt_ok_q && (em_idx_q < em_cnt_q);
-  assign em_issue = (state_q == StEmit) && !em_end_q && em_more && (em_free_q != '0);
+  assign em_pop    = m_axis_tvalid_o && m_axis_tready_i;
+  assign em_drop   = rec_valid_q && !push;
+  assign em_issue  = (state_q == StEmit) && !em_end_q && em_more_q && (em_free_q != '0);
+  assign em_switch = (state_q == StEmit) && !em_end_q && em_cnt_ok_q && !em_more_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) em_free_q <= UsageWidth'(OutDepth);
@@ -450,9 +460,21 @@ module kpa_detect #(
                       UsageWidth'(em_drop);
   end
 
-  for (genvar k = 0; k < MaxLevels; k++) begin : g_rd
-    assign sel_rd_en[k] = em_issue && (em_lvl_q == 3'(k));
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      em_more_q  <= 1'b0;
+      em_rd_on_q <= '0;
+    end else begin
+      if (state_q == StScan || em_switch) em_more_q <= 1'b0;
+      else if (!em_cnt_ok_q) em_more_q <= (sel_count[em_lvl_q] != '0);
+      else if (em_issue) em_more_q <= (CountWidth'(em_idx_q + 1'b1) < em_cnt_q);
+      for (int k = 0; k < MaxLevels; k++) begin
+        em_rd_on_q[k] <= (state_q == StSum || state_q == StEmit) && !em_end_q &&
+                         (em_lvl_q == 3'(k));
+      end
+    end
   end
+  assign sel_rd_en = em_rd_on_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -493,7 +515,7 @@ module kpa_detect #(
       end else if (state_q == StEmit) begin
         if (em_issue) begin
           em_idx_q <= em_idx_q + 1'b1;
-        end else if (!em_end_q && em_cnt_ok_q && !em_more) begin
+        end else if (em_switch) begin
           em_idx_q <= '0;
           if ({1'b0, em_lvl_q} == c_levels - 1'b1) begin
             em_end_q <= 1'b1;
@@ -555,6 +577,20 @@ module kpa_detect #(
   a_em_credit: assert property (@(posedge clk_i) disable iff (!rst_ni)
       32'(em_free_q) + 32'(fifo_usage) + 32'(rd_valid_q) + 32'(rd2_valid_q) +
           32'(rec_valid_q) == 32'(OutDepth));
+  // The registered read decision equals the comparison it stands for, a read is only issued
+  // to a reading memory, and only inside the stored candidates.
+  a_em_more: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      (state_q == StSum || state_q == StEmit) && !em_end_q |->
+          em_more_q == (em_cnt_ok_q && em_idx_q < em_cnt_q));
+  a_em_rd_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      em_issue |-> em_rd_on_q[em_lvl_q]);
+  logic [CountWidth-1:0] em_lvl_count;  // the stored candidates of the level being read
+  assign em_lvl_count = sel_count[em_lvl_q];
+  a_em_rd_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      em_issue |-> em_idx_q < em_lvl_count);
+  if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
+    $error("CandDepth must be a power of two (the emitter's read address wraps)");
+  end
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);

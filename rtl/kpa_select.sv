@@ -13,7 +13,9 @@
 // fewer candidates were stored), and kept_o = count(score >= cutoff_o). features_i = 0 keeps
 // nothing (KeyPointsFilter::retainBest with n = 0). This equals ORB's retainBest: the n-th best
 // score and every candidate that ties with it. The emitter then reads the memory through
-// rd_*: a candidate is kept when its score >= cutoff_o (and keep_none_o is low).
+// rd_*: a candidate is kept when its score >= cutoff_o (and keep_none_o is low). rd_en_i is a
+// plain memory read enable: the emitter also reads on cycles whose output it does not take,
+// and checks the reads it takes against count_o.
 module kpa_select #(
   parameter int unsigned CandDepth = 4096,
   localparam int unsigned CoordWidth = 11,
@@ -223,8 +225,6 @@ module kpa_select #(
       !(inc2_q && acc_q));
   a_count_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_q <= capacity_i && int'(capacity_i) <= int'(CandDepth));
-  a_rd_in_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      rd_en_i |-> CountWidth'(rd_idx_i) < count_q);
 `endif
 
 endmodule
