@@ -158,8 +158,7 @@ module kpa_video_in #(
   // Line lengths as programmed: a forwarded beat ends a line exactly at column width_i-1.
   a_line_length: assert property (@(posedge clk_i) disable iff (!rst_ni)
       ev_pix && in_frame_q |-> in_eol_i == last_col);
-  a_min_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      ev_start |-> width_i >= CoordWidth'(2) && height_i >= CoordWidth'(1));
+  // W >= 2 and H >= 1 at the start: u_pos's a_sizes (the start beat is also an advance).
   a_x_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_frame_q |-> pos_x < width_i && pos_y < height_i);
   // The registered flags are the comparisons with the sizes.
