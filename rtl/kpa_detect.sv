@@ -203,7 +203,7 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   logic [MaxLevels-1:0]          lvl_valid;
   logic [7:0]                    lvl_pix [MaxLevels];
-  logic [MaxLevels-1:0]          lvl_on;
+  logic [MaxLevels-1:0]          lvl_on_q;         // level k is enabled (k < c_levels)
   logic [MaxLevels-1:0]          lvl_ready;        // the level's taps are ready (assertion)
   logic [MaxLevels-1:0]          lvl_ready_ahead;  // ... next cycle, from flip-flops
   logic                          taps_ready, taps_ready_ahead;
@@ -230,7 +230,6 @@ module kpa_detect #(
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
 
-    assign lvl_on[k] = (4'(k) < c_levels);
 
     if (k > 0) begin : g_down
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
@@ -242,8 +241,8 @@ module kpa_detect #(
         .dst_height_i (c_height[CoordWidth*k +: CoordWidth]),
         .ready_o      (lvl_ready[k]),
         .ready_ahead_o(lvl_ready_ahead[k]),
-        .start_i      (v_start && lvl_on[k]),
-        .in_valid_i   (lvl_valid[k-1] && lvl_on[k]),
+        .start_i      (v_start && lvl_on_q[k]),
+        .in_valid_i   (lvl_valid[k-1] && lvl_on_q[k]),
         .in_pix_i     (lvl_pix[k-1]),
         .out_valid_o  (lvl_valid[k]),
         .out_pix_o    (lvl_pix[k])
@@ -260,7 +259,7 @@ module kpa_detect #(
       .height_i    (c_height[CoordWidth*k +: CoordWidth]),
       .threshold_i (c_threshold),
       .start_i     (v_start),
-      .in_valid_i  (lvl_valid[k] && lvl_on[k]),
+      .in_valid_i  (lvl_valid[k] && lvl_on_q[k]),
       .in_pix_i    (lvl_pix[k]),
       .cand_valid_o(cand_valid[k]),
       .cand_x_o    (cand_x[k]),
@@ -293,7 +292,7 @@ module kpa_detect #(
       .rd_data_o   (sel_rd_data[k])
     );
 
-    assign lvl_valid_o[k]                      = lvl_valid[k] && lvl_on[k];
+    assign lvl_valid_o[k]                      = lvl_valid[k] && lvl_on_q[k];
     assign lvl_pix_o[8*k +: 8]                 = lvl_pix[k];
     assign cand_valid_o[k]                     = cand_valid[k];
     assign cand_data_o[RecWidth*k +: RecWidth] = {cand_score[k], cand_y[k], cand_x[k]};
@@ -301,8 +300,17 @@ module kpa_detect #(
     assign cutoff_o[9*k +: 9] = sel_keep_none[k] ? 9'd256 : {1'b0, sel_cutoff[k]};
   end
 
-  assign taps_ready       = &(lvl_ready | ~lvl_on);
-  assign taps_ready_ahead = &(lvl_ready_ahead | ~lvl_on);
+  // The enabled levels as flip-flops, which the level slices, the start enable and the level
+  // check read instead of a comparison with c_levels. They follow cfg_q a cycle late: cfg_q
+  // changes only while no start of frame can be accepted, and start_en_q rises at least two
+  // cycles after (asserted: a_lvl_on).
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) lvl_on_q <= '0;
+    else for (int k = 0; k < MaxLevels; k++) lvl_on_q[k] <= (4'(k) < c_levels);
+  end
+
+  assign taps_ready       = &(lvl_ready | ~lvl_on_q);
+  assign taps_ready_ahead = &(lvl_ready_ahead | ~lvl_on_q);
 
   always_comb begin
     cand_dropped_o = '0;
@@ -316,10 +324,15 @@ module kpa_detect #(
   logic        good_q;       // the frame in flight was well formed
   logic        scan_wait_q;  // scan requested, busy not yet seen
   logic        em_done;
-  logic        levels_ok;
+  logic        levels_ok_q;
 
-  // Every enabled level received exactly its programmed size (pyramid tables and sizes agree).
-  assign levels_ok = &((fast_complete & ~fast_overrun) | ~lvl_on);
+  // Every enabled level received exactly its programmed size (pyramid tables and sizes agree),
+  // registered: it is read as the flush ends, long after the last pixel reached every level
+  // (asserted: a_levels_ok).
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) levels_ok_q <= 1'b0;
+    else levels_ok_q <= &((fast_complete & ~fast_overrun) | ~lvl_on_q);
+  end
 
   always_comb begin
     state_d    = state_q;
@@ -352,7 +365,7 @@ module kpa_detect #(
       else flush_q <= flush_q + 1'b1;
       if (v_start) good_q <= 1'b1;
       if (v_abort) good_q <= 1'b0;
-      if (state_q == StFlush && state_d == StScan && !levels_ok) good_q <= 1'b0;
+      if (state_q == StFlush && state_d == StScan && !levels_ok_q) good_q <= 1'b0;
     end
   end
 
@@ -392,7 +405,7 @@ module kpa_detect #(
       if (v_short) err_q[0] <= 1'b1;
       if (v_long) err_q[1] <= 1'b1;
       if (v_sof) err_q[2] <= 1'b1;
-      if (state_q == StFlush && state_d == StScan && good_q && !levels_ok) err_q[3] <= 1'b1;
+      if (state_q == StFlush && state_d == StScan && good_q && !levels_ok_q) err_q[3] <= 1'b1;
       if (v_drop) drop_count_q <= drop_count_q + 1'b1;
     end
   end
@@ -510,7 +523,7 @@ module kpa_detect #(
         total_kept_q <= '0;
         sum_idx_q    <= '0;
       end else if (state_q == StSum) begin
-        if (lvl_on[sum_idx_q]) total_kept_q <= total_kept_q + 32'(sel_kept[sum_idx_q]);
+        if (lvl_on_q[sum_idx_q]) total_kept_q <= total_kept_q + 32'(sel_kept[sum_idx_q]);
         sum_idx_q <= sum_idx_q + 1'b1;
       end else if (state_q == StEmit) begin
         if (em_issue) begin
@@ -591,6 +604,16 @@ module kpa_detect #(
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
     $error("CandDepth must be a power of two (the emitter's read address wraps)");
   end
+  // The registered level flags equal their comparisons wherever they are read.
+  logic [MaxLevels-1:0] lvl_on_now;
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_lvl_on_now
+    assign lvl_on_now[k] = (4'(k) < c_levels);
+  end
+  a_lvl_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      start_en_q || state_q != StIdle || v_in_frame |-> lvl_on_q == lvl_on_now);
+  a_levels_ok: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      state_q == StFlush && state_d == StScan |->
+          levels_ok_q == &((fast_complete & ~fast_overrun) | ~lvl_on_q));
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
