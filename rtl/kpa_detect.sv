@@ -321,6 +321,7 @@ module kpa_detect #(
   // Frame sequencing.
   // ------------------------------------------------------------------------------------------
   logic [5:0]  flush_q;
+  logic        flush_end_q;  // flush_q == FlushCycles in StFlush, set a cycle ahead
   logic        good_q;       // the frame in flight was well formed
   logic        scan_wait_q;  // scan requested, busy not yet seen
   logic        em_done;
@@ -340,7 +341,7 @@ module kpa_detect #(
     unique case (state_q)
       StIdle:  if (v_start) state_d = StRun;
       StRun:   if (v_last || v_abort) state_d = StFlush;
-      StFlush: if (flush_q == 6'(FlushCycles)) begin
+      StFlush: if (flush_end_q) begin
         state_d    = StScan;
         scan_pulse = 1'b1;
       end
@@ -356,6 +357,7 @@ module kpa_detect #(
     if (!rst_ni) begin
       state_q     <= StIdle;
       flush_q     <= '0;
+      flush_end_q <= 1'b0;
       good_q      <= 1'b0;
       scan_wait_q <= 1'b0;
     end else begin
@@ -363,6 +365,7 @@ module kpa_detect #(
       scan_wait_q <= scan_pulse;
       if (state_q != StFlush) flush_q <= '0;
       else flush_q <= flush_q + 1'b1;
+      flush_end_q <= (state_q == StFlush) && (flush_q == 6'(FlushCycles - 1));
       if (v_start) good_q <= 1'b1;
       if (v_abort) good_q <= 1'b0;
       if (state_q == StFlush && state_d == StScan && !levels_ok_q) good_q <= 1'b0;
@@ -604,6 +607,8 @@ module kpa_detect #(
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
     $error("CandDepth must be a power of two (the emitter's read address wraps)");
   end
+  a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      flush_end_q == (state_q == StFlush && flush_q == 6'(FlushCycles)));
   // The registered level flags equal their comparisons wherever they are read.
   logic [MaxLevels-1:0] lvl_on_now;
   for (genvar k = 0; k < MaxLevels; k++) begin : g_lvl_on_now

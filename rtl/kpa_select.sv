@@ -207,7 +207,15 @@ module kpa_select #(
     acc_bin_q  <= acc1_bin_q;
   end
 
-  assign scan_busy_o = scan_q || acc1_q || acc_q;
+  // scan_busy_o = scan_q || acc1_q || acc_q as a flip-flop of its own, set from the values
+  // those take in the next cycle (scan_q: a scan starts or goes on; acc1_q <= scan_q;
+  // acc_q <= acc1_q), so that the frame sequencer reads one flip-flop a level.
+  logic busy_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) busy_q <= 1'b0;
+    else busy_q <= (scan_i && !busy_q) || scan_q || acc1_q;
+  end
+  assign scan_busy_o = busy_q;
   assign cutoff_o    = cutoff_q;
   assign keep_none_o = (features_i == 16'd0);
   assign kept_o      = (features_i == 16'd0) ? '0 : kept_q;
@@ -223,6 +231,8 @@ module kpa_select #(
   // An increment never meets a clearing write (the scan starts after the last candidate).
   a_no_inc_in_clear: assert property (@(posedge clk_i) disable iff (!rst_ni)
       !(inc2_q && acc_q));
+  a_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      busy_q == (scan_q || acc1_q || acc_q));
   a_count_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_q <= capacity_i && int'(capacity_i) <= int'(CandDepth));
 `endif
