@@ -230,7 +230,6 @@ module kpa_detect #(
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
 
-
     if (k > 0) begin : g_down
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
         .clk_i,
