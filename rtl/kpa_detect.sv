@@ -203,7 +203,7 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   logic [MaxLevels-1:0]          lvl_valid;
   logic [7:0]                    lvl_pix [MaxLevels];
-  logic [MaxLevels-1:0]          lvl_on_q;         // level k is enabled (k < c_levels)
+  logic [MaxLevels-1:0]          lvl_on, lvl_on_q; // level k is enabled (k < c_levels)
   logic [MaxLevels-1:0]          lvl_ready;        // the level's taps are ready (assertion)
   logic [MaxLevels-1:0]          lvl_ready_ahead;  // ... next cycle, from flip-flops
   logic                          taps_ready, taps_ready_ahead;
@@ -305,7 +305,10 @@ module kpa_detect #(
   // cycles after (asserted: a_lvl_on).
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) lvl_on_q <= '0;
-    else for (int k = 0; k < MaxLevels; k++) lvl_on_q[k] <= (4'(k) < c_levels);
+    else lvl_on_q <= lvl_on;
+  end
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_lvl_on
+    assign lvl_on[k] = (4'(k) < c_levels);
   end
 
   assign taps_ready       = &(lvl_ready | ~lvl_on_q);
@@ -324,14 +327,15 @@ module kpa_detect #(
   logic        good_q;       // the frame in flight was well formed
   logic        scan_wait_q;  // scan requested, busy not yet seen
   logic        em_done;
-  logic        levels_ok_q;
+  logic        levels_ok, levels_ok_q;
 
   // Every enabled level received exactly its programmed size (pyramid tables and sizes agree),
   // registered: it is read as the flush ends, long after the last pixel reached every level
   // (asserted: a_levels_ok).
+  assign levels_ok = &((fast_complete & ~fast_overrun) | ~lvl_on_q);
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) levels_ok_q <= 1'b0;
-    else levels_ok_q <= &((fast_complete & ~fast_overrun) | ~lvl_on_q);
+    else levels_ok_q <= levels_ok;
   end
 
   always_comb begin
@@ -423,7 +427,8 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   logic [2:0]            em_lvl_q;
   logic                  em_end_q;      // all levels read
-  logic [CountWidth-1:0] em_cnt_q;      // sel_count[em_lvl_q], registered
+  logic [CountWidth-1:0] em_lvl_count;  // sel_count[em_lvl_q]: the level being read
+  logic [CountWidth-1:0] em_cnt_q;      // em_lvl_count, registered
   logic                  em_cnt_ok_q;   // em_cnt_q belongs to em_lvl_q
   logic                  em_more_q;     // candidates left to read on this level, registered
   logic                  em_switch;     // this level is read: go to the next or end
@@ -462,6 +467,7 @@ module kpa_detect #(
   // every cycle while the emitter is on level k (from StSum for level 0), and a read only
   // takes the output of the cycles it issued. The other reads are of no effect (the address
   // wraps: CandDepth is a power of two); em_issue implies em_rd_on_q[em_lvl_q] (asserted).
+  assign em_lvl_count = sel_count[em_lvl_q];
   logic [UsageWidth-1:0] em_free_q;
   logic                  em_pop, em_drop;  // a record leaves the FIFO; one fails the cut-off
   assign em_pop    = m_axis_tvalid_o && m_axis_tready_i;
@@ -481,7 +487,7 @@ module kpa_detect #(
       em_rd_on_q <= '0;
     end else begin
       if (state_q == StScan || em_switch) em_more_q <= 1'b0;
-      else if (!em_cnt_ok_q) em_more_q <= (sel_count[em_lvl_q] != '0);
+      else if (!em_cnt_ok_q) em_more_q <= (em_lvl_count != '0);
       else if (em_issue) em_more_q <= (CountWidth'(em_idx_q + 1'b1) < em_cnt_q);
       for (int k = 0; k < MaxLevels; k++) begin
         em_rd_on_q[k] <= (state_q == StSum || state_q == StEmit) && !em_end_q &&
@@ -548,7 +554,7 @@ module kpa_detect #(
   end
 
   always_ff @(posedge clk_i) begin
-    em_cnt_q     <= sel_count[em_lvl_q];
+    em_cnt_q     <= em_lvl_count;
     for (int k = 0; k < MaxLevels; k++) sel_rd_q[k] <= sel_rd_data[k];
     rec_q        <= sel_rd_q[rd2_lvl_q];
     rec_cutoff_q <= sel_cutoff[rd2_lvl_q];
@@ -599,8 +605,6 @@ module kpa_detect #(
           em_more_q == (em_cnt_ok_q && em_idx_q < em_cnt_q));
   a_em_rd_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
       em_issue |-> em_rd_on_q[em_lvl_q]);
-  logic [CountWidth-1:0] em_lvl_count;  // the stored candidates of the level being read
-  assign em_lvl_count = sel_count[em_lvl_q];
   a_em_rd_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
       em_issue |-> em_idx_q < em_lvl_count);
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
@@ -609,15 +613,11 @@ module kpa_detect #(
   a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
       flush_end_q == (state_q == StFlush && flush_q == 6'(FlushCycles)));
   // The registered level flags equal their comparisons wherever they are read.
-  logic [MaxLevels-1:0] lvl_on_now;
-  for (genvar k = 0; k < MaxLevels; k++) begin : g_lvl_on_now
-    assign lvl_on_now[k] = (4'(k) < c_levels);
-  end
   a_lvl_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      start_en_q || state_q != StIdle || v_in_frame |-> lvl_on_q == lvl_on_now);
+      start_en_q || state_q != StIdle || v_in_frame |-> lvl_on_q == lvl_on);
   a_levels_ok: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StFlush && state_d == StScan |->
-          levels_ok_q == &((fast_complete & ~fast_overrun) | ~lvl_on_q));
+          levels_ok_q == levels_ok);
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
