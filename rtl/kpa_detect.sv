@@ -77,8 +77,10 @@ module kpa_detect #(
   output logic [MaxLevels*RecWidth-1:0]    cand_data_o      // {score, y, x}
 );
 
-  // Longer than the pixel path: video_in (2) + 7 downscalers (6 each) + kpa_fast (12) = 56.
-  localparam int unsigned FlushCycles = 60;
+  // Longer than the pixel path: video_in (2) + 7 times (input register (1) + downscaler (6))
+  // + kpa_fast (12) = 63.
+  localparam int unsigned FlushCycles = 67;
+  localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).
   function automatic int unsigned level_max(int unsigned extent, int unsigned k);
@@ -231,6 +233,21 @@ module kpa_detect #(
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
 
     if (k > 0) begin : g_down
+      // Level k-1's pixels are registered at level k's input. The level slices lie apart on
+      // the chip, and the route from one level's output to the next level's trigger comparison
+      // and tap step (kpa_resize_dda advance, a fan-out of some 90) set the clock.
+      logic       dn_valid_q;
+      logic [7:0] dn_pix_q;
+
+      always_ff @(posedge clk_i or negedge rst_ni) begin
+        if (!rst_ni) dn_valid_q <= 1'b0;
+        else dn_valid_q <= lvl_valid[k-1] && lvl_on_q[k];
+      end
+
+      always_ff @(posedge clk_i) begin
+        dn_pix_q <= lvl_pix[k-1];
+      end
+
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
         .clk_i,
         .rst_ni,
@@ -241,8 +258,8 @@ module kpa_detect #(
         .ready_o      (lvl_ready[k]),
         .ready_ahead_o(lvl_ready_ahead[k]),
         .start_i      (v_start && lvl_on_q[k]),
-        .in_valid_i   (lvl_valid[k-1] && lvl_on_q[k]),
-        .in_pix_i     (lvl_pix[k-1]),
+        .in_valid_i   (dn_valid_q),
+        .in_pix_i     (dn_pix_q),
         .out_valid_o  (lvl_valid[k]),
         .out_pix_o    (lvl_pix[k])
       );
@@ -322,12 +339,12 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   // Frame sequencing.
   // ------------------------------------------------------------------------------------------
-  logic [5:0]  flush_q;
-  logic        flush_end_q;  // flush_q == FlushCycles in StFlush, set a cycle ahead
-  logic        good_q;       // the frame in flight was well formed
-  logic        scan_wait_q;  // scan requested, busy not yet seen
-  logic        em_done;
-  logic        levels_ok, levels_ok_q;
+  logic [FlushWidth-1:0] flush_q;
+  logic                  flush_end_q;  // flush_q == FlushCycles in StFlush, set a cycle ahead
+  logic                  good_q;       // the frame in flight was well formed
+  logic                  scan_wait_q;  // scan requested, busy not yet seen
+  logic                  em_done;
+  logic                  levels_ok, levels_ok_q;
 
   // Every enabled level received exactly its programmed size (pyramid tables and sizes agree),
   // registered: it is read as the flush ends, long after the last pixel reached every level
@@ -368,7 +385,7 @@ module kpa_detect #(
       scan_wait_q <= scan_pulse;
       if (state_q != StFlush) flush_q <= '0;
       else flush_q <= flush_q + 1'b1;
-      flush_end_q <= (state_q == StFlush) && (flush_q == 6'(FlushCycles - 1));
+      flush_end_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 1));
       if (v_start) good_q <= 1'b1;
       if (v_abort) good_q <= 1'b0;
       if (state_q == StFlush && state_d == StScan && !levels_ok_q) good_q <= 1'b0;
@@ -611,7 +628,7 @@ module kpa_detect #(
     $error("CandDepth must be a power of two (the emitter's read address wraps)");
   end
   a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      flush_end_q == (state_q == StFlush && flush_q == 6'(FlushCycles)));
+      flush_end_q == (state_q == StFlush && flush_q == FlushWidth'(FlushCycles)));
   // The registered level flags equal their comparisons wherever they are read.
   a_lvl_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
       start_en_q || state_q != StIdle || v_in_frame |-> lvl_on_q == lvl_on);
