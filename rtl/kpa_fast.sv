@@ -9,7 +9,7 @@
 // lies at least 31 pixels from every level border (KeyPointsFilter::runByImageBorder with 31).
 //
 // Candidates leave in raster order, at most one every two cycles (two horizontal neighbours
-// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 12 cycles.
+// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 16 cycles.
 // The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
 // flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
 // width_i and height_i are held from start_i to the end of the level (kpa_raster_pos takes

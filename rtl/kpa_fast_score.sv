@@ -7,7 +7,12 @@
 // for a non-corner or when in_mask_i (the pixel is inside the level's 3-pixel FAST margin) is
 // low.
 //
-// Fully pipelined: one pixel a cycle, latency 7. in_tag_i travels alongside, unchanged.
+// The darker-centre arcs are computed as brighter-centre arcs of the negated differences
+// n_j = -e_j (-min_i max(e_i..e_i+8) = max_i min(n_i..n_i+8)), so both halves are the same
+// min-then-max reduction and their results are compared directly, without a negation.
+//
+// Fully pipelined, one compare-and-select (or one subtraction) a stage: one pixel a cycle,
+// latency 11. in_tag_i travels alongside, unchanged.
 module kpa_fast_score #(
   parameter int unsigned TagWidth = 1
 ) (
@@ -24,7 +29,7 @@ module kpa_fast_score #(
   output logic [TagWidth-1:0] out_tag_o
 );
 
-  localparam int unsigned Latency = 7;
+  localparam int unsigned Latency = 11;
 
   typedef logic signed [9:0] diff_t;  // -255..255
 
@@ -56,74 +61,59 @@ module kpa_fast_score #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Stage 1: differences.
+  // The two halves: h = 0, e_j = centre - circle_j (brighter centre); h = 1, n_j = -e_j
+  // (darker centre). Per half: stage 1 differences; stages 2 to 4, min over the 2, 4 and 8
+  // contiguous pixels starting at each j; stage 5, min over the 9-pixel arc starting at j (the
+  // 8 from j and the 8 from j+1); stages 6 to 9, max over the 16 arcs (8, 4, 2, 1 values).
   // ------------------------------------------------------------------------------------------
-  diff_t e1_q [16];
+  diff_t d1_q [2][16];   // differences
+  diff_t mn2_q [2][16];  // min over pixels j, j+1
+  diff_t mn4_q [2][16];  // ... j..j+3
+  diff_t mn8_q [2][16];  // ... j..j+7
+  diff_t mn9_q [2][16];  // ... j..j+8: the arc starting at j
+  diff_t a8_q [2][8];    // max over arcs
+  diff_t a4_q [2][4];
+  diff_t a2_q [2][2];
+  diff_t a1_q [2];
+
   always_ff @(posedge clk_i) begin
     for (int j = 0; j < 16; j++) begin
-      e1_q[j] <= diff_t'({2'b00, in_centre_i}) - diff_t'({2'b00, in_circle_i[8*j +: 8]});
+      d1_q[0][j] <= diff_t'({2'b00, in_centre_i}) - diff_t'({2'b00, in_circle_i[8*j +: 8]});
+      d1_q[1][j] <= diff_t'({2'b00, in_circle_i[8*j +: 8]}) - diff_t'({2'b00, in_centre_i});
+    end
+    for (int h = 0; h < 2; h++) begin
+      for (int j = 0; j < 16; j++) begin
+        mn2_q[h][j] <= min2(d1_q[h][j], d1_q[h][(j+1)%16]);
+        mn4_q[h][j] <= min2(mn2_q[h][j], mn2_q[h][(j+2)%16]);
+        mn8_q[h][j] <= min2(mn4_q[h][j], mn4_q[h][(j+4)%16]);
+        mn9_q[h][j] <= min2(mn8_q[h][j], mn8_q[h][(j+1)%16]);
+      end
+      for (int g = 0; g < 8; g++) a8_q[h][g] <= max2(mn9_q[h][2*g], mn9_q[h][2*g+1]);
+      for (int g = 0; g < 4; g++) a4_q[h][g] <= max2(a8_q[h][2*g], a8_q[h][2*g+1]);
+      for (int g = 0; g < 2; g++) a2_q[h][g] <= max2(a4_q[h][2*g], a4_q[h][2*g+1]);
+      a1_q[h] <= max2(a2_q[h][0], a2_q[h][1]);
     end
   end
 
   // ------------------------------------------------------------------------------------------
-  // Stage 2: min/max over 4 contiguous pixels starting at each j.
+  // Stage 10: m = max(best bright arc, best dark arc); the score is m - 1.
   // ------------------------------------------------------------------------------------------
-  diff_t mn4_q [16], mx4_q [16], e2_q [16];
+  diff_t m10_q;
   always_ff @(posedge clk_i) begin
-    for (int j = 0; j < 16; j++) begin
-      mn4_q[j] <= min2(min2(e1_q[j], e1_q[(j+1)%16]), min2(e1_q[(j+2)%16], e1_q[(j+3)%16]));
-      mx4_q[j] <= max2(max2(e1_q[j], e1_q[(j+1)%16]), max2(e1_q[(j+2)%16], e1_q[(j+3)%16]));
-      e2_q[j]  <= e1_q[j];
-    end
+    m10_q <= max2(a1_q[0], a1_q[1]);
   end
 
   // ------------------------------------------------------------------------------------------
-  // Stage 3: min/max over the 9-pixel arc starting at each j.
+  // Stage 11: corner test (m - 1 >= threshold, i.e. m > threshold) and margin mask.
   // ------------------------------------------------------------------------------------------
-  diff_t mn9_q [16], mx9_q [16];
-  always_ff @(posedge clk_i) begin
-    for (int j = 0; j < 16; j++) begin
-      mn9_q[j] <= min2(min2(mn4_q[j], mn4_q[(j+4)%16]), e2_q[(j+8)%16]);
-      mx9_q[j] <= max2(max2(mx4_q[j], mx4_q[(j+4)%16]), e2_q[(j+8)%16]);
-    end
-  end
-
-  // ------------------------------------------------------------------------------------------
-  // Stages 4 and 5: best arc (brightest-centre and darkest-centre), in two reduction steps.
-  // ------------------------------------------------------------------------------------------
-  diff_t a4_q [4], b4_q [4];
-  always_ff @(posedge clk_i) begin
-    for (int g = 0; g < 4; g++) begin
-      a4_q[g] <= max2(max2(mn9_q[4*g], mn9_q[4*g+1]), max2(mn9_q[4*g+2], mn9_q[4*g+3]));
-      b4_q[g] <= min2(min2(mx9_q[4*g], mx9_q[4*g+1]), min2(mx9_q[4*g+2], mx9_q[4*g+3]));
-    end
-  end
-
-  diff_t a5_q, b5_q;
-  always_ff @(posedge clk_i) begin
-    a5_q <= max2(max2(a4_q[0], a4_q[1]), max2(a4_q[2], a4_q[3]));
-    b5_q <= min2(min2(b4_q[0], b4_q[1]), min2(b4_q[2], b4_q[3]));
-  end
-
-  // ------------------------------------------------------------------------------------------
-  // Stage 6: m = max(best bright arc, best dark arc); the score is m - 1.
-  // ------------------------------------------------------------------------------------------
-  diff_t m6_q;
-  always_ff @(posedge clk_i) begin
-    m6_q <= max2(a5_q, -b5_q);
-  end
-
-  // ------------------------------------------------------------------------------------------
-  // Stage 7: corner test (m - 1 >= threshold, i.e. m > threshold) and margin mask.
-  // ------------------------------------------------------------------------------------------
-  logic [7:0] score7;
-  logic       corner7;
-  assign score7  = 8'(m6_q - diff_t'(1));
-  assign corner7 = (m6_q > diff_t'({2'b00, threshold_i})) && mask_q[Latency-2];
+  logic [7:0] score11;
+  logic       corner11;
+  assign score11  = 8'(m10_q - diff_t'(1));
+  assign corner11 = (m10_q > diff_t'({2'b00, threshold_i})) && mask_q[Latency-2];
 
   logic [7:0] score_q;
   always_ff @(posedge clk_i) begin
-    score_q <= corner7 ? score7 : 8'd0;
+    score_q <= corner11 ? score11 : 8'd0;
   end
 
   assign out_valid_o = valid_q[Latency-1];
