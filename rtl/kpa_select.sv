@@ -149,8 +149,12 @@ module kpa_select #(
     else hist_q <= hist_rdata;
   end
 
-  // Cut-off search: sum of the bins at and above the one being accumulated.
+  // Cut-off search: sum of the bins at and above the one being accumulated. need_q is
+  // features_i - sum_q (at least 1 until the cut-off is found), so the test sum_q + bin >=
+  // features_i is the one comparison bin >= need_q, not an addition and a comparison in series
+  // (asserted: a_need).
   logic [CountWidth:0]   sum_q, sum_d;
+  logic [15:0]           need_q;
   logic                  found_q;
   logic [7:0]            cutoff_q;
   logic [CountWidth-1:0] kept_q;
@@ -167,6 +171,7 @@ module kpa_select #(
       acc1_q     <= 1'b0;
       acc_q      <= 1'b0;
       sum_q      <= '0;
+      need_q     <= '0;
       found_q    <= 1'b0;
       cutoff_q   <= '0;
       kept_q     <= '0;
@@ -180,6 +185,7 @@ module kpa_select #(
         scan_q     <= 1'b1;
         scan_bin_q <= 8'd255;
         sum_q      <= '0;
+        need_q     <= features_i;
         found_q    <= 1'b0;
         cutoff_q   <= '0;
         kept_q     <= count_q;  // keep all unless the cut-off is found
@@ -188,8 +194,9 @@ module kpa_select #(
         if (scan_bin_q == 8'd0) scan_q <= 1'b0;
       end
       if (acc_q) begin
-        sum_q <= sum_d;
-        if (!found_q && features_i != 16'd0 && 32'(sum_d) >= 32'(features_i)) begin
+        sum_q  <= sum_d;
+        need_q <= need_q - 16'(hist_q);  // of no use once found (may wrap then)
+        if (!found_q && features_i != 16'd0 && 32'(hist_q) >= 32'(need_q)) begin
           found_q  <= 1'b1;
           cutoff_q <= acc_bin_q;
           kept_q   <= sum_d[CountWidth-1:0];
@@ -233,6 +240,11 @@ module kpa_select #(
       !(inc2_q && acc_q));
   a_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
       busy_q == (scan_q || acc1_q || acc_q));
+  // While the cut-off is not found, need_q = features_i - sum_q >= 1 (the comparison with
+  // need_q is the comparison of the sum with features_i).
+  a_need: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      (scan_q || acc1_q || acc_q) && !found_q && features_i != 16'd0 |->
+          32'(need_q) + 32'(sum_q) == 32'(features_i) && need_q != 16'd0);
   a_count_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_q <= capacity_i && int'(capacity_i) <= int'(CandDepth));
 `endif
