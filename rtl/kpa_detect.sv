@@ -203,6 +203,7 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   // Pyramid, FAST and selection, one slice a level.
   // ------------------------------------------------------------------------------------------
+  logic [MaxLevels-1:0]          lvl_start;        // the frame start as level k takes it
   logic [MaxLevels-1:0]          lvl_valid;
   logic [7:0]                    lvl_pix [MaxLevels];
   logic [MaxLevels-1:0]          lvl_on, lvl_on_q; // level k is enabled (k < c_levels)
@@ -236,13 +237,22 @@ module kpa_detect #(
       // Level k-1's pixels are registered at level k's input. The level slices lie apart on
       // the chip, and the route from one level's output to the next level's trigger comparison
       // and tap step (kpa_resize_dda advance, a fan-out of some 90) set the clock.
+      // The frame start reaches the level a cycle late, from a flip-flop of its own: v_start
+      // has some 500 loads over all levels. The level's first pixel comes later still.
+      logic       start_q;
       logic       dn_valid_q;
       logic [7:0] dn_pix_q;
 
       always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) dn_valid_q <= 1'b0;
-        else dn_valid_q <= lvl_valid[k-1] && lvl_on_q[k];
+        if (!rst_ni) begin
+          start_q    <= 1'b0;
+          dn_valid_q <= 1'b0;
+        end else begin
+          start_q    <= v_start;
+          dn_valid_q <= lvl_valid[k-1] && lvl_on_q[k];
+        end
       end
+      assign lvl_start[k] = start_q;
 
       always_ff @(posedge clk_i) begin
         dn_pix_q <= lvl_pix[k-1];
@@ -257,13 +267,20 @@ module kpa_detect #(
         .dst_height_i (c_height[CoordWidth*k +: CoordWidth]),
         .ready_o      (lvl_ready[k]),
         .ready_ahead_o(lvl_ready_ahead[k]),
-        .start_i      (v_start && lvl_on_q[k]),
+        .start_i      (start_q && lvl_on_q[k]),
         .in_valid_i   (dn_valid_q),
         .in_pix_i     (dn_pix_q),
         .out_valid_o  (lvl_valid[k]),
         .out_pix_o    (lvl_pix[k])
       );
+
+`ifndef SYNTHESIS
+      // No pixel comes with the level's start (the downscaler would drop it).
+      a_lvl_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
+          start_q |-> !dn_valid_q);
+`endif
     end else begin : g_frame
+      assign lvl_start[k]       = v_start;
       assign lvl_ready[k]       = 1'b1;
       assign lvl_ready_ahead[k] = 1'b1;
     end
@@ -274,7 +291,7 @@ module kpa_detect #(
       .width_i     (c_width[CoordWidth*k +: CoordWidth]),
       .height_i    (c_height[CoordWidth*k +: CoordWidth]),
       .threshold_i (c_threshold),
-      .start_i     (v_start),
+      .start_i     (lvl_start[k]),
       .in_valid_i  (lvl_valid[k] && lvl_on_q[k]),
       .in_pix_i    (lvl_pix[k]),
       .cand_valid_o(cand_valid[k]),
@@ -290,7 +307,7 @@ module kpa_detect #(
       .rst_ni,
       .capacity_i  (c_capacity),
       .features_i  (c_features[16*k +: 16]),
-      .start_i     (v_start),
+      .start_i     (lvl_start[k]),
       .cand_valid_i(cand_valid[k]),
       .cand_x_i    (cand_x[k]),
       .cand_y_i    (cand_y[k]),
