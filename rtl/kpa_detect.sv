@@ -78,8 +78,8 @@ module kpa_detect #(
 );
 
   // Longer than the pixel path: video_in (2) + 7 times (input register (1) + downscaler (6))
-  // + kpa_fast (16) = 67.
-  localparam int unsigned FlushCycles = 71;
+  // + kpa_fast (18) = 69.
+  localparam int unsigned FlushCycles = 73;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).

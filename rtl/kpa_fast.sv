@@ -8,8 +8,13 @@
 // window when its score is strictly greater than its eight neighbours' (cv::FAST's rule) and it
 // lies at least 31 pixels from every level border (KeyPointsFilter::runByImageBorder with 31).
 //
+// Both RAMs' outputs are registered before any use (read latency 2), so that a block RAM's
+// clock-to-output and its route are the whole of a path. A column is read again a row after it
+// was written back, at least width cycles later; the write-back two cycles after the read is in
+// time for widths of 3 or more (narrower levels have no FAST score and no candidate).
+//
 // Candidates leave in raster order, at most one every two cycles (two horizontal neighbours
-// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 16 cycles.
+// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 18 cycles.
 // The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
 // flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
 // width_i and height_i are held from start_i to the end of the level (kpa_raster_pos takes
@@ -79,29 +84,40 @@ module kpa_fast #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Stage A -> B: six pixel line buffers, read at the arriving column.
+  // Stages A and C -> B: six pixel line buffers, read at the arriving column; the RAM's output
+  // is registered (col_q, stage C) and written back from there.
   // ------------------------------------------------------------------------------------------
-  logic                  a_valid_q;
-  logic [7:0]            a_pix_q;
-  logic [CoordWidth-1:0] a_x_q, a_y_q;
+  logic                  a_valid_q, c_valid_q;
+  logic [7:0]            a_pix_q, c_pix_q;
+  logic [CoordWidth-1:0] a_x_q, a_y_q, c_x_q, c_y_q;
   logic [47:0]           col_rdata;  // rows y-6 (bits 7:0) .. y-1 (bits 47:40) of column x
+  logic [47:0]           col_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) a_valid_q <= 1'b0;
-    else a_valid_q <= take;
+    if (!rst_ni) begin
+      a_valid_q <= 1'b0;
+      c_valid_q <= 1'b0;
+    end else begin
+      a_valid_q <= take;
+      c_valid_q <= a_valid_q;
+    end
   end
 
   always_ff @(posedge clk_i) begin
     a_pix_q <= in_pix_i;
     a_x_q   <= x_pos;
     a_y_q   <= y_pos;
+    c_pix_q <= a_pix_q;
+    c_x_q   <= a_x_q;
+    c_y_q   <= a_y_q;
+    col_q   <= col_rdata;
   end
 
   kpa_ram #(.Width(48), .Depth(MaxWidth)) u_pix_lines (
     .clk_i,
-    .we_i   (a_valid_q),
-    .waddr_i(a_x_q[AddrWidth-1:0]),
-    .wdata_i({a_pix_q, col_rdata[47:8]}),
+    .we_i   (c_valid_q),
+    .waddr_i(c_x_q[AddrWidth-1:0]),
+    .wdata_i({c_pix_q, col_q[47:8]}),
     .re_i   (in_valid_i),
     .raddr_i(x_pos[AddrWidth-1:0]),
     .rdata_o(col_rdata)
@@ -116,19 +132,19 @@ module kpa_fast #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) b_valid_q <= 1'b0;
-    else b_valid_q <= a_valid_q;
+    else b_valid_q <= c_valid_q;
   end
 
   always_ff @(posedge clk_i) begin
-    if (a_valid_q) begin
+    if (c_valid_q) begin
       for (int c = 0; c < 6; c++) begin
         for (int r = 0; r < 7; r++) win_q[c][r] <= win_q[c+1][r];
       end
-      for (int r = 0; r < 6; r++) win_q[6][r] <= col_rdata[8*r +: 8];
-      win_q[6][6] <= a_pix_q;
+      for (int r = 0; r < 6; r++) win_q[6][r] <= col_q[8*r +: 8];
+      win_q[6][6] <= c_pix_q;
     end
-    b_x_q <= a_x_q;
-    b_y_q <= a_y_q;
+    b_x_q <= c_x_q;
+    b_y_q <= c_y_q;
   end
 
   // Bresenham circle of radius 3 in cv::FAST's order, as (dx, dy) from the centre (3, 3).
@@ -162,29 +178,40 @@ module kpa_fast #(
   );
 
   // ------------------------------------------------------------------------------------------
-  // Score raster T: two score line buffers, read at the arriving column.
+  // Score raster T: two score line buffers, read at the arriving column, the output registered
+  // (tcol_q, stage V) and written back from there.
   // ------------------------------------------------------------------------------------------
-  logic                  u_valid_q;
-  logic [7:0]            u_score_q;
-  logic [CoordWidth-1:0] u_x_q, u_y_q;
+  logic                  u_valid_q, v_valid_q;
+  logic [7:0]            u_score_q, v_score_q;
+  logic [CoordWidth-1:0] u_x_q, u_y_q, v_x_q, v_y_q;
   logic [15:0]           tcol_rdata;  // T rows y-2 (bits 7:0) and y-1 (bits 15:8)
+  logic [15:0]           tcol_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) u_valid_q <= 1'b0;
-    else u_valid_q <= t_valid;
+    if (!rst_ni) begin
+      u_valid_q <= 1'b0;
+      v_valid_q <= 1'b0;
+    end else begin
+      u_valid_q <= t_valid;
+      v_valid_q <= u_valid_q;
+    end
   end
 
   always_ff @(posedge clk_i) begin
     u_score_q <= t_score;
     u_x_q     <= t_x;
     u_y_q     <= t_y;
+    v_score_q <= u_score_q;
+    v_x_q     <= u_x_q;
+    v_y_q     <= u_y_q;
+    tcol_q    <= tcol_rdata;
   end
 
   kpa_ram #(.Width(16), .Depth(MaxWidth)) u_score_lines (
     .clk_i,
-    .we_i   (u_valid_q),
-    .waddr_i(u_x_q[AddrWidth-1:0]),
-    .wdata_i({u_score_q, tcol_rdata[15:8]}),
+    .we_i   (v_valid_q),
+    .waddr_i(v_x_q[AddrWidth-1:0]),
+    .wdata_i({v_score_q, tcol_q[15:8]}),
     .re_i   (t_valid),
     .raddr_i(t_x[AddrWidth-1:0]),
     .rdata_o(tcol_rdata)
@@ -197,20 +224,20 @@ module kpa_fast #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) n_valid_q <= 1'b0;
-    else n_valid_q <= u_valid_q;
+    else n_valid_q <= v_valid_q;
   end
 
   always_ff @(posedge clk_i) begin
-    if (u_valid_q) begin
+    if (v_valid_q) begin
       for (int c = 0; c < 2; c++) begin
         for (int r = 0; r < 3; r++) nw_q[c][r] <= nw_q[c+1][r];
       end
-      nw_q[2][0] <= tcol_rdata[7:0];
-      nw_q[2][1] <= tcol_rdata[15:8];
-      nw_q[2][2] <= u_score_q;
+      nw_q[2][0] <= tcol_q[7:0];
+      nw_q[2][1] <= tcol_q[15:8];
+      nw_q[2][2] <= v_score_q;
     end
-    n_x_q <= u_x_q;
-    n_y_q <= u_y_q;
+    n_x_q <= v_x_q;
+    n_y_q <= v_y_q;
   end
 
   // ------------------------------------------------------------------------------------------
