@@ -15,7 +15,7 @@
 // the block is idle and no start of frame can be accepted, held from a start of frame until
 // the block is idle again. A change holds the next start of frame for two cycles (seen, then
 // taken); the pyramid taps are computed from the level sizes (kpa_resize_dda), so after a
-// size change the next frame waits ~24 cycles.
+// size change the next frame waits ~25 cycles.
 //
 // Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
 // pixel: a flush of FlushCycles, the 258-cycle histogram scan, MaxLevels cycles to sum the

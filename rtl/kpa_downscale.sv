@@ -13,9 +13,9 @@
 // pipelined: difference, product, sum, each in its own cycle, and the line buffer's output is
 // registered before use.
 //
-// Latency 6 cycles, throughput one pixel a cycle. ready_o is low for about 25 cycles after
-// the sizes change (tap set-up); ready_ahead_o is its value of the next cycle from flip-flops
-// only, valid while the sizes do not change (kpa_resize_dda).
+// Latency 6 cycles, throughput one pixel a cycle. ready_o is low for about 25 cycles from the
+// cycle after the sizes change (tap set-up); ready_ahead_o is its value of the next cycle from
+// flip-flops only. Neither sees a change in the cycle it is made (kpa_resize_dda).
 module kpa_downscale #(
   parameter int unsigned MaxDstWidth = 1600,
   localparam int unsigned CoordWidth = 11,

@@ -11,13 +11,15 @@
 // when clamped) and the weight of that source sample (weight_o: q, or 256 when clamped); the
 // sample before it weighs 256 - weight_o.
 //
-// Set-up: when src_i or dst_i change (and after reset) a restoring divider computes
-// 128 S = Q D + R in 18 cycles, then the tap pipeline's state at index 0 is computed in two
-// more; ready_o is low meanwhile (22 cycles). restart_i loads index 0, advance_i moves to the
-// next index; both take one cycle, so a tap can be used every cycle.
+// Set-up: a change of src_i or dst_i (and reset) is seen a cycle later, from a flip-flop
+// (changed_q: the comparison of the inputs with the sizes held is a path of its own, apart
+// from the set-up registers it enables). Then a restoring divider computes 128 S = Q D + R in
+// 18 cycles, and the tap pipeline's state at index 0 is computed in two more; ready_o is low
+// from the cycle after the change until then (22 cycles). restart_i loads index 0, advance_i
+// moves to the next index; both take one cycle, so a tap can be used every cycle.
 // ready_ahead_o is ready_o of the next cycle, from flip-flops only, for a user that decides a
-// cycle ahead: it holds when src_i and dst_i keep the values they had in the cycle before
-// (it does not see a change in the current cycle; that user must track changes itself).
+// cycle ahead. Neither sees a change in the cycle it is made: that user must track changes
+// itself for two cycles.
 //
 // Timing: the tap pipeline runs two indices ahead: the DDA state of index d+2 (next_q), the
 // rounding bit of index d+1 (part_q), and the tap of index d (tap_q); each register is one
@@ -62,16 +64,20 @@ module kpa_resize_dda #(
   // Set-up divider: 128 S = Q D + R.
   // ------------------------------------------------------------------------------------------
   logic [CoordWidth-1:0] src_q, dst_q;
-  logic                  init_q;      // src_q/dst_q hold a configuration
   logic                  div_busy_q;
   logic [4:0]            div_cnt_q;
   logic [NumWidth-1:0]   div_num_q;   // numerator bits still to shift in (MSB first)
   logic [CoordWidth:0]   div_rem_q;
   logic [NumWidth-1:0]   div_quo_q;
   logic                  const_ok_q;  // constants below match src_q/dst_q
-  logic                  changed;
+  logic                  changed_q;   // the last cycle's inputs differed from src_q/dst_q
 
-  assign changed = !init_q || (src_i != src_q) || (dst_i != dst_q);
+  // Reset to "changed", so that the first cycle takes the inputs. The cycle that takes them
+  // into src_q/dst_q does not compare again (its comparison is with the values replaced).
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) changed_q <= 1'b1;
+    else changed_q <= !changed_q && ((src_i != src_q) || (dst_i != dst_q));
+  end
 
   logic [CoordWidth+1:0] rem_shift;
   assign rem_shift = {div_rem_q, div_num_q[NumWidth-1]};
@@ -141,17 +147,15 @@ module kpa_resize_dda #(
     if (!rst_ni) begin
       src_q      <= '0;
       dst_q      <= '0;
-      init_q     <= 1'b0;
       div_busy_q <= 1'b0;
       div_cnt_q  <= '0;
       div_num_q  <= '0;
       div_rem_q  <= '0;
       div_quo_q  <= '0;
       const_ok_q <= 1'b0;
-    end else if (changed) begin
+    end else if (changed_q) begin
       src_q      <= src_i;
       dst_q      <= dst_i;
-      init_q     <= 1'b1;
       div_busy_q <= 1'b1;
       div_cnt_q  <= 5'(NumWidth);
       div_num_q  <= {src_i, 7'd0};
@@ -192,7 +196,7 @@ module kpa_resize_dda #(
   logic                  s_lt2_q;
 
   always_ff @(posedge clk_i) begin
-    if (!div_busy_q && !const_ok_q && !changed) begin
+    if (!div_busy_q && !const_ok_q && !changed_q) begin
       step_pos_q     <= {div_quo_q[8:0], carry};
       step_pos1_q    <= {div_quo_q[8:0], carry} + 10'd1;
       step_rho_q     <= rho_step;
@@ -216,7 +220,7 @@ module kpa_resize_dda #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) init_ph_q <= '0;
-    else if (changed || !const_ok_q) init_ph_q <= '0;
+    else if (changed_q || !const_ok_q) init_ph_q <= '0;
     else if (init_ph_q != 2'd2) init_ph_q <= init_ph_q + 1'b1;
   end
 
@@ -236,12 +240,12 @@ module kpa_resize_dda #(
   logic ready_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) ready_q <= 1'b0;
-    else ready_q <= const_ok_q && init_ph_q != 2'd0 && !changed;
+    else ready_q <= ready_ahead_o;
   end
-  assign ready_o = ready_q && !changed;
-  // ready_q's next value when there was no change this cycle (changed also clears const_ok_q
-  // and init_ph_q, so the cycle after a change says not ready).
-  assign ready_ahead_o = const_ok_q && init_ph_q != 2'd0;
+  assign ready_o = ready_q && !changed_q;
+  // ready_o's next value, unless changed_q rises (changed_q also clears const_ok_q and
+  // init_ph_q, so the cycle after it says not ready).
+  assign ready_ahead_o = const_ok_q && init_ph_q != 2'd0 && !changed_q;
 
   // ------------------------------------------------------------------------------------------
   // Taps: tap_q is index d, part_q the rounding of index d+1, next_q the state of index d+2.
