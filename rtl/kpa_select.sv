@@ -188,7 +188,9 @@ module kpa_select #(
         need_q     <= features_i;
         found_q    <= 1'b0;
         cutoff_q   <= '0;
-        kept_q     <= count_q;  // keep all unless the cut-off is found
+        // Keep all unless the cut-off is found; none when no features are wanted (kept_o is
+        // kept_q itself, so that no comparison with features_i is in series with its users).
+        kept_q     <= (features_i == 16'd0) ? '0 : count_q;
       end else if (scan_q) begin
         scan_bin_q <= scan_bin_q - 1'b1;
         if (scan_bin_q == 8'd0) scan_q <= 1'b0;
@@ -225,7 +227,7 @@ module kpa_select #(
   assign scan_busy_o = busy_q;
   assign cutoff_o    = cutoff_q;
   assign keep_none_o = (features_i == 16'd0);
-  assign kept_o      = (features_i == 16'd0) ? '0 : kept_q;
+  assign kept_o      = kept_q;
 
 `ifndef SYNTHESIS
   // No candidate while the histogram is being scanned (the frame has ended).
