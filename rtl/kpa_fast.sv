@@ -258,12 +258,22 @@ module kpa_fast #(
   end
 
   // 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32. Levels of 62 pixels or less keep nothing.
-  assign in_border = (n_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
-                     ({1'b0, n_x_q} + (CoordWidth + 1)'(EdgeThreshold + 1 - NmsDelay) <=
-                      {1'b0, width_i}) &&
-                     (n_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
-                     ({1'b0, n_y_q} + (CoordWidth + 1)'(EdgeThreshold + 1 - NmsDelay) <=
-                      {1'b0, height_i});
+  // in_border is a flip-flop set with n_x_q and n_y_q (from v_x_q and v_y_q), against the
+  // limits W-28 and H-28 held in registers (negative, bit CoordWidth set, for sizes below 28),
+  // so that one comparison a bound lies between flip-flops.
+  localparam int unsigned HiMargin = EdgeThreshold + 1 - NmsDelay;
+  logic [CoordWidth:0] x_lim_q, y_lim_q;
+  logic                border_q;
+
+  always_ff @(posedge clk_i) begin
+    x_lim_q  <= {1'b0, width_i} - (CoordWidth + 1)'(HiMargin);
+    y_lim_q  <= {1'b0, height_i} - (CoordWidth + 1)'(HiMargin);
+    border_q <= (v_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !x_lim_q[CoordWidth] &&
+                ({1'b0, v_x_q} <= x_lim_q) &&
+                (v_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !y_lim_q[CoordWidth] &&
+                ({1'b0, v_y_q} <= y_lim_q);
+  end
+  assign in_border = border_q;
 
   logic                  cand_valid_q;
   logic [CoordWidth-1:0] cand_x_q, cand_y_q;
@@ -286,6 +296,13 @@ module kpa_fast #(
   assign cand_score_o = cand_score_q;
 
 `ifndef SYNTHESIS
+  // The border flip-flop is the border test of the window centre.
+  a_border: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      n_valid_q |-> in_border ==
+          ((n_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
+           ({1'b0, n_x_q} + (CoordWidth + 1)'(HiMargin) <= {1'b0, width_i}) &&
+           (n_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
+           ({1'b0, n_y_q} + (CoordWidth + 1)'(HiMargin) <= {1'b0, height_i})));
   // Line lengths and frame size as programmed: no level pixel after the level is complete.
   a_no_overrun: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && !start_i |-> !done_q);
