@@ -77,9 +77,9 @@ module kpa_detect #(
   output logic [MaxLevels*RecWidth-1:0]    cand_data_o      // {score, y, x}
 );
 
-  // Longer than the pixel path: video_in (2) + 7 times (input register (1) + downscaler (6))
-  // + kpa_fast (18) = 69.
-  localparam int unsigned FlushCycles = 73;
+  // Longer than the pixel path: video_in (2) + 7 times (input register (1) + downscaler (10))
+  // + kpa_fast (18) = 97.
+  localparam int unsigned FlushCycles = 101;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).

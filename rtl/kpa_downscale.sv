@@ -10,10 +10,10 @@
 // column or row (S/D > 1), so the output rate never exceeds the input rate.
 //
 // Both passes are computed as a * 256 + (b - a) * w (the same integers, one multiplier each),
-// pipelined: difference, product, sum, each in its own cycle, and the line buffer's output is
-// registered before use.
+// pipelined: difference, operands, product, product, sum, each in its own cycle, and the line
+// buffer's output is registered before use.
 //
-// Latency 6 cycles, throughput one pixel a cycle. ready_o is low for about 25 cycles from the
+// Latency 10 cycles, throughput one pixel a cycle. ready_o is low for about 25 cycles from the
 // cycle after the sizes change (tap set-up); ready_ahead_o is its value of the next cycle from
 // flip-flops only. Neither sees a change in the cycle it is made (kpa_resize_dda).
 module kpa_downscale #(
@@ -119,96 +119,92 @@ module kpa_downscale #(
 
   // ------------------------------------------------------------------------------------------
   // Horizontal pass (Q8, exact in 16 bits): h = prev * 256 + (pix - prev) * w.
-  // Stage 1 difference, stage 2 product, stage 3 sum (h_q).
+  // Stage 1 difference; stage 2 the multiplier's operands again, stage 3 the product, stage 4
+  // the product again; stage 5 sum (h_q). The multiplier (a DSP block) has a register of its
+  // own on either side, which the placer can put beside it: the DSP's delay and its routes are
+  // then a whole path.
   // ------------------------------------------------------------------------------------------
-  logic                   s1_valid_q, s2_valid_q, s3_valid_q, s4_valid_q, s5_valid_q;
-  logic signed [8:0]      hd1_q;           // pix - prev
-  logic [7:0]             hprev1_q, hprev2_q;
-  logic [8:0]             hw1_q;
-  logic signed [18:0]     hp2_q;           // (pix - prev) * w
-  logic [DstColWidth-1:0] idx1_q, idx2_q, idx3_q;
-  logic                   vemit1_q, vemit2_q, vemit3_q, vemit4_q, vemit5_q;
-  logic [8:0]             vw1_q, vw2_q, vw3_q, vw4_q;
+  localparam int unsigned Stages = 9;  // stage 9 is the last before the output register
+
+  logic [Stages:1]        sv_q;            // sv_q[n]: stage n holds a horizontal result
+  logic signed [8:0]      hd1_q, hd2_q;    // pix - prev
+  logic [8:0]             hw1_q, hw2_q;
+  logic signed [18:0]     hp3_q, hp4_q;    // (pix - prev) * w
+  logic [7:0]             hprev_q [1:4];
+  logic [DstColWidth-1:0] idx_q [1:5];
+  logic [Stages:1]        vemit_q;         // the row completes a destination row
+  logic [8:0]             vw_q [1:6];
   logic [15:0]            h_q;
-  logic [15:0]            lb_rdata, lb2_q, lb3_q;
+  logic [15:0]            lb_rdata;
+  logic [15:0]            lb_q [2:5];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      s1_valid_q <= 1'b0;
-      s2_valid_q <= 1'b0;
-      s3_valid_q <= 1'b0;
-      s4_valid_q <= 1'b0;
-      s5_valid_q <= 1'b0;
-    end else begin
-      s1_valid_q <= hemit && !start_i;
-      s2_valid_q <= s1_valid_q;
-      s3_valid_q <= s2_valid_q;
-      s4_valid_q <= s3_valid_q;
-      s5_valid_q <= s4_valid_q;
-    end
+    if (!rst_ni) sv_q <= '0;
+    else sv_q <= {sv_q[Stages-1:1], hemit && !start_i};
   end
 
   always_ff @(posedge clk_i) begin
-    hd1_q    <= $signed({1'b0, in_pix_i}) - $signed({1'b0, prev_q});
-    hprev1_q <= prev_q;
-    hw1_q    <= hw;
-    idx1_q   <= hidx_q;
-    vemit1_q <= vemit_row;
-    vw1_q    <= vw;
+    hd1_q      <= $signed({1'b0, in_pix_i}) - $signed({1'b0, prev_q});
+    hw1_q      <= hw;
+    hd2_q      <= hd1_q;
+    hw2_q      <= hw1_q;
+    hp3_q      <= 19'(hd2_q) * $signed({10'd0, hw2_q});
+    hp4_q      <= hp3_q;
+    h_q        <= 16'($signed({3'd0, hprev_q[4], 8'd0}) + hp4_q);
 
-    hp2_q    <= 19'(hd1_q) * $signed({10'd0, hw1_q});
-    hprev2_q <= hprev1_q;
-    idx2_q   <= idx1_q;
-    vemit2_q <= vemit1_q;
-    vw2_q    <= vw1_q;
-    lb2_q    <= lb_rdata;  // read with hemit: the previous source row's value of this column
-
-    h_q      <= 16'($signed({3'd0, hprev2_q, 8'd0}) + hp2_q);
-    idx3_q   <= idx2_q;
-    vemit3_q <= vemit2_q;
-    vw3_q    <= vw2_q;
-    lb3_q    <= lb2_q;
+    hprev_q[1] <= prev_q;
+    for (int n = 2; n <= 4; n++) hprev_q[n] <= hprev_q[n-1];
+    idx_q[1] <= hidx_q;
+    for (int n = 2; n <= 5; n++) idx_q[n] <= idx_q[n-1];
+    vemit_q  <= {vemit_q[Stages-1:1], vemit_row};
+    vw_q[1]  <= vw;
+    for (int n = 2; n <= 6; n++) vw_q[n] <= vw_q[n-1];
+    lb_q[2]  <= lb_rdata;  // read with hemit: the previous source row's value of this column
+    for (int n = 3; n <= 5; n++) lb_q[n] <= lb_q[n-1];
   end
 
   // ------------------------------------------------------------------------------------------
   // Vertical pass: line buffer of the previous source row's horizontal values;
-  // v = lb * 256 + (h - lb) * w + 2^15, out = v >> 16. Stage 4 difference, stage 5 product,
-  // stage 6 sum and output.
+  // v = lb * 256 + (h - lb) * w + 2^15, out = v >> 16. Stage 6 difference; stage 7 the
+  // operands again, stage 8 the product, stage 9 the product again; then the sum and output.
+  // A column is written back 5 cycles after its read and read again a source row later, so
+  // source rows of 6 columns or more are exact: every level's source for frames of
+  // kpa::kMinWidth (32) or more. Narrower levels keep no candidate.
   // ------------------------------------------------------------------------------------------
   kpa_ram #(.Width(16), .Depth(MaxDstWidth)) u_line (
     .clk_i,
-    .we_i   (s3_valid_q),
-    .waddr_i(idx3_q),
+    .we_i   (sv_q[5]),
+    .waddr_i(idx_q[5]),
     .wdata_i(h_q),
     .re_i   (hemit),
     .raddr_i(hidx_q),
     .rdata_o(lb_rdata)
   );
 
-  logic signed [16:0] vd4_q;   // h - lb
-  logic [15:0]        lb4_q, lb5_q;
-  logic signed [25:0] vp5_q;   // (h - lb) * w
+  logic signed [16:0] vd6_q, vd7_q;  // h - lb
+  logic [8:0]         vw7_q;
+  logic signed [25:0] vp8_q, vp9_q;  // (h - lb) * w
+  logic [15:0]        lbv_q [6:9];
   logic [25:0]        vval;
 
   always_ff @(posedge clk_i) begin
-    vd4_q    <= $signed({1'b0, h_q}) - $signed({1'b0, lb3_q});
-    lb4_q    <= lb3_q;
-    vw4_q    <= vw3_q;
-    vemit4_q <= vemit3_q;
-
-    vp5_q    <= 26'(vd4_q) * $signed({17'd0, vw4_q});
-    lb5_q    <= lb4_q;
-    vemit5_q <= vemit4_q;
+    vd6_q    <= $signed({1'b0, h_q}) - $signed({1'b0, lb_q[5]});
+    vd7_q    <= vd6_q;
+    vw7_q    <= vw_q[6];
+    vp8_q    <= 26'(vd7_q) * $signed({17'd0, vw7_q});
+    vp9_q    <= vp8_q;
+    lbv_q[6] <= lb_q[5];
+    for (int n = 7; n <= 9; n++) lbv_q[n] <= lbv_q[n-1];
   end
 
-  assign vval = 26'($signed({2'd0, lb5_q, 8'd0}) + vp5_q + 26'sd32768);
+  assign vval = 26'($signed({2'd0, lbv_q[9], 8'd0}) + vp9_q + 26'sd32768);
 
   logic       out_valid_q;
   logic [7:0] out_pix_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) out_valid_q <= 1'b0;
-    else out_valid_q <= s5_valid_q && vemit5_q;
+    else out_valid_q <= sv_q[Stages] && vemit_q[Stages];
   end
 
   always_ff @(posedge clk_i) begin
@@ -226,7 +222,7 @@ module kpa_downscale #(
   a_ready: assert property (@(posedge clk_i) disable iff (!rst_ni) in_valid_i |-> ready_o);
   // The rounded vertical value never exceeds 255 (weights sum to 256).
   a_vrange: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      s5_valid_q && vemit5_q |-> vval[25:24] == 2'b00);
+      sv_q[Stages] && vemit_q[Stages] |-> vval[25:24] == 2'b00);
   // Every destination column of a row is completed by the row's last source column.
   a_row_taps: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && last_col && !start_i |->
