@@ -53,11 +53,27 @@ module kpa_downscale #(
 
   // The taps move on flip-flops: last_col and last_row come from kpa_raster_pos, and
   // vemit_row_q, for the vertical taps' advance, says that row is the vertical trigger.
+  // The vertical taps move (vstep_q) or restart (vrestart_q) in the cycle after a row's last
+  // column, from flip-flops, so that the level's input valid reaches only those two and not the
+  // taps' many enables. Column 0 of the next row never completes a destination column (its
+  // trigger is at least 1), so it needs no vertical tap.
   // vemit_row_q is the comparison of the cycle before, which is current at every last column:
-  // row and the vertical taps change only at a last column and the source is at least 2
-  // columns wide, so a row's last column comes at least a cycle after the row's first
-  // (asserted). The pixels' own vertical flag (vemit_row, into the pipeline registers) is the
-  // comparison of the cycle.
+  // row changes at a last column and the vertical taps a cycle later, and the source is at
+  // least 3 columns wide, so a row's last column comes at least two cycles after the last
+  // column before it (asserted: a_vemit_row). The pixels' own vertical flag (vemit_row, into
+  // the pipeline registers) is the comparison of the cycle.
+  logic vstep_q, vrestart_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      vstep_q    <= 1'b0;
+      vrestart_q <= 1'b0;
+    end else begin
+      vstep_q    <= in_valid_i && last_col && vemit_row_q && !start_i;
+      vrestart_q <= in_valid_i && last_col && last_row && !start_i;
+    end
+  end
+
   always_ff @(posedge clk_i) begin
     vemit_row_q <= vemit_row;
   end
@@ -101,8 +117,8 @@ module kpa_downscale #(
     .dst_i        (dst_height_i),
     .ready_o      (vready),
     .ready_ahead_o(vready_ahead),
-    .restart_i    (start_i || (in_valid_i && last_col && last_row)),
-    .advance_i    (in_valid_i && last_col && vemit_row_q && !start_i),
+    .restart_i    (start_i || vrestart_q),
+    .advance_i    (vstep_q),
     .trigger_o    (vtrig),
     .weight_o     (vw)
   );
@@ -231,10 +247,13 @@ module kpa_downscale #(
       hemit |-> 32'(hidx_q) < 32'(MaxDstWidth));
   a_dst_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i |-> 32'(dst_width_i) <= 32'(MaxDstWidth));
-  // The registered flags and trigger match: sources of at least 2 columns; the flags are the
+  // The registered flags and trigger match: sources of at least 3 columns; the flags are the
   // comparisons with the sizes, which are held from start_i to the frame's last pixel.
   a_src_width: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      start_i |-> src_width_i >= CoordWidth'(2) && src_height_i >= CoordWidth'(1));
+      start_i |-> src_width_i >= CoordWidth'(3) && src_height_i >= CoordWidth'(1));
+  // A vertical step or restart never meets a pixel that completes a destination column.
+  a_vstep_gap: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      (vstep_q || vrestart_q) && in_valid_i && !start_i |-> !hemit);
   a_last_flags: assert property (@(posedge clk_i) disable iff (!rst_ni)
       in_valid_i && !start_i |->
           last_col == (col == src_width_i - 1'b1) && last_row == (row == src_height_i - 1'b1));
