@@ -470,8 +470,7 @@ module kpa_detect #(
   logic [MaxLevels-1:0]  em_rd_on_q;    // level k's memory reads every cycle (see below)
   logic                  rd_valid_q;    // a candidate memory returns a record
   logic [2:0]            rd_lvl_q;
-  logic [RecWidth-1:0]   sel_rd_q [MaxLevels];  // each memory's output, registered by it
-  logic                  rd2_valid_q;   // sel_rd_q[rd2_lvl_q] holds that record
+  logic                  rd2_valid_q;   // sel_rd_data[rd2_lvl_q] holds that record
   logic [2:0]            rd2_lvl_q;
   logic                  rec_valid_q;   // rec_q holds that record, registered
   logic [2:0]            rec_lvl_q;
@@ -488,8 +487,9 @@ module kpa_detect #(
   logic [UsageWidth-1:0] fifo_max_q;
 
   // Three records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
-  // rec_valid_q): each level's memory output is registered beside it before the level
-  // multiplexer, so no block-RAM output travels to the FIFO in one cycle. With the sink always
+  // rec_valid_q): each level's memory has its output register (kpa_select's OutReg, read
+  // latency 2) before the level multiplexer, so no block-RAM output travels to the FIFO in one
+  // cycle. With the sink always
   // ready the FIFO holds one record, so OutDepth 5 keeps a read every cycle. The credit is one
   // counter, em_free_q = OutDepth - FIFO usage - records in flight: a read takes a place, a
   // record leaving the FIFO or dropped by the cut-off gives it back.
@@ -589,8 +589,7 @@ module kpa_detect #(
 
   always_ff @(posedge clk_i) begin
     em_cnt_q     <= em_lvl_count;
-    for (int k = 0; k < MaxLevels; k++) sel_rd_q[k] <= sel_rd_data[k];
-    rec_q        <= sel_rd_q[rd2_lvl_q];
+    rec_q        <= sel_rd_data[rd2_lvl_q];
     rec_cutoff_q <= sel_cutoff[rd2_lvl_q];
     rec_none_q   <= sel_keep_none[rd2_lvl_q];
   end

@@ -149,10 +149,10 @@ module kpa_downscale #(
   logic [7:0]             hprev_q [1:4];
   logic [DstColWidth-1:0] idx_q [1:5];
   logic [Stages:1]        vemit_q;         // the row completes a destination row
-  logic [8:0]             vw_q [1:6];
+  logic [8:0]             vw_q [1:7];
   logic [15:0]            h_q;
-  logic [15:0]            lb_rdata;
-  logic [15:0]            lb_q [2:5];
+  logic [15:0]            lb_rdata;        // stage 2: the line buffer's output register
+  logic [15:0]            lb_q [3:5];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) sv_q <= '0;
@@ -174,9 +174,9 @@ module kpa_downscale #(
     for (int n = 2; n <= 5; n++) idx_q[n] <= idx_q[n-1];
     vemit_q  <= {vemit_q[Stages-1:1], vemit_row};
     vw_q[1]  <= vw;
-    for (int n = 2; n <= 6; n++) vw_q[n] <= vw_q[n-1];
-    lb_q[2]  <= lb_rdata;  // read with hemit: the previous source row's value of this column
-    for (int n = 3; n <= 5; n++) lb_q[n] <= lb_q[n-1];
+    for (int n = 2; n <= 7; n++) vw_q[n] <= vw_q[n-1];
+    lb_q[3]  <= lb_rdata;  // read with hemit: the previous source row's value of this column
+    for (int n = 4; n <= 5; n++) lb_q[n] <= lb_q[n-1];
   end
 
   // ------------------------------------------------------------------------------------------
@@ -187,7 +187,7 @@ module kpa_downscale #(
   // source rows of 6 columns or more are exact: every level's source for frames of
   // kpa::kMinWidth (32) or more. Narrower levels keep no candidate.
   // ------------------------------------------------------------------------------------------
-  kpa_ram #(.Width(16), .Depth(MaxDstWidth)) u_line (
+  kpa_ram #(.Width(16), .Depth(MaxDstWidth), .OutReg(1'b1)) u_line (
     .clk_i,
     .we_i   (sv_q[5]),
     .waddr_i(idx_q[5]),
@@ -198,7 +198,6 @@ module kpa_downscale #(
   );
 
   logic signed [16:0] vd6_q, vd7_q;  // h - lb
-  logic [8:0]         vw7_q;
   logic signed [25:0] vp8_q, vp9_q;  // (h - lb) * w
   logic [15:0]        lbv_q [6:9];
   logic [25:0]        vval;
@@ -206,8 +205,7 @@ module kpa_downscale #(
   always_ff @(posedge clk_i) begin
     vd6_q    <= $signed({1'b0, h_q}) - $signed({1'b0, lb_q[5]});
     vd7_q    <= vd6_q;
-    vw7_q    <= vw_q[6];
-    vp8_q    <= 26'(vd7_q) * $signed({17'd0, vw7_q});
+    vp8_q    <= 26'(vd7_q) * $signed({17'd0, vw_q[7]});
     vp9_q    <= vp8_q;
     lbv_q[6] <= lb_q[5];
     for (int n = 7; n <= 9; n++) lbv_q[n] <= lbv_q[n-1];

@@ -85,13 +85,12 @@ module kpa_fast #(
 
   // ------------------------------------------------------------------------------------------
   // Stages A and C -> B: six pixel line buffers, read at the arriving column; the RAM's output
-  // is registered (col_q, stage C) and written back from there.
+  // register (col_q, OutReg: read latency 2) is stage C, and the column is written back from it.
   // ------------------------------------------------------------------------------------------
   logic                  a_valid_q, c_valid_q;
   logic [7:0]            a_pix_q, c_pix_q;
   logic [CoordWidth-1:0] a_x_q, a_y_q, c_x_q, c_y_q;
-  logic [47:0]           col_rdata;  // rows y-6 (bits 7:0) .. y-1 (bits 47:40) of column x
-  logic [47:0]           col_q;
+  logic [47:0]           col_q;  // rows y-6 (bits 7:0) .. y-1 (bits 47:40) of column c_x_q
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -110,17 +109,16 @@ module kpa_fast #(
     c_pix_q <= a_pix_q;
     c_x_q   <= a_x_q;
     c_y_q   <= a_y_q;
-    col_q   <= col_rdata;
   end
 
-  kpa_ram #(.Width(48), .Depth(MaxWidth)) u_pix_lines (
+  kpa_ram #(.Width(48), .Depth(MaxWidth), .OutReg(1'b1)) u_pix_lines (
     .clk_i,
     .we_i   (c_valid_q),
     .waddr_i(c_x_q[AddrWidth-1:0]),
     .wdata_i({c_pix_q, col_q[47:8]}),
     .re_i   (in_valid_i),
     .raddr_i(x_pos[AddrWidth-1:0]),
-    .rdata_o(col_rdata)
+    .rdata_o(col_q)
   );
 
   // ------------------------------------------------------------------------------------------
@@ -178,14 +176,13 @@ module kpa_fast #(
   );
 
   // ------------------------------------------------------------------------------------------
-  // Score raster T: two score line buffers, read at the arriving column, the output registered
-  // (tcol_q, stage V) and written back from there.
+  // Score raster T: two score line buffers, read at the arriving column; the RAM's output
+  // register (tcol_q, OutReg: read latency 2) is stage V, and the column is written back from it.
   // ------------------------------------------------------------------------------------------
   logic                  u_valid_q, v_valid_q;
   logic [7:0]            u_score_q, v_score_q;
   logic [CoordWidth-1:0] u_x_q, u_y_q, v_x_q, v_y_q;
-  logic [15:0]           tcol_rdata;  // T rows y-2 (bits 7:0) and y-1 (bits 15:8)
-  logic [15:0]           tcol_q;
+  logic [15:0]           tcol_q;  // T rows y-2 (bits 7:0) and y-1 (bits 15:8) of column v_x_q
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -204,17 +201,16 @@ module kpa_fast #(
     v_score_q <= u_score_q;
     v_x_q     <= u_x_q;
     v_y_q     <= u_y_q;
-    tcol_q    <= tcol_rdata;
   end
 
-  kpa_ram #(.Width(16), .Depth(MaxWidth)) u_score_lines (
+  kpa_ram #(.Width(16), .Depth(MaxWidth), .OutReg(1'b1)) u_score_lines (
     .clk_i,
     .we_i   (v_valid_q),
     .waddr_i(v_x_q[AddrWidth-1:0]),
     .wdata_i({v_score_q, tcol_q[15:8]}),
     .re_i   (t_valid),
     .raddr_i(t_x[AddrWidth-1:0]),
-    .rdata_o(tcol_rdata)
+    .rdata_o(tcol_q)
   );
 
   // 3x3 window of T; nw_q[c][r] is T(x-2+c, y-2+r) of the newest T at (x, y).

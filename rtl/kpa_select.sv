@@ -42,7 +42,7 @@ module kpa_select #(
   output logic [CountWidth-1:0] kept_o,
   input  logic                  rd_en_i,
   input  logic [IdxWidth-1:0]   rd_idx_i,
-  output logic [RecWidth-1:0]   rd_data_o    // {score, y, x}, valid the cycle after rd_en_i
+  output logic [RecWidth-1:0]   rd_data_o    // {score, y, x}, valid 2 cycles after rd_en_i
 );
 
   // ------------------------------------------------------------------------------------------
@@ -78,7 +78,8 @@ module kpa_select #(
   assign overflow_o = overflow_q;
   assign dropped_o  = dropped_q;
 
-  kpa_ram #(.Width(RecWidth), .Depth(CandDepth)) u_cands (
+  // Read latency 2 (OutReg): the block RAM's own output register drives rd_data_o.
+  kpa_ram #(.Width(RecWidth), .Depth(CandDepth), .OutReg(1'b1)) u_cands (
     .clk_i,
     .we_i   (store),
     .waddr_i(count_q[IdxWidth-1:0]),
