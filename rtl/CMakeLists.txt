@@ -5,6 +5,7 @@ find_package(verilator 5 REQUIRED HINTS $ENV{VERILATOR_ROOT} /usr/share/verilato
 set(KPA_RTL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_waivers.vlt
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_ram.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mul.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_spill.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_fifo.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_raster_pos.sv

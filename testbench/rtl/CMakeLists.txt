@@ -14,6 +14,6 @@ target_link_libraries(rtl_detect_bench PRIVATE kpa_rtl_harness kpa_testutil kpa_
 add_dependencies(benchmarks rtl_detect_bench)
 
 # Unit co-simulations of the description half (blur, describe) and of the kpa_accel top.
-foreach(_kpa_part blur describe accel ram_ecp5)
+foreach(_kpa_part blur describe accel ecp5)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${_kpa_part}.cmake)
 endforeach()
