@@ -135,21 +135,19 @@ module kpa_downscale #(
 
   // ------------------------------------------------------------------------------------------
   // Horizontal pass (Q8, exact in 16 bits): h = prev * 256 + (pix - prev) * w.
-  // Stage 1 difference; stage 2 the multiplier's operands again, stage 3 the product, stage 4
-  // the product again; stage 5 sum (h_q). The multiplier (a DSP block) has a register of its
-  // own on either side, which the placer can put beside it: the DSP's delay and its routes are
-  // then a whole path.
+  // Stage 1 difference; stage 2 the multiplier's operands again, stage 3 the product (both
+  // kpa_mul's registers, inside the DSP block), stage 4 the product again; stage 5 sum (h_q).
   // ------------------------------------------------------------------------------------------
   localparam int unsigned Stages = 9;  // stage 9 is the last before the output register
 
   logic [Stages:1]        sv_q;            // sv_q[n]: stage n holds a horizontal result
-  logic signed [8:0]      hd1_q, hd2_q;    // pix - prev
-  logic [8:0]             hw1_q, hw2_q;
-  logic signed [18:0]     hp3_q, hp4_q;    // (pix - prev) * w
+  logic signed [8:0]      hd1_q;           // pix - prev
+  logic [8:0]             hw1_q;
+  logic signed [18:0]     hp3, hp4_q;      // (pix - prev) * w
   logic [7:0]             hprev_q [1:4];
   logic [DstColWidth-1:0] idx_q [1:5];
   logic [Stages:1]        vemit_q;         // the row completes a destination row
-  logic [8:0]             vw_q [1:7];
+  logic [8:0]             vw_q [1:6];
   logic [15:0]            h_q;
   logic [15:0]            lb_rdata;        // stage 2: the line buffer's output register
   logic [15:0]            lb_q [3:5];
@@ -162,10 +160,7 @@ module kpa_downscale #(
   always_ff @(posedge clk_i) begin
     hd1_q      <= $signed({1'b0, in_pix_i}) - $signed({1'b0, prev_q});
     hw1_q      <= hw;
-    hd2_q      <= hd1_q;
-    hw2_q      <= hw1_q;
-    hp3_q      <= 19'(hd2_q) * $signed({10'd0, hw2_q});
-    hp4_q      <= hp3_q;
+    hp4_q      <= hp3;
     h_q        <= 16'($signed({3'd0, hprev_q[4], 8'd0}) + hp4_q);
 
     hprev_q[1] <= prev_q;
@@ -174,15 +169,20 @@ module kpa_downscale #(
     for (int n = 2; n <= 5; n++) idx_q[n] <= idx_q[n-1];
     vemit_q  <= {vemit_q[Stages-1:1], vemit_row};
     vw_q[1]  <= vw;
-    for (int n = 2; n <= 7; n++) vw_q[n] <= vw_q[n-1];
+    for (int n = 2; n <= 6; n++) vw_q[n] <= vw_q[n-1];
     lb_q[3]  <= lb_rdata;  // read with hemit: the previous source row's value of this column
     for (int n = 4; n <= 5; n++) lb_q[n] <= lb_q[n-1];
   end
 
+  kpa_mul #(.AWidth(9), .BWidth(9), .PWidth(19)) u_hmul (
+    .clk_i, .a_i(hd1_q), .b_i(hw1_q), .p_o(hp3)
+  );
+
   // ------------------------------------------------------------------------------------------
   // Vertical pass: line buffer of the previous source row's horizontal values;
   // v = lb * 256 + (h - lb) * w + 2^15, out = v >> 16. Stage 6 difference; stage 7 the
-  // operands again, stage 8 the product, stage 9 the product again; then the sum and output.
+  // operands again, stage 8 the product (kpa_mul), stage 9 the product again; then the sum and
+  // output.
   // A column is written back 5 cycles after its read and read again a source row later, so
   // source rows of 6 columns or more are exact: every level's source for frames of
   // kpa::kMinWidth (32) or more. Narrower levels keep no candidate.
@@ -197,19 +197,21 @@ module kpa_downscale #(
     .rdata_o(lb_rdata)
   );
 
-  logic signed [16:0] vd6_q, vd7_q;  // h - lb
-  logic signed [25:0] vp8_q, vp9_q;  // (h - lb) * w
+  logic signed [16:0] vd6_q;         // h - lb
+  logic signed [25:0] vp8, vp9_q;    // (h - lb) * w
   logic [15:0]        lbv_q [6:9];
   logic [25:0]        vval;
 
   always_ff @(posedge clk_i) begin
     vd6_q    <= $signed({1'b0, h_q}) - $signed({1'b0, lb_q[5]});
-    vd7_q    <= vd6_q;
-    vp8_q    <= 26'(vd7_q) * $signed({17'd0, vw_q[7]});
-    vp9_q    <= vp8_q;
+    vp9_q    <= vp8;
     lbv_q[6] <= lb_q[5];
     for (int n = 7; n <= 9; n++) lbv_q[n] <= lbv_q[n-1];
   end
+
+  kpa_mul #(.AWidth(17), .BWidth(9), .PWidth(26)) u_vmul (
+    .clk_i, .a_i(vd6_q), .b_i(vw_q[6]), .p_o(vp8)
+  );
 
   assign vval = 26'($signed({2'd0, lbv_q[9], 8'd0}) + vp9_q + 26'sd32768);
 
