@@ -58,15 +58,19 @@ module kpa_mul_ecp5 #(
     .C8(1'b0), .C9(1'b0), .C10(1'b0), .C11(1'b0), .C12(1'b0), .C13(1'b0), .C14(1'b0),
     .C15(1'b0), .C16(1'b0), .C17(1'b0),
     .SIGNEDA(1'b1), .SIGNEDB(1'b0), .SOURCEA(1'b0), .SOURCEB(1'b0),
-    .CLK0(clk_i), .CLK1(1'b0), .CLK2(1'b0), .CLK3(1'b0),
-    .CE0(1'b1), .CE1(1'b0), .CE2(1'b0), .CE3(1'b0),
-    .RST0(1'b0), .RST1(1'b0), .RST2(1'b0), .RST3(1'b0),
-    .SRIA0(1'b0), .SRIA1(1'b0), .SRIA2(1'b0), .SRIA3(1'b0), .SRIA4(1'b0), .SRIA5(1'b0),
-    .SRIA6(1'b0), .SRIA7(1'b0), .SRIA8(1'b0), .SRIA9(1'b0), .SRIA10(1'b0), .SRIA11(1'b0),
-    .SRIA12(1'b0), .SRIA13(1'b0), .SRIA14(1'b0), .SRIA15(1'b0), .SRIA16(1'b0), .SRIA17(1'b0),
-    .SRIB0(1'b0), .SRIB1(1'b0), .SRIB2(1'b0), .SRIB3(1'b0), .SRIB4(1'b0), .SRIB5(1'b0),
-    .SRIB6(1'b0), .SRIB7(1'b0), .SRIB8(1'b0), .SRIB9(1'b0), .SRIB10(1'b0), .SRIB11(1'b0),
-    .SRIB12(1'b0), .SRIB13(1'b0), .SRIB14(1'b0), .SRIB15(1'b0), .SRIB16(1'b0), .SRIB17(1'b0),
+    // CLK1..3, CE1..3, RST1..3 and the shift inputs SRIA, SRIB (dedicated routes from the
+    // neighbouring block) stay unconnected, as in Yosys's own mapping: the router cannot reach
+    // the shift inputs from the fabric.
+    .CLK0(clk_i), .CE0(1'b1), .RST0(1'b0),
+    /* verilator lint_off PINCONNECTEMPTY */
+    .CLK1(), .CLK2(), .CLK3(), .CE1(), .CE2(), .CE3(), .RST1(), .RST2(), .RST3(),
+    .SRIA0(), .SRIA1(), .SRIA2(), .SRIA3(), .SRIA4(), .SRIA5(), .SRIA6(), .SRIA7(), .SRIA8(),
+    .SRIA9(), .SRIA10(), .SRIA11(), .SRIA12(), .SRIA13(), .SRIA14(), .SRIA15(), .SRIA16(),
+    .SRIA17(),
+    .SRIB0(), .SRIB1(), .SRIB2(), .SRIB3(), .SRIB4(), .SRIB5(), .SRIB6(), .SRIB7(), .SRIB8(),
+    .SRIB9(), .SRIB10(), .SRIB11(), .SRIB12(), .SRIB13(), .SRIB14(), .SRIB15(), .SRIB16(),
+    .SRIB17(),
+    /* verilator lint_on PINCONNECTEMPTY */
     .SROA0(unused_sr[0]), .SROA1(unused_sr[1]), .SROA2(unused_sr[2]), .SROA3(unused_sr[3]),
     .SROA4(unused_sr[4]), .SROA5(unused_sr[5]), .SROA6(unused_sr[6]), .SROA7(unused_sr[7]),
     .SROA8(unused_sr[8]), .SROA9(unused_sr[9]), .SROA10(unused_sr[10]), .SROA11(unused_sr[11]),

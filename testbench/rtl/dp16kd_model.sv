@@ -13,6 +13,8 @@
 // leaves that read undefined).
 // Lint: the module has the part's name, not the file's; and it takes the parameters it does not
 // act on (resets, write modes, GSR) so that instances elaborate unchanged.
+// No localparams: scripts/fpga-report hands this module to read_slang as the part's declaration
+// (--blackboxed-module), and a blackbox's localparams would become parameters.
 /* verilator lint_off DECLFILENAME */
 /* verilator lint_off UNUSEDPARAM */
 module DP16KD #(
@@ -47,9 +49,7 @@ module DP16KD #(
                DOB13, DOB14, DOB15, DOB16, DOB17
 );
 
-  localparam int W = DATA_WIDTH_A;
-
-  if (DATA_WIDTH_A != DATA_WIDTH_B || !(W == 18 || W == 9 || W == 4 || W == 2 || W == 1))
+  if (DATA_WIDTH_A != DATA_WIDTH_B || !(DATA_WIDTH_A inside {18, 9, 4, 2, 1}))
   begin : g_bad_width
     $error("DP16KD model: widths %0d and %0d are not modelled", DATA_WIDTH_A, DATA_WIDTH_B);
   end
@@ -72,7 +72,7 @@ module DP16KD #(
 
   // The bits of a row that address ad selects.
   function automatic logic [17:0] lane_mask(logic [3:0] ad);
-    case (W)
+    case (DATA_WIDTH_A)
       18:      lane_mask = {{9{ad[1]}}, {9{ad[0]}}};  // byte enables
       9:       lane_mask = 18'h1ff << (9 * int'(ad[3]));
       4:       lane_mask = 18'hf << (4 * int'(ad[3:2]));
@@ -81,7 +81,7 @@ module DP16KD #(
     endcase
   endfunction
   function automatic int lane_shift(logic [3:0] ad);
-    case (W)
+    case (DATA_WIDTH_A)
       18:      lane_shift = 0;
       9:       lane_shift = 9 * int'(ad[3]);
       4:       lane_shift = 4 * int'(ad[3:2]);
@@ -101,7 +101,7 @@ module DP16KD #(
         mem_q[ada[13:4]] <= (mem_q[ada[13:4]] & ~lane_mask(ada[3:0])) |
                             ((dia << lane_shift(ada[3:0])) & lane_mask(ada[3:0]));
       end else begin
-        lat_a_q <= (mem_q[ada[13:4]] >> lane_shift(ada[3:0])) & ((18'h1 << W) - 18'h1);
+        lat_a_q <= (mem_q[ada[13:4]] >> lane_shift(ada[3:0])) & ((18'h1 << DATA_WIDTH_A) - 18'h1);
       end
     end
     if (OCEA) out_a_q <= lat_a_q;
@@ -113,7 +113,7 @@ module DP16KD #(
         mem_q[adb[13:4]] <= (mem_q[adb[13:4]] & ~lane_mask(adb[3:0])) |
                             ((dib << lane_shift(adb[3:0])) & lane_mask(adb[3:0]));
       end else begin
-        lat_b_q <= (mem_q[adb[13:4]] >> lane_shift(adb[3:0])) & ((18'h1 << W) - 18'h1);
+        lat_b_q <= (mem_q[adb[13:4]] >> lane_shift(adb[3:0])) & ((18'h1 << DATA_WIDTH_A) - 18'h1);
       end
     end
     if (OCEB) out_b_q <= lat_b_q;

@@ -60,15 +60,13 @@ module MULT18X18D #(
 );
 /* verilator lint_on UNUSEDPARAM */
 
-  localparam bit RegA = (REG_INPUTA_CLK == "CLK0");
-  localparam bit RegB = (REG_INPUTB_CLK == "CLK0");
-  localparam bit RegP = (REG_OUTPUT_CLK == "CLK0");
-
-  if ((!RegA && REG_INPUTA_CLK != "NONE") || (!RegB && REG_INPUTB_CLK != "NONE") ||
-      (!RegP && REG_OUTPUT_CLK != "NONE") || REG_PIPELINE_CLK != "NONE" ||
-      REG_INPUTC_CLK != "NONE" || (RegA && REG_INPUTA_CE != "CE0") ||
-      (RegB && REG_INPUTB_CE != "CE0") || (RegP && REG_OUTPUT_CE != "CE0") ||
-      MULT_BYPASS != "DISABLED") begin : g_not_modelled
+  // No localparams: scripts/fpga-report hands this module to read_slang as the part's
+  // declaration (--blackboxed-module), and a blackbox's localparams would become parameters.
+  if ((REG_INPUTA_CLK != "CLK0" && REG_INPUTA_CLK != "NONE") ||
+      (REG_INPUTB_CLK != "CLK0" && REG_INPUTB_CLK != "NONE") ||
+      (REG_OUTPUT_CLK != "CLK0" && REG_OUTPUT_CLK != "NONE") || REG_PIPELINE_CLK != "NONE" ||
+      REG_INPUTC_CLK != "NONE" || REG_INPUTA_CE != "CE0" || REG_INPUTB_CE != "CE0" ||
+      REG_OUTPUT_CE != "CE0" || MULT_BYPASS != "DISABLED") begin : g_not_modelled
     $error("MULT18X18D model: only CLK0 / CE0 input and output registers are modelled");
   end
 
@@ -87,12 +85,17 @@ module MULT18X18D #(
     end
   end
 
+  logic        reg_a, reg_b, reg_p;  // which registers are on
+  assign reg_a = (REG_INPUTA_CLK == "CLK0");
+  assign reg_b = (REG_INPUTB_CLK == "CLK0");
+  assign reg_p = (REG_OUTPUT_CLK == "CLK0");
+
   logic [17:0] a_m, b_m;
   logic        sa_m, sb_m;
-  assign a_m  = RegA ? a_q : a;
-  assign sa_m = RegA ? sa_q : SIGNEDA;
-  assign b_m  = RegB ? b_q : b;
-  assign sb_m = RegB ? sb_q : SIGNEDB;
+  assign a_m  = reg_a ? a_q : a;
+  assign sa_m = reg_a ? sa_q : SIGNEDA;
+  assign b_m  = reg_b ? b_q : b;
+  assign sb_m = reg_b ? sb_q : SIGNEDB;
 
   logic signed [36:0] a_ext, b_ext;  // 19 bits would do; 37 keeps the product exact
   logic [35:0]        prod, p_q;
@@ -109,10 +112,10 @@ module MULT18X18D #(
   always_ff @(posedge CLK0) begin
     if (CE0) signedp_q <= sa_m || sb_m;
   end
-  assign p = RegP ? p_q : prod;
+  assign p = reg_p ? p_q : prod;
   assign {P35, P34, P33, P32, P31, P30, P29, P28, P27, P26, P25, P24, P23, P22, P21, P20, P19, P18,
           P17, P16, P15, P14, P13, P12, P11, P10, P9, P8, P7, P6, P5, P4, P3, P2, P1, P0} = p;
-  assign SIGNEDP = RegP ? signedp_q : (sa_m || sb_m);
+  assign SIGNEDP = reg_p ? signedp_q : (sa_m || sb_m);
   assign {SROA17, SROA16, SROA15, SROA14, SROA13, SROA12, SROA11, SROA10, SROA9, SROA8, SROA7,
           SROA6, SROA5, SROA4, SROA3, SROA2, SROA1, SROA0} = 18'b0;
   assign {SROB17, SROB16, SROB15, SROB14, SROB13, SROB12, SROB11, SROB10, SROB9, SROB8, SROB7,
