@@ -7,41 +7,16 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <memory>
 #include <random>
 #include <vector>
 
-#include <verilated.h>
-
 #include "Vkpa_mul_ecp5_tb.h"
+#include "testbench/rtl/clocked_model.h"
 
 namespace kpa::rtl {
 namespace {
 
-class MulModel {
- public:
-  MulModel() : context_(std::make_unique<VerilatedContext>()) {
-    top_ = std::make_unique<Vkpa_mul_ecp5_tb>(context_.get(), "kpa_mul_ecp5_tb");
-    top_->clk_i = 0;
-    top_->eval();
-  }
-  ~MulModel() { top_->final(); }
-  Vkpa_mul_ecp5_tb& top() { return *top_; }
-  // Settles the inputs set since the last call, then one rising and one falling edge.
-  void Cycle() {
-    top_->eval();
-    context_->timeInc(1);
-    top_->clk_i = 1;
-    top_->eval();
-    context_->timeInc(1);
-    top_->clk_i = 0;
-    top_->eval();
-  }
-
- private:
-  std::unique_ptr<VerilatedContext> context_;
-  std::unique_ptr<Vkpa_mul_ecp5_tb> top_;
-};
+using MulModel = ClockedModel<Vkpa_mul_ecp5_tb>;
 
 // Shape 0's product: a = a_i[8:0] signed, b = b_i[8:0] unsigned, the low 19 bits.
 uint32_t Shape0(uint32_t a_in, uint32_t b_in) {
@@ -53,7 +28,7 @@ uint32_t Shape0(uint32_t a_in, uint32_t b_in) {
 // Operands from `next`, one pair a cycle, for `cycles` cycles.
 template <typename Next>
 void RunOperands(int cycles, Next next) {
-  MulModel model;
+  MulModel model("kpa_mul_ecp5_tb");
   auto& top = model.top();
   std::vector<uint32_t> want;  // want[c]: shape 0's product of cycle c's operands
   for (int c = 0; c < cycles; ++c) {

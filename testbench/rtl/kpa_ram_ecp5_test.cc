@@ -7,13 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <memory>
 #include <random>
 #include <vector>
 
-#include <verilated.h>
-
 #include "Vkpa_ram_ecp5_tb.h"
+#include "testbench/rtl/clocked_model.h"
 
 namespace kpa::rtl {
 namespace {
@@ -22,34 +20,10 @@ constexpr int kAddrSpace = 16384;  // waddr_i / raddr_i: 14 bits, taken modulo e
 constexpr int kShape0Depth = 1920;
 constexpr uint64_t kMask48 = (uint64_t{1} << 48) - 1;
 
-class RamModel {
- public:
-  RamModel() : context_(std::make_unique<VerilatedContext>()) {
-    top_ = std::make_unique<Vkpa_ram_ecp5_tb>(context_.get(), "kpa_ram_ecp5_tb");
-    context_->timeInc(1);
-    top_->clk_i = 0;
-    top_->eval();
-  }
-  ~RamModel() { top_->final(); }
-  Vkpa_ram_ecp5_tb& top() { return *top_; }
-  // Settles the inputs set since the last call, then one rising and one falling edge.
-  void Cycle() {
-    top_->eval();
-    context_->timeInc(1);
-    top_->clk_i = 1;
-    top_->eval();
-    context_->timeInc(1);
-    top_->clk_i = 0;
-    top_->eval();
-  }
-
- private:
-  std::unique_ptr<VerilatedContext> context_;
-  std::unique_ptr<Vkpa_ram_ecp5_tb> top_;
-};
+using RamModel = ClockedModel<Vkpa_ram_ecp5_tb>;
 
 void RunTraffic(uint64_t seed, int cycles, double write_prob, double read_prob) {
-  RamModel model;
+  RamModel model("kpa_ram_ecp5_tb");
   auto& top = model.top();
   std::mt19937_64 rng(seed);
   std::bernoulli_distribution write(write_prob), read(read_prob);
