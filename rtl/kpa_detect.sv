@@ -489,10 +489,10 @@ module kpa_detect #(
   // Three records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
   // rec_valid_q): each level's memory has its output register (kpa_select's OutReg, read
   // latency 2) before the level multiplexer, so no block-RAM output travels to the FIFO in one
-  // cycle. With the sink always
-  // ready the FIFO holds one record, so OutDepth 5 keeps a read every cycle. The credit is one
-  // counter, em_free_q = OutDepth - FIFO usage - records in flight: a read takes a place, a
-  // record leaving the FIFO or dropped by the cut-off gives it back.
+  // cycle. With the sink always ready the FIFO holds one record, so OutDepth 5 keeps a read
+  // every cycle. The credit is one counter, em_free_q = OutDepth - FIFO usage - records in
+  // flight: a read takes a place, a record leaving the FIFO or dropped by the cut-off gives it
+  // back.
   //
   // The read decision starts at flip-flops: em_more_q is em_cnt_ok_q && em_idx_q < em_cnt_q,
   // computed a cycle ahead (from em_idx_q + 1 on a read, from sel_count != 0 in the cycle
