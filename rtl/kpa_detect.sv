@@ -77,8 +77,8 @@ module kpa_detect #(
   output logic [MaxLevels*RecWidth-1:0]    cand_data_o      // {score, y, x}
 );
 
-  // Longer than the pixel path: video_in (2) + 7 times (input register (1) + downscaler (10))
-  // + kpa_fast (18) = 97.
+  // Longer than the pixel path: video_in (2) + level 0's input register (1) + 7 times (input
+  // register (1) + downscaler (10)) + kpa_fast (18) = 98.
   localparam int unsigned FlushCycles = 101;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
@@ -227,8 +227,6 @@ module kpa_detect #(
   logic [RecWidth-1:0]           sel_rd_data [MaxLevels];
 
   assign frame_start_o = v_start;
-  assign lvl_valid[0]  = v_pix_valid;
-  assign lvl_pix[0]   = v_pix;
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
@@ -239,16 +237,22 @@ module kpa_detect #(
       // and tap step (kpa_resize_dda advance, a fan-out of some 90) set the clock.
       // The frame start reaches the level a cycle late, from a flip-flop of its own: v_start
       // has some 500 loads over all levels. The level's first pixel comes later still.
+      // The enabled-level flag (lvl_on_q, beside the sequencer) reaches the level only
+      // through these flip-flops' inputs: dn_start_q is the downscaler's start, which a
+      // disabled level does not take (its sizes may be anything).
       logic       start_q;
+      logic       dn_start_q;
       logic       dn_valid_q;
       logic [7:0] dn_pix_q;
 
       always_ff @(posedge clk_i or negedge rst_ni) begin
         if (!rst_ni) begin
           start_q    <= 1'b0;
+          dn_start_q <= 1'b0;
           dn_valid_q <= 1'b0;
         end else begin
           start_q    <= v_start;
+          dn_start_q <= v_start && lvl_on_q[k];
           dn_valid_q <= lvl_valid[k-1] && lvl_on_q[k];
         end
       end
@@ -267,7 +271,7 @@ module kpa_detect #(
         .dst_height_i (c_height[CoordWidth*k +: CoordWidth]),
         .ready_o      (lvl_ready[k]),
         .ready_ahead_o(lvl_ready_ahead[k]),
-        .start_i      (start_q && lvl_on_q[k]),
+        .start_i      (dn_start_q),
         .in_valid_i   (dn_valid_q),
         .in_pix_i     (dn_pix_q),
         .out_valid_o  (lvl_valid[k]),
@@ -278,9 +282,35 @@ module kpa_detect #(
       // No pixel comes with the level's start (the downscaler would drop it).
       a_lvl_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
           start_q |-> !dn_valid_q);
+      a_dn_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
+          dn_start_q == (start_q && lvl_on_q[k]));
 `endif
     end else begin : g_frame
-      assign lvl_start[k]       = v_start;
+      // The frame's pixels and start are registered at level 0's input as at every other
+      // level's: kpa_video_in lies by the input, and its outputs reach level 0's FAST unit (the
+      // pixel counter, the window's enables) and level 1's input register only from flip-flops
+      // beside them.
+      logic       start_q;
+      logic       valid_q;
+      logic [7:0] pix_q;
+
+      always_ff @(posedge clk_i or negedge rst_ni) begin
+        if (!rst_ni) begin
+          start_q <= 1'b0;
+          valid_q <= 1'b0;
+        end else begin
+          start_q <= v_start;
+          valid_q <= v_pix_valid;
+        end
+      end
+
+      always_ff @(posedge clk_i) begin
+        pix_q <= v_pix;
+      end
+
+      assign lvl_start[k]       = start_q;
+      assign lvl_valid[k]       = valid_q;
+      assign lvl_pix[k]         = pix_q;
       assign lvl_ready[k]       = 1'b1;
       assign lvl_ready_ahead[k] = 1'b1;
     end
@@ -292,7 +322,7 @@ module kpa_detect #(
       .height_i    (c_height[CoordWidth*k +: CoordWidth]),
       .threshold_i (c_threshold),
       .start_i     (lvl_start[k]),
-      .in_valid_i  (lvl_valid[k] && lvl_on_q[k]),
+      .in_valid_i  (lvl_valid[k]),
       .in_pix_i    (lvl_pix[k]),
       .cand_valid_o(cand_valid[k]),
       .cand_x_o    (cand_x[k]),
@@ -325,7 +355,14 @@ module kpa_detect #(
       .rd_data_o   (sel_rd_data[k])
     );
 
-    assign lvl_valid_o[k]                      = lvl_valid[k] && lvl_on_q[k];
+`ifndef SYNTHESIS
+    // Only an enabled level has pixels (level 0 always is; the others' inputs are gated at
+    // their input registers), so its FAST unit takes them without lvl_on_q.
+    a_lvl_valid_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        lvl_valid[k] |-> lvl_on_q[k]);
+`endif
+
+    assign lvl_valid_o[k]                      = lvl_valid[k];
     assign lvl_pix_o[8*k +: 8]                 = lvl_pix[k];
     assign cand_valid_o[k]                     = cand_valid[k];
     assign cand_data_o[RecWidth*k +: RecWidth] = {cand_score[k], cand_y[k], cand_x[k]};

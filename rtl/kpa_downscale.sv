@@ -184,15 +184,20 @@ module kpa_downscale #(
   // operands again, stage 8 the product (kpa_mul), stage 9 the product again; then the sum and
   // output.
   // A column is written back 5 cycles after its read and read again a source row later, so
-  // source rows of 6 columns or more are exact: every level's source for frames of
-  // kpa::kMinWidth (32) or more. Narrower levels keep no candidate.
+  // source rows of 6 columns or more are exact. The line buffer reads hidx_q on every cycle,
+  // and lb_rdata is used only in the cycles of a read with hemit: hemit, the trigger
+  // comparison's result, does not reach the block RAM's enable. That read never meets the
+  // write-back of its own address for sources of 7 columns or more (the write of destination
+  // column 0, at source column 1, is 5 cycles after its read; an earlier end of the row resets
+  // hidx_q to 0): every level's source for frames of kpa::kMinWidth (32) or more, the
+  // narrowest of them 11 columns. Narrower levels keep no candidate.
   // ------------------------------------------------------------------------------------------
   kpa_ram #(.Width(16), .Depth(MaxDstWidth), .OutReg(1'b1)) u_line (
     .clk_i,
     .we_i   (sv_q[5]),
     .waddr_i(idx_q[5]),
     .wdata_i(h_q),
-    .re_i   (hemit),
+    .re_i   (1'b1),
     .raddr_i(hidx_q),
     .rdata_o(lb_rdata)
   );

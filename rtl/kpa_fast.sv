@@ -86,6 +86,10 @@ module kpa_fast #(
   // ------------------------------------------------------------------------------------------
   // Stages A and C -> B: six pixel line buffers, read at the arriving column; the RAM's output
   // register (col_q, OutReg: read latency 2) is stage C, and the column is written back from it.
+  // The RAM reads x_pos on every cycle, pixel or not, and col_q is used only in a pixel's stage
+  // C: the level's input valid does not reach the block RAMs' enables (a route to each of them).
+  // x_pos is always a column of the level, and it never equals the column written back (c_x_q,
+  // two pixels or a row's wrap behind) for levels of 3 columns or more.
   // ------------------------------------------------------------------------------------------
   logic                  a_valid_q, c_valid_q;
   logic [7:0]            a_pix_q, c_pix_q;
@@ -116,7 +120,7 @@ module kpa_fast #(
     .we_i   (c_valid_q),
     .waddr_i(c_x_q[AddrWidth-1:0]),
     .wdata_i({c_pix_q, col_q[47:8]}),
-    .re_i   (in_valid_i),
+    .re_i   (1'b1),
     .raddr_i(x_pos[AddrWidth-1:0]),
     .rdata_o(col_q)
   );
