@@ -231,35 +231,56 @@ module kpa_detect #(
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
 
+    // The level's input register: its frame start and its pixels, from kpa_video_in (level 0)
+    // or from level k-1. The level slices lie apart on the chip, and kpa_video_in lies by the
+    // input: the routes to a level's trigger comparison and tap step (kpa_resize_dda advance, a
+    // fan-out of some 90), to its FAST unit's pixel counter and window enables, set the clock
+    // when they have logic on them. The frame start reaches the level a cycle late, from a
+    // flip-flop of its own (v_start has some 500 loads over all levels); the level's first
+    // pixel comes later still. The enabled-level flag (lvl_on_q, beside the sequencer) reaches
+    // a level only through these flip-flops' inputs.
+    logic       start_q;
+    logic       in_valid, in_valid_q;
+    logic [7:0] in_pix, in_pix_q;
+
+    if (k == 0) begin : g_in_frame
+      assign in_valid = v_pix_valid;
+      assign in_pix   = v_pix;
+    end else begin : g_in_level
+      assign in_valid = lvl_valid[k-1] && lvl_on_q[k];
+      assign in_pix   = lvl_pix[k-1];
+    end
+
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        start_q    <= 1'b0;
+        in_valid_q <= 1'b0;
+      end else begin
+        start_q    <= v_start;
+        in_valid_q <= in_valid;
+      end
+    end
+
+    always_ff @(posedge clk_i) begin
+      in_pix_q <= in_pix;
+    end
+
+    assign lvl_start[k] = start_q;
+
+`ifndef SYNTHESIS
+    // No pixel comes with the level's start (the downscaler and FAST would drop it).
+    a_lvl_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        start_q |-> !in_valid_q);
+`endif
+
     if (k > 0) begin : g_down
-      // Level k-1's pixels are registered at level k's input. The level slices lie apart on
-      // the chip, and the route from one level's output to the next level's trigger comparison
-      // and tap step (kpa_resize_dda advance, a fan-out of some 90) set the clock.
-      // The frame start reaches the level a cycle late, from a flip-flop of its own: v_start
-      // has some 500 loads over all levels. The level's first pixel comes later still.
-      // The enabled-level flag (lvl_on_q, beside the sequencer) reaches the level only
-      // through these flip-flops' inputs: dn_start_q is the downscaler's start, which a
-      // disabled level does not take (its sizes may be anything).
-      logic       start_q;
-      logic       dn_start_q;
-      logic       dn_valid_q;
-      logic [7:0] dn_pix_q;
+      // dn_start_q is the downscaler's start, which a disabled level does not take (its sizes
+      // may be anything).
+      logic dn_start_q;
 
       always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) begin
-          start_q    <= 1'b0;
-          dn_start_q <= 1'b0;
-          dn_valid_q <= 1'b0;
-        end else begin
-          start_q    <= v_start;
-          dn_start_q <= v_start && lvl_on_q[k];
-          dn_valid_q <= lvl_valid[k-1] && lvl_on_q[k];
-        end
-      end
-      assign lvl_start[k] = start_q;
-
-      always_ff @(posedge clk_i) begin
-        dn_pix_q <= lvl_pix[k-1];
+        if (!rst_ni) dn_start_q <= 1'b0;
+        else dn_start_q <= v_start && lvl_on_q[k];
       end
 
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
@@ -272,45 +293,19 @@ module kpa_detect #(
         .ready_o      (lvl_ready[k]),
         .ready_ahead_o(lvl_ready_ahead[k]),
         .start_i      (dn_start_q),
-        .in_valid_i   (dn_valid_q),
-        .in_pix_i     (dn_pix_q),
+        .in_valid_i   (in_valid_q),
+        .in_pix_i     (in_pix_q),
         .out_valid_o  (lvl_valid[k]),
         .out_pix_o    (lvl_pix[k])
       );
 
 `ifndef SYNTHESIS
-      // No pixel comes with the level's start (the downscaler would drop it).
-      a_lvl_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
-          start_q |-> !dn_valid_q);
       a_dn_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
           dn_start_q == (start_q && lvl_on_q[k]));
 `endif
     end else begin : g_frame
-      // The frame's pixels and start are registered at level 0's input as at every other
-      // level's: kpa_video_in lies by the input, and its outputs reach level 0's FAST unit (the
-      // pixel counter, the window's enables) and level 1's input register only from flip-flops
-      // beside them.
-      logic       start_q;
-      logic       valid_q;
-      logic [7:0] pix_q;
-
-      always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) begin
-          start_q <= 1'b0;
-          valid_q <= 1'b0;
-        end else begin
-          start_q <= v_start;
-          valid_q <= v_pix_valid;
-        end
-      end
-
-      always_ff @(posedge clk_i) begin
-        pix_q <= v_pix;
-      end
-
-      assign lvl_start[k]       = start_q;
-      assign lvl_valid[k]       = valid_q;
-      assign lvl_pix[k]         = pix_q;
+      assign lvl_valid[k]       = in_valid_q;
+      assign lvl_pix[k]         = in_pix_q;
       assign lvl_ready[k]       = 1'b1;
       assign lvl_ready_ahead[k] = 1'b1;
     end
