@@ -56,17 +56,20 @@ module kpa_select #(
   logic [31:0]           dropped_q;
   logic                  store;
   logic                  room_q;   // count_q < capacity_i, from the count of the cycle before
-  logic [CountWidth-1:0] count_d;
+  logic                  room_same, room_next;
 
-  // The room for a candidate is a flip-flop, set from the next count, so that the capacity
-  // comparison (a carry chain from the configuration) lies before it and not between a
-  // candidate and the memories' enables (asserted: a_room; capacity_i is held in a frame).
-  assign store   = cand_valid_i && room_q;
-  assign count_d = start_i ? '0 : count_q + CountWidth'(store);
+  // The room for a candidate is a flip-flop (asserted: a_room; capacity_i is held in a frame).
+  // Its two possible next values, with and without a store in this cycle, are compared from
+  // registers, and the store only selects one of them, so that no carry chain lies between a
+  // candidate and room_q or the memories' enables.
+  assign store     = cand_valid_i && room_q;
+  assign room_same = count_q < capacity_i;
+  assign room_next = ({1'b0, count_q} + 1'b1) < {1'b0, capacity_i};
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) room_q <= 1'b0;
-    else room_q <= (count_d < capacity_i);
+    if (!rst_ni)      room_q <= 1'b0;
+    else if (start_i) room_q <= (capacity_i != '0);
+    else              room_q <= store ? room_next : room_same;
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
