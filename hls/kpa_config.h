@@ -17,6 +17,18 @@ constexpr int kMaxHeight = kpa::kMaxHeight;
 constexpr int kMaxLevels = kpa::kMaxLevels;
 constexpr int kCoordBits = 11;
 
+// Widest level k the RTL's level units are built for (its level_max): a kMaxWidth frame scaled
+// by (5/6)^k, rounded down, plus 2; ORB's level width of that frame, kpa::LevelExtent, never
+// exceeds it (tested). A LEVEL_WIDTH[k] above it is refused (RegsValid), here as in the RTL.
+constexpr int LevelMaxWidth(int k) {
+  int64_t num = kMaxWidth, den = 1;
+  for (int i = 0; i < k; ++i) {
+    num *= 5;
+    den *= 6;
+  }
+  return int(num / den) + 2;
+}
+
 // FAST-9/16 on a 7x7 window: 6 stored lines plus the incoming one.
 constexpr int kFastWindow = 2 * kpa::kFastRadius + 1;  // 7
 // NMS needs the scores of 3 lines: 2 stored plus the line being scored.

@@ -20,6 +20,7 @@ check_levels:
     if (k < r.levels) {
       // Each level strictly smaller than the one it is made from, and at least the 7x7 window.
       if (r.level_width[k] >= r.level_width[k - 1] || r.level_width[k] < kFastWindow) return false;
+      if (r.level_width[k] > LevelMaxWidth(k)) return false;  // wider than its line buffers
       if (r.level_height[k] >= r.level_height[k - 1] || r.level_height[k] < kFastWindow)
         return false;
     }

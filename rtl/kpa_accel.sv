@@ -5,8 +5,9 @@
 // describe engine's reads and the record writer, and an interrupt line.
 //
 // A frame, from the accepted AP_START (the configuration registers are taken then):
-//   Check   RegsValid of hls/kpa_top.cc, the frame within MaxWidth x MaxHeight, OUT_ADDR
-//           8-aligned and CAND_ADDR 4-aligned (as the register model), then the level offsets
+//   Check   RegsValid of hls/kpa_top.cc (each LEVEL_WIDTH[k] at most level_max(MaxWidth, k),
+//           hls::LevelMaxWidth), the frame within MaxWidth x MaxHeight, OUT_ADDR 8-aligned and
+//           CAND_ADDR 4-aligned (as the register model), then the level offsets
 //           (sum of the areas of the levels below, one multiplier, three cycles a level) and
 //           LEVEL_BYTES >= their sum. Refused: STATUS.BAD_REGS, done, nothing read or written.
 //   Pass 1  the frame streams into kpa_detect, from the AXI4-Stream input (INPUT.FROM_MEMORY
@@ -30,9 +31,10 @@
 // (before its start of frame, and between the abort and the closing of the input) + one for
 // each malformation kpa_detect reported (short line, long line, start of frame inside the
 // frame; at most one a frame, as it aborts). hls counts every beat whose tuser/tlast is wrong
-// and still describes the frame. A level that did not receive its programmed size (err_o[3]:
-// LEVEL_WIDTH/HEIGHT that are not ORB's pyramid) is also aborted and reported as BAD_REGS
-// (then, unlike a refusal, the frame was read and level images were written).
+// and still describes the frame. A level that did not receive its programmed size (err_o[3], a guard
+// against a design fault: the taps come from the programmed sizes, so accepted sizes off ORB's
+// pyramid run as C-sim runs them) is also aborted and reported as BAD_REGS (then, unlike a
+// refusal, the frame was read and level images were written).
 //
 // Status (valid at done): STATUS flags as hls::kFlag*, OUT_COUNT, OUT_DROPPED, STREAM_ERRORS,
 // CYCLES (cycles after the accepted start up to done), CAND_COUNT[k] (kpa_detect's candidate
@@ -177,6 +179,7 @@ module kpa_accel #(
   logic [MaxLevels*16-1:0]         d_lf;
   logic [CountWidth-1:0]           d_capacity;
   logic [MaxLevels-1:0]            lvl_on;
+  logic [MaxLevels-1:0]            lw_fits;  // LEVEL_WIDTH[k] within level k's line buffers
 
   assign d_levels   = c_levels_q[3:0];
   assign d_capacity = (c_cand_cap_q > 32'(CandDepth)) ? CountWidth'(CandDepth)
@@ -186,6 +189,7 @@ module kpa_accel #(
     assign d_lh[CoordWidth*k +: CoordWidth] = c_lh_q[k][CoordWidth-1:0];
     assign d_lf[16*k +: 16]                 = c_lf_q[k];
     assign lvl_on[k]                        = (32'(k) < c_levels_q);
+    assign lw_fits[k]                       = (32'(c_lw_q[k]) <= level_max(MaxWidth, k));
   end
 
   // hls::RegsValid and the frame limits, on the taken configuration (registered in StCheck).
@@ -199,7 +203,8 @@ module kpa_accel #(
               (c_out_addr_q[2:0] == 3'd0) && (c_cand_align_q == 2'd0);
     for (int k = 1; k < MaxLevels; k++) begin
       if (32'(k) < c_levels_q) begin
-        if (c_lw_q[k] >= c_lw_q[k-1] || c_lw_q[k] < 16'(FastWindow)) regs_ok = 1'b0;
+        if (c_lw_q[k] >= c_lw_q[k-1] || c_lw_q[k] < 16'(FastWindow) || !lw_fits[k])
+          regs_ok = 1'b0;
         if (c_lh_q[k] >= c_lh_q[k-1] || c_lh_q[k] < 16'(FastWindow)) regs_ok = 1'b0;
       end
     end

@@ -235,15 +235,32 @@ TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
   ExpectHeader(k, "malformed stream");
 }
 
+// Every level size the driver programs (ORB's pyramid of a frame up to kMaxWidth) fits the
+// level units; one pixel wider than the largest is refused.
+TEST(KernelErrors, PyramidLevelsFitTheLevelUnits) {
+  for (int k = 1; k < kMaxLevels; ++k) {
+    EXPECT_LE(kpa::LevelExtent(kMaxWidth, k), LevelMaxWidth(k)) << "level " << k;
+    Regs r = MakeRegs(kMaxWidth, kMaxHeight, MakeParams(20, kMaxLevels, 500, 64));
+    EXPECT_TRUE(RegsValid(r));
+    ASSERT_LT(LevelMaxWidth(k), r.level_width[k - 1]) << "level " << k;
+    r.level_width[k] = uint16_t(LevelMaxWidth(k));
+    EXPECT_TRUE(RegsValid(r)) << "level " << k;
+    r.level_width[k] = uint16_t(LevelMaxWidth(k) + 1);
+    EXPECT_FALSE(RegsValid(r)) << "level " << k;
+  }
+}
+
 TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
   const Regs good = MakeRegs(64, 48, MakeParams(20, 2, 100, 64));
-  std::vector<Regs> bad(6, good);
+  std::vector<Regs> bad(7, good);
   bad[0].levels = 0;
   bad[1].levels = 9;
   bad[2].bins = 16;
   bad[3].threshold = 0;
   bad[4].level_width[1] = 64;  // not smaller than level 0
   bad[5].width = 1921;
+  bad[6] = MakeRegs(kMaxWidth, 48, MakeParams(20, 2, 100, 64));
+  bad[6].level_width[1] = uint16_t(LevelMaxWidth(1) + 1);  // smaller than level 0, too wide
   for (size_t i = 0; i < bad.size(); ++i) {
     FrameStream in("frame");
     in.write(AxisPixel{});

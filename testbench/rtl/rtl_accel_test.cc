@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,11 +57,13 @@ struct Csim {
 };
 
 // hls::kpa_accel on the registers the driver programs for `grey` (Device::Configure's plan),
-// fed the given beats (the frame's own when empty).
+// fed the given beats (the frame's own when empty), the registers changed by edit_regs.
 Csim RunCsim(const cv::Mat& grey, const Params& params, const driver::BufferPlan& plan,
-             std::vector<hls::AxisPixel> beats = {}) {
+             std::vector<hls::AxisPixel> beats = {},
+             const std::function<void(hls::Regs&)>& edit_regs = {}) {
   Csim c;
   c.regs = hls::MakeRegs(grey.cols, grey.rows, params);
+  if (edit_regs) edit_regs(c.regs);
   c.regs.cand_capacity = plan.cand_capacity;
   c.regs.out_capacity = plan.out_capacity;
   c.level.assign(plan.level_bytes, 0);
@@ -221,6 +224,46 @@ TEST(RtlAccel, RefusedRegistersReadAndWriteNothing) {
   bus.Write32(regmap::kLevelBytes, dev.Plan().level_bytes);
   dev.Submit(grey);
   EXPECT_EQ(dev.Wait(kTimeout).flags, 0u);
+}
+
+// LEVEL_WIDTH[1] two pixels wider than ORB's pyramid gives a 1920-wide frame, the widest the
+// level units take (hls::LevelMaxWidth, the RTL's level_max): the registers are accepted and
+// the frame runs exactly as C-sim runs it on the same registers. One pixel wider is refused by
+// both: BAD_REGS, nothing read or written.
+TEST(RtlAccel, LevelWidthsOffThePyramidRunAsCsimUpToTheLevelUnitsWidth) {
+  const cv::Mat grey = testutil::RandomScene(kMaxWidth, 72, 29);
+  const Params p;
+  RtlBus bus(Timing(10));
+  Device dev(bus);
+  BufferOptions opt;
+  opt.guard_bytes = 4096;  // room after the level buffers for the wider level 1
+  dev.Configure(grey.cols, grey.rows, p, opt);
+  driver::BufferPlan plan = dev.Plan();
+  const int pyramid_w1 = LevelExtent(grey.cols, 1);
+  const int w1 = hls::LevelMaxWidth(1);
+  ASSERT_GT(w1, pyramid_w1);
+  plan.level_bytes += uint32_t(w1 - pyramid_w1) * uint32_t(LevelExtent(grey.rows, 1));
+  const Csim c = RunCsim(grey, p, plan, {}, [&](hls::Regs& r) { r.level_width[1] = uint16_t(w1); });
+  ASSERT_TRUE(hls::RegsValid(c.regs));
+  ASSERT_EQ(c.status.flags, 0u);
+  ASSERT_GT(c.status.out_count, 0u);
+  bus.Write32(regmap::LevelWidth(1), uint32_t(w1));
+  bus.Write32(regmap::kLevelBytes, plan.level_bytes);
+  dev.Submit(grey);
+  FrameStatus st = dev.Wait(kTimeout);
+  ExpectStatus(st, c.status, p.levels, "level 1 at its widest");
+  ExpectMemory(bus, plan, c, std::min(st.out_count, c.status.out_count), "level 1 at its widest");
+
+  hls::Regs wider = c.regs;
+  wider.level_width[1] = uint16_t(w1 + 1);
+  EXPECT_FALSE(hls::RegsValid(wider));
+  bus.Write32(regmap::LevelWidth(1), uint32_t(w1 + 1));
+  dev.Submit(grey);
+  st = dev.Wait(kTimeout);
+  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
+  EXPECT_EQ(st.out_count, 0u);
+  EXPECT_EQ(bus.FrameStats().bytes_read, 0u);
+  EXPECT_EQ(bus.FrameStats().bytes_written, 0u);
 }
 
 // A frame wider than the synthesized MaxWidth written straight into the registers (the driver
