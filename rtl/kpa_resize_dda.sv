@@ -84,10 +84,9 @@ module kpa_resize_dda #(
   logic [CoordWidth+1:0] rem_shift;
   assign rem_shift = {div_rem_q, div_num_q[NumWidth-1]};
 
-  // Constants: step per destination index and the state of index 0.
+  // Constants: step per destination index (the state of index 0 goes to init_next_q).
   logic [9:0]          step_pos_q;
   logic [CoordWidth:0] step_rho_q;
-  dda_t                init_dda_q;
 
   // ------------------------------------------------------------------------------------------
   // DDA functions.
@@ -203,8 +202,6 @@ module kpa_resize_dda #(
       step_pos1_q    <= {div_quo_q[8:0], carry} + 10'd1;
       step_rho_q     <= rho_step;
       step_rhod_q    <= {1'b0, rho_step} - {2'b00, dst_q};
-      init_dda_q.pos <= PosWidth'(div_quo_q) - PosWidth'(128);
-      init_dda_q.rho <= div_rem_q;
       s_m1_q         <= src_q - 1'b1;
       s_m1_w_q       <= {1'b0, src_q} - 1'b1;
       s_m2_w_q       <= {1'b0, src_q} - (CoordWidth + 1)'(2);
@@ -212,14 +209,16 @@ module kpa_resize_dda #(
     end
   end
 
-  // Index 0 of the tap pipeline, in three steps once the constants are written: init_part_q
-  // and init_next_q hold index 0's rounding and index 1's state, then index 1's and index 2's,
-  // then index 2's and index 3's, while init_tap_q takes index 0's tap (second step) and
-  // init_tap1_q index 1's (third step).
+  // Index 0 of the tap pipeline, in three steps once the constants are written: init_next_q
+  // takes index 0's state with the constants; then init_part_q and init_next_q hold index 0's
+  // rounding and index 1's state, then index 1's and index 2's, then index 2's and index 3's,
+  // while init_tap_q takes index 0's tap (second step) and init_tap1_q index 1's (third step).
+  // The steps always start from init_next_q, so that no multiplexer (and its select's fan-out)
+  // lies in front of the rounding's comparison.
   logic [1:0] init_ph_q;  // 0: constants written, 1, 2: steps done, 3: ready
   tap_t       init_tap_q, init_tap1_q;
   part_t      init_part_q;
-  dda_t       init_next_q, init_src;
+  dda_t       init_next_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) init_ph_q <= '0;
@@ -227,12 +226,15 @@ module kpa_resize_dda #(
     else if (init_ph_q != 2'd3) init_ph_q <= init_ph_q + 1'b1;
   end
 
-  assign init_src = (init_ph_q == 2'd0) ? init_dda_q : init_next_q;
-
   always_ff @(posedge clk_i) begin
+    if (!div_busy_q && !const_ok_q && !changed_q) begin
+      init_next_q.pos <= PosWidth'(div_quo_q) - PosWidth'(128);
+      init_next_q.rho <= div_rem_q;
+    end else if (const_ok_q && init_ph_q != 2'd3) begin
+      init_next_q <= step(init_next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
+    end
     if (const_ok_q && init_ph_q != 2'd3) begin
-      init_part_q <= derive1(init_src, dst_q);
-      init_next_q <= step(init_src, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
+      init_part_q <= derive1(init_next_q, dst_q);
     end
     if (const_ok_q && init_ph_q == 2'd1) begin
       init_tap_q <= derive2(init_part_q, s_m1_q, s_m1_w_q, s_m2_w_q, s_lt2_q);

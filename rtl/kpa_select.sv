@@ -56,15 +56,17 @@ module kpa_select #(
   logic [31:0]           dropped_q;
   logic                  store;
   logic                  room_q;   // count_q < capacity_i, from the count of the cycle before
+  logic [CountWidth:0]   count_p1_q;  // count_q + 1
   logic                  room_same, room_next;
 
   // The room for a candidate is a flip-flop (asserted: a_room; capacity_i is held in a frame).
-  // Its two possible next values, with and without a store in this cycle, are compared from
-  // registers, and the store only selects one of them, so that no carry chain lies between a
-  // candidate and room_q or the memories' enables.
+  // Its two possible next values, with and without a store in this cycle, are one comparison
+  // each from registers (count_p1_q is count_q + 1, kept beside it), and the store only
+  // selects one of them, so that no carry chain lies between a candidate and room_q or the
+  // memories' enables.
   assign store     = cand_valid_i && room_q;
   assign room_same = count_q < capacity_i;
-  assign room_next = ({1'b0, count_q} + 1'b1) < {1'b0, capacity_i};
+  assign room_next = count_p1_q < {1'b0, capacity_i};
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni)      room_q <= 1'b0;
@@ -75,15 +77,18 @@ module kpa_select #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       count_q    <= '0;
+      count_p1_q <= (CountWidth + 1)'(1);
       overflow_q <= 1'b0;
       dropped_q  <= '0;
     end else if (start_i) begin
       count_q    <= '0;
+      count_p1_q <= (CountWidth + 1)'(1);
       overflow_q <= 1'b0;
       dropped_q  <= '0;
     end else if (cand_valid_i) begin
       if (store) begin
-        count_q <= count_q + 1'b1;
+        count_q    <= count_q + 1'b1;
+        count_p1_q <= count_p1_q + 1'b1;
       end else begin
         overflow_q <= 1'b1;
         dropped_q  <= dropped_q + 1'b1;
@@ -295,6 +300,8 @@ module kpa_select #(
       !(inc0_q && scan_q));
   a_room: assert property (@(posedge clk_i) disable iff (!rst_ni)
       cand_valid_i |-> room_q == (count_q < capacity_i));
+  a_count_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      count_p1_q == {1'b0, count_q} + 1'b1);
   // The two forwarding cases never meet.
   a_one_forward: assert property (@(posedge clk_i) disable iff (!rst_ni)
       inc2_q && col2_q |-> !wr_q);
