@@ -77,9 +77,9 @@ module kpa_detect #(
   output logic [MaxLevels*RecWidth-1:0]    cand_data_o      // {score, y, x}
 );
 
-  // Longer than the pixel path: video_in (2) + level 0's input register (1) + 7 times (input
-  // register (1) + downscaler (10)) + kpa_fast (18) = 98.
-  localparam int unsigned FlushCycles = 101;
+  // Longer than the pixel path: video_in (2) + level 0's input registers (2) + 7 times (input
+  // registers (2) + downscaler (10)) + kpa_fast (18) = 106.
+  localparam int unsigned FlushCycles = 109;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).
@@ -234,17 +234,20 @@ module kpa_detect #(
   for (genvar k = 0; k < MaxLevels; k++) begin : g_level
     localparam int unsigned LvlWidth  = level_max(MaxWidth, k);
 
-    // The level's input register: its frame start and its pixels, from kpa_video_in (level 0)
-    // or from level k-1. The level slices lie apart on the chip, and kpa_video_in lies by the
-    // input: the routes to a level's trigger comparison and tap step (kpa_resize_dda advance, a
-    // fan-out of some 90), to its FAST unit's pixel counter and window enables, set the clock
-    // when they have logic on them. The frame start reaches the level a cycle late, from a
-    // flip-flop of its own (v_start has some 500 loads over all levels); the level's first
-    // pixel comes later still. The enabled-level flag (lvl_on_q, beside the sequencer) reaches
-    // a level only through these flip-flops' inputs.
-    logic       start_q;
-    logic       in_valid, in_valid_q;
-    logic [7:0] in_pix, in_pix_q;
+    // The level's input registers, two stages: its frame start and its pixels, from
+    // kpa_video_in (level 0) or from level k-1. The level slices lie apart on the chip, and
+    // kpa_video_in lies by the input: the routes to a level's trigger comparison and tap step
+    // (kpa_resize_dda advance, a fan-out of some 90), to its FAST unit's pixel counter and
+    // window enables, set the clock when they have logic on them, and one stage still left a
+    // 5.6 ns route from the start flip-flop to the logic of a far level's pixel counter. The
+    // first stage (start0_q, in_valid0_q, in_pix0_q) may sit by the source, the second by the
+    // loads. The frame start reaches the level two cycles late, from flip-flops of its own
+    // (v_start has some 500 loads over all levels); the level's first pixel comes later still.
+    // The enabled-level flag (lvl_on_q, beside the sequencer) reaches a level only through
+    // these flip-flops' inputs.
+    logic       start0_q, start_q;
+    logic       in_valid, in_valid0_q, in_valid_q;
+    logic [7:0] in_pix, in_pix0_q, in_pix_q;
 
     if (k == 0) begin : g_in_frame
       assign in_valid = v_pix_valid;
@@ -256,16 +259,21 @@ module kpa_detect #(
 
     always_ff @(posedge clk_i or negedge rst_ni) begin
       if (!rst_ni) begin
-        start_q    <= 1'b0;
-        in_valid_q <= 1'b0;
+        start0_q    <= 1'b0;
+        start_q     <= 1'b0;
+        in_valid0_q <= 1'b0;
+        in_valid_q  <= 1'b0;
       end else begin
-        start_q    <= v_start;
-        in_valid_q <= in_valid;
+        start0_q    <= v_start;
+        start_q     <= start0_q;
+        in_valid0_q <= in_valid;
+        in_valid_q  <= in_valid0_q;
       end
     end
 
     always_ff @(posedge clk_i) begin
-      in_pix_q <= in_pix;
+      in_pix0_q <= in_pix;
+      in_pix_q  <= in_pix0_q;
     end
 
     assign lvl_start[k] = start_q;
@@ -279,11 +287,16 @@ module kpa_detect #(
     if (k > 0) begin : g_down
       // dn_start_q is the downscaler's start, which a disabled level does not take (its sizes
       // may be anything).
-      logic dn_start_q;
+      logic dn_start0_q, dn_start_q;
 
       always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) dn_start_q <= 1'b0;
-        else dn_start_q <= v_start && lvl_on_q[k];
+        if (!rst_ni) begin
+          dn_start0_q <= 1'b0;
+          dn_start_q  <= 1'b0;
+        end else begin
+          dn_start0_q <= v_start && lvl_on_q[k];
+          dn_start_q  <= dn_start0_q;
+        end
       end
 
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
@@ -407,6 +420,17 @@ module kpa_detect #(
     else levels_ok_q <= levels_ok;
   end
 
+  // No level's scan busy, registered: the eight flags come from selects far apart on the chip,
+  // so their AND is not followed by the state logic in the same cycle. The level's busy rises
+  // the cycle after scan_pulse, which scan_wait_q covers, so scan_idle_q sees it from the second
+  // cycle of StScan on; the scan is seen done a cycle after the flags fall (asserted:
+  // a_scan_idle).
+  logic scan_idle_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) scan_idle_q <= 1'b1;
+    else scan_idle_q <= (scan_busy == '0);
+  end
+
   always_comb begin
     state_d    = state_q;
     scan_pulse = 1'b0;
@@ -417,7 +441,7 @@ module kpa_detect #(
         state_d    = StScan;
         scan_pulse = 1'b1;
       end
-      StScan:  if (!scan_wait_q && scan_busy == '0) state_d = good_q ? StSum : StIdle;
+      StScan:  if (!scan_wait_q && scan_idle_q) state_d = good_q ? StSum : StIdle;
       StSum:   if (sum_idx_q == 3'(MaxLevels - 1)) state_d = StEmit;
       StEmit:  if (em_done) state_d = StDone;
       StDone:  state_d = StIdle;
@@ -686,6 +710,12 @@ module kpa_detect #(
   a_levels_ok: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StFlush && state_d == StScan |->
           levels_ok_q == levels_ok);
+  // The registered idle is the flags' AND of the cycle before, and in StScan's second cycle
+  // every enabled level's busy flag is up (so scan_idle_q cannot end the state before its scan).
+  a_scan_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      scan_idle_q == $past(scan_busy == '0));
+  a_scan_seen: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      scan_wait_q |-> scan_busy != '0);
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
