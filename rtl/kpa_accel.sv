@@ -31,10 +31,10 @@
 // (before its start of frame, and between the abort and the closing of the input) + one for
 // each malformation kpa_detect reported (short line, long line, start of frame inside the
 // frame; at most one a frame, as it aborts). hls counts every beat whose tuser/tlast is wrong
-// and still describes the frame. A level that did not receive its programmed size (err_o[3], a guard
-// against a design fault: the taps come from the programmed sizes, so accepted sizes off ORB's
-// pyramid run as C-sim runs them) is also aborted and reported as BAD_REGS (then, unlike a
-// refusal, the frame was read and level images were written).
+// and still describes the frame. A level that did not receive its programmed size (err_o[3],
+// a guard against a design fault: the taps come from the programmed sizes, so accepted sizes
+// off ORB's pyramid run as C-sim runs them) is also aborted and reported as BAD_REGS (then,
+// unlike a refusal, the frame was read and level images were written).
 //
 // Status (valid at done): STATUS flags as hls::kFlag*, OUT_COUNT, OUT_DROPPED, STREAM_ERRORS,
 // CYCLES (cycles after the accepted start up to done), CAND_COUNT[k] (kpa_detect's candidate

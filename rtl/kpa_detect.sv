@@ -710,8 +710,9 @@ module kpa_detect #(
   a_levels_ok: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StFlush && state_d == StScan |->
           levels_ok_q == levels_ok);
-  // The registered idle is the flags' AND of the cycle before, and in StScan's second cycle
-  // every enabled level's busy flag is up (so scan_idle_q cannot end the state before its scan).
+  // The registered idle is the flags' AND of the cycle before, and in StScan's first cycle a
+  // level's busy flag is up (so scan_idle_q, read from the second, cannot end the state before
+  // the scan).
   a_scan_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)
       scan_idle_q == $past(scan_busy == '0));
   a_scan_seen: assert property (@(posedge clk_i) disable iff (!rst_ni)
