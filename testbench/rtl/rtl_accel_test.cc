@@ -129,6 +129,14 @@ void ExpectMemory(RtlBus& bus, const driver::BufferPlan& plan, const Csim& c, ui
   }
 }
 
+// A frame the registers refused: BAD_REGS alone, no records, nothing read or written.
+void ExpectRefused(RtlBus& bus, const FrameStatus& st) {
+  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
+  EXPECT_EQ(st.out_count, 0u);
+  EXPECT_EQ(bus.FrameStats().bytes_read, 0u);
+  EXPECT_EQ(bus.FrameStats().bytes_written, 0u);
+}
+
 // One frame through the registers from memory (or the video input), compared with C-sim and
 // golden.
 void RunAndCompare(const cv::Mat& grey, const Params& params, uint64_t seed, bool from_memory,
@@ -216,10 +224,7 @@ TEST(RtlAccel, RefusedRegistersReadAndWriteNothing) {
   bus.Write32(regmap::kLevelBytes, dev.Plan().level_bytes - 1);
   dev.Submit(grey);
   const FrameStatus st = dev.Wait(kTimeout);
-  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
-  EXPECT_EQ(st.out_count, 0u);
-  EXPECT_EQ(bus.FrameStats().bytes_read, 0u);
-  EXPECT_EQ(bus.FrameStats().bytes_written, 0u);
+  ExpectRefused(bus, st);
   // The next frame with the right value runs.
   bus.Write32(regmap::kLevelBytes, dev.Plan().level_bytes);
   dev.Submit(grey);
@@ -260,10 +265,7 @@ TEST(RtlAccel, LevelWidthsOffThePyramidRunAsCsimUpToTheLevelUnitsWidth) {
   bus.Write32(regmap::LevelWidth(1), uint32_t(w1 + 1));
   dev.Submit(grey);
   st = dev.Wait(kTimeout);
-  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
-  EXPECT_EQ(st.out_count, 0u);
-  EXPECT_EQ(bus.FrameStats().bytes_read, 0u);
-  EXPECT_EQ(bus.FrameStats().bytes_written, 0u);
+  ExpectRefused(bus, st);
 }
 
 // A frame wider than the synthesized MaxWidth written straight into the registers (the driver
@@ -277,10 +279,7 @@ TEST(RtlAccel, OversizeFrameInTheRegistersIsRefused) {
   bus.Write32(regmap::kLevelWidth, kMaxWidth + 1);
   dev.Submit(grey);
   FrameStatus st = dev.Wait(kTimeout);
-  EXPECT_EQ(st.flags, hls::kFlagBadRegs);
-  EXPECT_EQ(st.out_count, 0u);
-  EXPECT_EQ(bus.FrameStats().bytes_read, 0u);
-  EXPECT_EQ(bus.FrameStats().bytes_written, 0u);
+  ExpectRefused(bus, st);
   dev.Configure(grey.cols, grey.rows, Params{});
   dev.Submit(grey);
   st = dev.Wait(kTimeout);
