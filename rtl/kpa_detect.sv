@@ -286,17 +286,12 @@ module kpa_detect #(
 
     if (k > 0) begin : g_down
       // dn_start_q is the downscaler's start, which a disabled level does not take (its sizes
-      // may be anything).
-      logic dn_start0_q, dn_start_q;
+      // may be anything): the level's first input stage, gated.
+      logic dn_start_q;
 
       always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) begin
-          dn_start0_q <= 1'b0;
-          dn_start_q  <= 1'b0;
-        end else begin
-          dn_start0_q <= v_start && lvl_on_q[k];
-          dn_start_q  <= dn_start0_q;
-        end
+        if (!rst_ni) dn_start_q <= 1'b0;
+        else dn_start_q <= start0_q && lvl_on_q[k];
       end
 
       kpa_downscale #(.MaxDstWidth(LvlWidth)) u_down (
