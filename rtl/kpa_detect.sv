@@ -106,7 +106,8 @@ module kpa_detect #(
 
   state_e state_q, state_d;
   // The frame's record count is summed one level a cycle in StSum (an eight-operand adder in
-  // one cycle would set the clock).
+  // one cycle would set the clock), each level's count registered before its addition (see
+  // sum_kept_q).
   logic [2:0] sum_idx_q;
 
   logic       v_start, v_pix_valid, v_last, v_abort, v_short, v_long, v_sof, v_drop;
@@ -212,7 +213,7 @@ module kpa_detect #(
   logic [MaxLevels-1:0]          lvl_on, lvl_on_q; // level k is enabled (k < c_levels)
   logic [MaxLevels-1:0]          lvl_ready;        // the level's taps are ready (assertion)
   logic [MaxLevels-1:0]          lvl_ready_ahead;  // ... next cycle, from flip-flops
-  logic                          taps_ready, taps_ready_ahead;
+  logic                          taps_ready;
   logic [MaxLevels-1:0]          fast_complete, fast_overrun;
   logic [MaxLevels-1:0]          cand_valid;
   logic [CoordWidth-1:0]         cand_x [MaxLevels];
@@ -388,8 +389,35 @@ module kpa_detect #(
     assign lvl_on[k] = (4'(k) < c_levels);
   end
 
-  assign taps_ready       = &(lvl_ready | ~lvl_on_q);
-  assign taps_ready_ahead = &(lvl_ready_ahead | ~lvl_on_q);
+  assign taps_ready = &(lvl_ready | ~lvl_on_q);
+
+  // The levels' tap readiness for the start enable, in two register stages: each level's
+  // ready_ahead (lvl_ahead_q, which may sit by its downscaler), then their AND over the enabled
+  // levels (taps_ok_q, by the sequencer). The downscalers lie apart on the chip, and with the
+  // AND and the start enable's terms in one cycle the route from a far level's set-up phase to
+  // start_en_q set the clock. taps_ok_q in cycle t is the levels' readiness of cycle t-1 (a
+  // level's ready_ahead of t-2), which still holds in cycle t+1, when a start may come, unless
+  // cfg_q changed in cycle t-2, t-1, t or t+1: a change in t-2 makes a ready_ahead of t-2 wrong
+  // (kpa_resize_dda sees a change a cycle late), one in t-1 or t may lower a readiness or change
+  // the enabled levels by t+1, and one in t+1 comes from a load decided in t. cfg_q changes in
+  // cycle e only with cfg_stale high in cycles e-1 and e, so the start enable waits for
+  // cfg_stale to be low in cycles t-2, t-1 and t (stale_hist_q, cfg_stale). A frame on the
+  // configuration of the frame before starts as early as before; after a change, two cycles
+  // later (asserted: a_taps_at_start).
+  logic [MaxLevels-1:0] lvl_ahead_q;
+  logic                 taps_ok_q;
+  logic [1:0]           stale_hist_q;  // cfg_stale of the cycle before (bit 0) and the one before
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      lvl_ahead_q  <= '0;
+      taps_ok_q    <= 1'b0;
+      stale_hist_q <= '1;
+    end else begin
+      lvl_ahead_q  <= lvl_ready_ahead;
+      taps_ok_q    <= &(lvl_ahead_q | ~lvl_on_q);
+      stale_hist_q <= {stale_hist_q[0], cfg_stale};
+    end
+  end
 
   always_comb begin
     cand_dropped_o = '0;
@@ -478,7 +506,7 @@ module kpa_detect #(
       idle_q     <= 1'b0;
     end else begin
       start_en_q <= (state_q == StIdle) && idle_q && !v_start && !cfg_stale &&
-                    taps_ready_ahead;
+                    (stale_hist_q == '0) && taps_ok_q;
       idle_q     <= (state_q == StIdle);
     end
   end
@@ -597,7 +625,6 @@ module kpa_detect #(
       rd2_lvl_q    <= '0;
       rec_valid_q  <= 1'b0;
       rec_lvl_q    <= '0;
-      total_kept_q <= '0;
       pushed_q     <= '0;
       pushed1_q    <= 32'd1;
       sum_idx_q    <= '0;
@@ -616,10 +643,8 @@ module kpa_detect #(
         em_cnt_ok_q  <= 1'b0;
         pushed_q     <= '0;
         pushed1_q    <= 32'd1;
-        total_kept_q <= '0;
         sum_idx_q    <= '0;
       end else if (state_q == StSum) begin
-        if (lvl_on_q[sum_idx_q]) total_kept_q <= total_kept_q + 32'(sel_kept[sum_idx_q]);
         sum_idx_q <= sum_idx_q + 1'b1;
       end else if (state_q == StEmit) begin
         if (em_issue) begin
@@ -638,6 +663,25 @@ module kpa_detect #(
           pushed1_q <= pushed1_q + 1'b1;
         end
       end
+    end
+  end
+
+  // The kept count: in StSum, level sum_idx_q's count is chosen into sum_kept_q (zero for a
+  // level off), and added to total_kept_q in the next cycle, so that the eight-way multiplexer
+  // and the 32-bit carry chain are apart. The last level is added in StEmit's first cycle,
+  // before any record leaves (the first push comes three cycles after the first read; asserted:
+  // a_sum_done).
+  logic [CountWidth-1:0] sum_kept_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      sum_kept_q   <= '0;
+      total_kept_q <= '0;
+    end else if (state_q == StScan) begin
+      sum_kept_q   <= '0;
+      total_kept_q <= '0;
+    end else begin
+      sum_kept_q   <= (state_q == StSum && lvl_on_q[sum_idx_q]) ? sel_kept[sum_idx_q] : '0;
+      total_kept_q <= total_kept_q + 32'(sum_kept_q);
     end
   end
 
@@ -712,6 +756,9 @@ module kpa_detect #(
       scan_idle_q == $past(scan_busy == '0));
   a_scan_seen: assert property (@(posedge clk_i) disable iff (!rst_ni)
       scan_wait_q |-> scan_busy != '0);
+  // The sum is complete before the first record leaves.
+  a_sum_done: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      push |-> state_q == StEmit && $past(state_q) == StEmit && sum_kept_q == '0);
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
