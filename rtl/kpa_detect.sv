@@ -29,7 +29,7 @@ module kpa_detect #(
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,   // candidate memory entries per level
-  parameter int unsigned OutDepth  = 5,      // output FIFO entries
+  parameter int unsigned OutDepth  = 6,      // output FIFO entries
   localparam int unsigned CoordWidth = 11,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
   localparam int unsigned IdxWidth   = $clog2(CandDepth),
@@ -563,18 +563,22 @@ module kpa_detect #(
   logic [31:0]           total_kept_q;
   logic [31:0]           pushed_q;
   logic [31:0]           pushed1_q;     // pushed_q + 1
-  logic                  push, push_ready;
-  logic [63:0]           push_data;
+  logic                  pass;          // rec_q passes its level's cut-off
+  logic                  push_q;        // it passed: push_data_q enters the FIFO
+  logic                  drop_q;        // the record of rec_q a cycle before failed it
+  logic                  push_ready;
+  logic [63:0]           push_data_q;
   logic                  fifo_max_en;
   logic [UsageWidth-1:0] fifo_max_q;
 
-  // Three records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
-  // rec_valid_q): each level's memory has its output register (kpa_select's OutReg, read
-  // latency 2) before the level multiplexer, so no block-RAM output travels to the FIFO in one
-  // cycle. With the sink always ready the FIFO holds one record, so OutDepth 5 keeps a read
-  // every cycle. The credit is one counter, em_free_q = OutDepth - FIFO usage - records in
-  // flight: a read takes a place, a record leaving the FIFO or dropped by the cut-off gives it
-  // back.
+  // Four records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
+  // rec_valid_q, and push_q or drop_q): each level's memory has its output register
+  // (kpa_select's OutReg, read latency 2) before the level multiplexer, so no block-RAM output
+  // travels to the FIFO in one cycle, and the cut-off test is registered (push_q, drop_q)
+  // before the FIFO's write and the credit, which are far from it on the chip. With the sink
+  // always ready the FIFO holds one record, so OutDepth 6 keeps a read every cycle. The credit
+  // is one counter, em_free_q = OutDepth - FIFO usage - records in flight: a read takes a
+  // place, a record leaving the FIFO or dropped by the cut-off gives it back.
   //
   // The read decision starts at flip-flops: em_more_q is em_cnt_ok_q && em_idx_q < em_cnt_q,
   // computed a cycle ahead (from em_idx_q + 1 on a read, from sel_count != 0 in the cycle
@@ -587,7 +591,7 @@ module kpa_detect #(
   logic [UsageWidth-1:0] em_free_q;
   logic                  em_pop, em_drop;  // a record leaves the FIFO; one fails the cut-off
   assign em_pop    = m_axis_tvalid_o && m_axis_tready_i;
-  assign em_drop   = rec_valid_q && !push;
+  assign em_drop   = drop_q;
   assign em_issue  = (state_q == StEmit) && !em_end_q && em_more_q && (em_free_q != '0);
   assign em_switch = (state_q == StEmit) && !em_end_q && em_cnt_ok_q && !em_more_q;
 
@@ -658,7 +662,7 @@ module kpa_detect #(
             em_cnt_ok_q <= 1'b0;
           end
         end
-        if (push) begin
+        if (push_q) begin
           pushed_q  <= pushed_q + 1'b1;
           pushed1_q <= pushed1_q + 1'b1;
         end
@@ -669,7 +673,7 @@ module kpa_detect #(
   // The kept count: in StSum, level sum_idx_q's count is chosen into sum_kept_q (zero for a
   // level off), and added to total_kept_q in the next cycle, so that the eight-way multiplexer
   // and the 32-bit carry chain are apart. The last level is added in StEmit's first cycle,
-  // before any record leaves (the first push comes three cycles after the first read; asserted:
+  // before any record leaves (the first push comes four cycles after the first read; asserted:
   // a_sum_done).
   logic [CountWidth-1:0] sum_kept_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -692,19 +696,32 @@ module kpa_detect #(
     rec_none_q   <= sel_keep_none[rd2_lvl_q];
   end
 
-  assign push      = rec_valid_q && !rec_none_q && (rec_q[2*CoordWidth +: 8] >= rec_cutoff_q);
-  assign push_data = {16'd0, rec_q[2*CoordWidth +: 8], 5'd0, rec_lvl_q,
-                      5'd0, rec_q[CoordWidth +: CoordWidth],
-                      5'd0, rec_q[0 +: CoordWidth]};
-  assign em_done   = em_end_q && !rd_valid_q && !rd2_valid_q && !rec_valid_q &&
-                     (fifo_usage == '0);
+  assign pass    = rec_valid_q && !rec_none_q && (rec_q[2*CoordWidth +: 8] >= rec_cutoff_q);
+  assign em_done = em_end_q && !rd_valid_q && !rd2_valid_q && !rec_valid_q && !push_q &&
+                   !drop_q && (fifo_usage == '0);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      push_q <= 1'b0;
+      drop_q <= 1'b0;
+    end else begin
+      push_q <= pass;
+      drop_q <= rec_valid_q && !pass;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    push_data_q <= {16'd0, rec_q[2*CoordWidth +: 8], 5'd0, rec_lvl_q,
+                    5'd0, rec_q[CoordWidth +: CoordWidth],
+                    5'd0, rec_q[0 +: CoordWidth]};
+  end
 
   kpa_fifo #(.Width(65), .Depth(OutDepth), .CreditOnly(1'b1)) u_out_fifo (
     .clk_i,
     .rst_ni,
-    .in_valid_i (push),
+    .in_valid_i (push_q),
     .in_ready_o (push_ready),
-    .in_data_i  ({pushed1_q == total_kept_q, push_data}),
+    .in_data_i  ({pushed1_q == total_kept_q, push_data_q}),
     .out_valid_o(m_axis_tvalid_o),
     .out_ready_i(m_axis_tready_i),
     .out_data_o ({m_axis_tlast_o, m_axis_tdata_o}),
@@ -725,10 +742,10 @@ module kpa_detect #(
 
 `ifndef SYNTHESIS
   // Credit keeps the emitter from ever offering a record to a full FIFO.
-  a_no_push_full: assert property (@(posedge clk_i) disable iff (!rst_ni) push |-> push_ready);
+  a_no_push_full: assert property (@(posedge clk_i) disable iff (!rst_ni) push_q |-> push_ready);
   a_em_credit: assert property (@(posedge clk_i) disable iff (!rst_ni)
       32'(em_free_q) + 32'(fifo_usage) + 32'(rd_valid_q) + 32'(rd2_valid_q) +
-          32'(rec_valid_q) == 32'(OutDepth));
+          32'(rec_valid_q) + 32'(push_q) + 32'(drop_q) == 32'(OutDepth));
   // The registered read decision equals the comparison it stands for, a read is only issued
   // to a reading memory, and only inside the stored candidates.
   a_em_more: assert property (@(posedge clk_i) disable iff (!rst_ni)
@@ -758,7 +775,7 @@ module kpa_detect #(
       scan_wait_q |-> scan_busy != '0);
   // The sum is complete before the first record leaves.
   a_sum_done: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      push |-> state_q == StEmit && $past(state_q) == StEmit && sum_kept_q == '0);
+      push_q |-> state_q == StEmit && $past(state_q) == StEmit && sum_kept_q == '0);
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
