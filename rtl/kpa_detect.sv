@@ -454,16 +454,17 @@ module kpa_detect #(
     else scan_idle_q <= (scan_busy == '0);
   end
 
+  // The scan request of the eight selects is the flush's end flip-flop itself, which is high
+  // only in StFlush's last cycle (asserted: a_flush_end), so no state logic lies between it and
+  // the selects far apart on the chip.
+  assign scan_pulse = flush_end_q;
+
   always_comb begin
     state_d    = state_q;
-    scan_pulse = 1'b0;
     unique case (state_q)
       StIdle:  if (v_start) state_d = StRun;
       StRun:   if (v_last || v_abort) state_d = StFlush;
-      StFlush: if (flush_end_q) begin
-        state_d    = StScan;
-        scan_pulse = 1'b1;
-      end
+      StFlush: if (flush_end_q) state_d = StScan;
       StScan:  if (!scan_wait_q && scan_idle_q) state_d = good_q ? StSum : StIdle;
       StSum:   if (sum_idx_q == 3'(MaxLevels - 1)) state_d = StEmit;
       StEmit:  if (em_done) state_d = StDone;

@@ -109,7 +109,13 @@ module kpa_fast_score #(
   logic [7:0] score11;
   logic       corner11;
   assign score11  = 8'(m10_q - diff_t'(1));
-  assign corner11 = (m10_q > diff_t'({2'b00, threshold_i})) && mask_q[Latency-2];
+  assign corner11 = (m10_q > diff_t'({2'b00, threshold_q})) && mask_q[Latency-2];
+
+  // The threshold, registered in the unit: threshold_i is one register for all levels, and its
+  // route across the chip drew the comparison away from m10_q (asserted equal wherever read:
+  // the threshold changes only between frames).
+  logic [7:0] threshold_q;
+  always_ff @(posedge clk_i) threshold_q <= threshold_i;
 
   logic [7:0] score_q;
   always_ff @(posedge clk_i) begin
@@ -124,6 +130,8 @@ module kpa_fast_score #(
   // A corner's score is at least the threshold and below 255 (|e| <= 255).
   a_score_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
       out_valid_o && out_score_o != 0 |-> out_score_o >= threshold_i && out_score_o < 8'd255);
+  a_threshold: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      valid_q[Latency-2] |-> threshold_q == threshold_i);
 `endif
 
 endmodule
