@@ -106,16 +106,17 @@ module kpa_fast_score #(
   // ------------------------------------------------------------------------------------------
   // Stage 11: corner test (m - 1 >= threshold, i.e. m > threshold) and margin mask.
   // ------------------------------------------------------------------------------------------
+  // The threshold, registered in the unit: threshold_i is one register for all levels, so the
+  // comparison with it ends a route from across the chip (in one placement the comparison sat
+  // 3 ns of route away from m10_q); the copy ends that route at a flip-flop. Asserted equal
+  // wherever read: the threshold changes only between frames.
+  logic [7:0] threshold_q;
+  always_ff @(posedge clk_i) threshold_q <= threshold_i;
+
   logic [7:0] score11;
   logic       corner11;
   assign score11  = 8'(m10_q - diff_t'(1));
   assign corner11 = (m10_q > diff_t'({2'b00, threshold_q})) && mask_q[Latency-2];
-
-  // The threshold, registered in the unit: threshold_i is one register for all levels, and its
-  // route across the chip drew the comparison away from m10_q (asserted equal wherever read:
-  // the threshold changes only between frames).
-  logic [7:0] threshold_q;
-  always_ff @(posedge clk_i) threshold_q <= threshold_i;
 
   logic [7:0] score_q;
   always_ff @(posedge clk_i) begin
