@@ -78,7 +78,7 @@ module kpa_detect #(
 );
 
   // Longer than the pixel path: video_in (2) + level 0's input registers (2) + 7 times (input
-  // registers (2) + downscaler (10)) + kpa_fast (18) = 106.
+  // registers (2) + downscaler (10)) + kpa_fast (19) + kpa_select's input register (1) = 108.
   localparam int unsigned FlushCycles = 109;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
@@ -228,6 +228,7 @@ module kpa_detect #(
   logic [CountWidth-1:0]         sel_kept [MaxLevels];
   logic [MaxLevels-1:0]          sel_rd_en;
   logic [CountWidth-1:0]         em_idx_q;  // may reach CandDepth when a memory is full
+  logic [CountWidth-1:0]         em_idx_p1_q;  // em_idx_q + 1 (asserted: a_em_idx_p1)
   logic [RecWidth-1:0]           sel_rd_data [MaxLevels];
 
   assign frame_start_o = v_start;
@@ -582,12 +583,13 @@ module kpa_detect #(
   // place, a record leaving the FIFO or dropped by the cut-off gives it back.
   //
   // The read decision starts at flip-flops: em_more_q is em_cnt_ok_q && em_idx_q < em_cnt_q,
-  // computed a cycle ahead (from em_idx_q + 1 on a read, from sel_count != 0 in the cycle
-  // after a level change, when the index is 0). The memories are far apart on the chip, so
-  // their read enables are flip-flops too: em_rd_on_q[k] holds level k's memory reading on
-  // every cycle while the emitter is on level k (from StSum for level 0), and a read only
-  // takes the output of the cycles it issued. The other reads are of no effect (the address
-  // wraps: CandDepth is a power of two); em_issue implies em_rd_on_q[em_lvl_q] (asserted).
+  // computed a cycle ahead (on a read from em_idx_p1_q, em_idx_q + 1 kept beside it; from
+  // sel_count != 0 in the cycle after a level change, when the index is 0). The memories are
+  // far apart on the chip, so their read enables are flip-flops too: em_rd_on_q[k] holds
+  // level k's memory reading on every cycle while the emitter is on level k (from StSum for
+  // level 0), and a read only takes the output of the cycles it issued. The other reads are
+  // of no effect (the address wraps: CandDepth is a power of two); em_issue implies
+  // em_rd_on_q[em_lvl_q] (asserted).
   assign em_lvl_count = sel_count[em_lvl_q];
   logic [UsageWidth-1:0] em_free_q;
   logic                  em_pop, em_drop;  // a record leaves the FIFO; one fails the cut-off
@@ -609,7 +611,7 @@ module kpa_detect #(
     end else begin
       if (state_q == StScan || em_switch) em_more_q <= 1'b0;
       else if (!em_cnt_ok_q) em_more_q <= (em_lvl_count != '0);
-      else if (em_issue) em_more_q <= (CountWidth'(em_idx_q + 1'b1) < em_cnt_q);
+      else if (em_issue) em_more_q <= (em_idx_p1_q < em_cnt_q);
       for (int k = 0; k < MaxLevels; k++) begin
         em_rd_on_q[k] <= (state_q == StSum || state_q == StEmit) && !em_end_q &&
                          (em_lvl_q == 3'(k));
@@ -622,6 +624,7 @@ module kpa_detect #(
     if (!rst_ni) begin
       em_lvl_q     <= '0;
       em_idx_q     <= '0;
+      em_idx_p1_q  <= CountWidth'(1);
       em_end_q     <= 1'b0;
       em_cnt_ok_q  <= 1'b0;
       rd_valid_q   <= 1'b0;
@@ -644,6 +647,7 @@ module kpa_detect #(
       if (state_q == StScan) begin
         em_lvl_q     <= '0;
         em_idx_q     <= '0;
+        em_idx_p1_q  <= CountWidth'(1);
         em_end_q     <= 1'b0;
         em_cnt_ok_q  <= 1'b0;
         pushed_q     <= '0;
@@ -653,9 +657,11 @@ module kpa_detect #(
         sum_idx_q <= sum_idx_q + 1'b1;
       end else if (state_q == StEmit) begin
         if (em_issue) begin
-          em_idx_q <= em_idx_q + 1'b1;
+          em_idx_q    <= em_idx_q + 1'b1;
+          em_idx_p1_q <= em_idx_p1_q + 1'b1;
         end else if (em_switch) begin
-          em_idx_q <= '0;
+          em_idx_q    <= '0;
+          em_idx_p1_q <= CountWidth'(1);
           if ({1'b0, em_lvl_q} == c_levels - 1'b1) begin
             em_end_q <= 1'b1;
           end else begin
@@ -752,6 +758,8 @@ module kpa_detect #(
   a_em_more: assert property (@(posedge clk_i) disable iff (!rst_ni)
       (state_q == StSum || state_q == StEmit) && !em_end_q |->
           em_more_q == (em_cnt_ok_q && em_idx_q < em_cnt_q));
+  a_em_idx_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      em_idx_p1_q == em_idx_q + 1'b1);
   a_em_rd_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
       em_issue |-> em_rd_on_q[em_lvl_q]);
   a_em_rd_range: assert property (@(posedge clk_i) disable iff (!rst_ni)

@@ -14,7 +14,7 @@
 // time for widths of 3 or more (narrower levels have no FAST score and no candidate).
 //
 // Candidates leave in raster order, at most one every two cycles (two horizontal neighbours
-// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 18 cycles.
+// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 19 cycles.
 // The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
 // flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
 // width_i and height_i are held from start_i to the end of the level (kpa_raster_pos takes
@@ -243,18 +243,32 @@ module kpa_fast #(
   // ------------------------------------------------------------------------------------------
   // Non-maximum suppression and border drop. The centre is pixel (x-4, y-4).
   // ------------------------------------------------------------------------------------------
-  logic [7:0] centre;
-  logic       is_max;
-  logic       in_border;
+  // The eight strict-maximum comparisons are registered (gt_q) before their AND, with the
+  // window's valid, centre and position beside them (nms_*_q), so that the window and the
+  // candidate's valid are a comparison and an AND of flip-flops apart.
+  logic [7:0]            centre;
+  logic [7:0]            gt_q;        // centre > neighbour k, of the window a cycle before
+  logic                  nms_valid_q;
+  logic [7:0]            nms_centre_q;
+  logic [CoordWidth-1:0] nms_x_q, nms_y_q;
+  logic                  nms_border_q;
+  logic                  in_border;
   assign centre = nw_q[1][1];
 
-  always_comb begin
-    is_max = 1'b1;
-    for (int c = 0; c < 3; c++) begin
-      for (int r = 0; r < 3; r++) begin
-        if (!(c == 1 && r == 1) && !(centre > nw_q[c][r])) is_max = 1'b0;
-      end
+  always_ff @(posedge clk_i) begin
+    for (int k = 0; k < 8; k++) begin
+      // Neighbour k of the eight, the centre (1, 1) left out.
+      gt_q[k] <= centre > nw_q[(k < 4 ? k : k + 1) / 3][(k < 4 ? k : k + 1) % 3];
     end
+    nms_centre_q <= centre;
+    nms_x_q      <= n_x_q - CoordWidth'(NmsDelay);
+    nms_y_q      <= n_y_q - CoordWidth'(NmsDelay);
+    nms_border_q <= in_border;
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) nms_valid_q <= 1'b0;
+    else nms_valid_q <= n_valid_q;
   end
 
   // 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32. Levels of 62 pixels or less keep nothing.
@@ -281,13 +295,13 @@ module kpa_fast #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) cand_valid_q <= 1'b0;
-    else cand_valid_q <= n_valid_q && is_max && in_border;
+    else cand_valid_q <= nms_valid_q && (&gt_q) && nms_border_q;
   end
 
   always_ff @(posedge clk_i) begin
-    cand_x_q     <= n_x_q - CoordWidth'(NmsDelay);
-    cand_y_q     <= n_y_q - CoordWidth'(NmsDelay);
-    cand_score_q <= centre;
+    cand_x_q     <= nms_x_q;
+    cand_y_q     <= nms_y_q;
+    cand_score_q <= nms_centre_q;
   end
 
   assign cand_valid_o = cand_valid_q;

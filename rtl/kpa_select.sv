@@ -1,7 +1,8 @@
 // kpa_select: candidate memory, score histogram and the tie-inclusive cut-off of one level.
 //
 // During the frame every candidate (x, y, score) is appended to the candidate memory in raster
-// order and counted in a 256-bin score histogram (the candidate registered, then a
+// order and counted in a 256-bin score histogram (the candidate registered as it arrives and
+// again as it is stored, then a
 // read-modify-write over four cycles: read, the block RAM's two read stages, its own output
 // register the second, then register the count and write it incremented; candidates are at
 // least two cycles apart). A candidate whose read comes before the previous candidate's write
@@ -49,8 +50,18 @@ module kpa_select #(
 );
 
   // ------------------------------------------------------------------------------------------
-  // Candidate memory.
+  // Candidate memory. The candidate is registered as it arrives (cand_valid_q, cand_rec_q):
+  // the FAST unit is placed by its line buffers, the select by its memories, and the route
+  // between them is then the whole of a path.
   // ------------------------------------------------------------------------------------------
+  logic                  cand_valid_q;
+  logic [RecWidth-1:0]   cand_rec_q;   // {score, y, x}
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) cand_valid_q <= 1'b0;
+    else cand_valid_q <= cand_valid_i;
+  end
+  always_ff @(posedge clk_i) cand_rec_q <= {cand_score_i, cand_y_i, cand_x_i};
+
   logic [CountWidth-1:0] count_q;
   logic                  overflow_q;
   logic [31:0]           dropped_q;
@@ -64,7 +75,7 @@ module kpa_select #(
   // each from registers (count_p1_q is count_q + 1, kept beside it), and the store only
   // selects one of them, so that no carry chain lies between a candidate and room_q or the
   // memories' enables.
-  assign store     = cand_valid_i && room_q;
+  assign store     = cand_valid_q && room_q;
   assign room_same = count_q < capacity_i;
   assign room_next = count_p1_q < {1'b0, capacity_i};
 
@@ -85,7 +96,7 @@ module kpa_select #(
       count_p1_q <= (CountWidth + 1)'(1);
       overflow_q <= 1'b0;
       dropped_q  <= '0;
-    end else if (cand_valid_i) begin
+    end else if (cand_valid_q) begin
       if (store) begin
         count_q    <= count_q + 1'b1;
         count_p1_q <= count_p1_q + 1'b1;
@@ -105,7 +116,7 @@ module kpa_select #(
     .clk_i,
     .we_i   (store),
     .waddr_i(count_q[IdxWidth-1:0]),
-    .wdata_i({cand_score_i, cand_y_i, cand_x_i}),
+    .wdata_i(cand_rec_q),
     .re_i   (rd_en_i),
     .raddr_i(rd_idx_i),
     .rdata_o(rd_data_o)
@@ -253,7 +264,7 @@ module kpa_select #(
   end
 
   always_ff @(posedge clk_i) begin
-    bin0_q     <= cand_score_i;
+    bin0_q     <= cand_rec_q[2*CoordWidth +: 8];
     bin1_q     <= bin0_q;
     bin2_q     <= bin1_q;
     bin3_q     <= bin2_q;
@@ -288,7 +299,7 @@ module kpa_select #(
 `ifndef SYNTHESIS
   // No candidate while the histogram is being scanned (the frame has ended).
   a_no_cand_in_scan: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      scan_busy_o |-> !cand_valid_i);
+      scan_busy_o |-> !cand_valid_i && !cand_valid_q);
   // Candidates are at least two cycles apart, so a read misses at most one write, the previous
   // candidate's (the forwarding above covers exactly that one).
   a_spacing: assert property (@(posedge clk_i) disable iff (!rst_ni)
@@ -299,7 +310,7 @@ module kpa_select #(
   a_no_inc_in_scan: assert property (@(posedge clk_i) disable iff (!rst_ni)
       !(inc0_q && scan_q));
   a_room: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      cand_valid_i |-> room_q == (count_q < capacity_i));
+      cand_valid_q |-> room_q == (count_q < capacity_i));
   a_count_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_p1_q == {1'b0, count_q} + 1'b1);
   // The two forwarding cases never meet.
