@@ -15,8 +15,9 @@
 // Set-up: a change of src_i or dst_i (and reset) is seen a cycle later, from a flip-flop
 // (changed_q: the comparison of the inputs with the sizes held is a path of its own, apart
 // from the set-up registers it enables). Then a restoring divider computes 128 S = Q D + R in
-// 18 cycles, and the tap pipeline's state at index 0 is computed in three more; ready_o is low
-// from the cycle after the change until then (23 cycles). restart_i loads index 0, advance_i
+// 18 cycles, the step's carry and remainder are registered in one more, and the tap
+// pipeline's state at index 0 is computed in three more; ready_o is low from the cycle after
+// the change until then (24 cycles). restart_i loads index 0, advance_i
 // moves to the next index; both take one cycle, so a tap can be used every cycle.
 // ready_ahead_o is ready_o of the next cycle, from flip-flops only, for a user that decides a
 // cycle ahead. Neither sees a change in the cycle it is made: that user must track changes
@@ -71,6 +72,7 @@ module kpa_resize_dda #(
   logic [NumWidth-1:0]   div_num_q;   // numerator bits still to shift in (MSB first)
   logic [CoordWidth:0]   div_rem_q;
   logic [NumWidth-1:0]   div_quo_q;
+  logic                  pre_ok_q;    // carry_q and rho_step_q below match src_q/dst_q
   logic                  const_ok_q;  // constants below match src_q/dst_q
   logic                  changed_q;   // the last cycle's inputs differed from src_q/dst_q
 
@@ -153,6 +155,7 @@ module kpa_resize_dda #(
       div_num_q  <= '0;
       div_rem_q  <= '0;
       div_quo_q  <= '0;
+      pre_ok_q   <= 1'b0;
       const_ok_q <= 1'b0;
     end else if (changed_q) begin
       src_q      <= src_i;
@@ -162,6 +165,7 @@ module kpa_resize_dda #(
       div_num_q  <= {src_i, 7'd0};
       div_rem_q  <= '0;
       div_quo_q  <= '0;
+      pre_ok_q   <= 1'b0;
       const_ok_q <= 1'b0;
     end else if (div_busy_q) begin
       div_num_q <= div_num_q << 1;
@@ -174,6 +178,8 @@ module kpa_resize_dda #(
       end
       div_cnt_q <= div_cnt_q - 1'b1;
       if (div_cnt_q == 5'd1) div_busy_q <= 1'b0;
+    end else if (!pre_ok_q) begin
+      pre_ok_q <= 1'b1;
     end else if (!const_ok_q) begin
       const_ok_q <= 1'b1;
     end
@@ -181,13 +187,22 @@ module kpa_resize_dda #(
 
   // Q = div_quo_q (128 <= Q < 256 for D <= S < 2D), R = div_rem_q. 256 S = 2Q D + 2R, so
   // stepI = 2Q + (2R >= D), stepR = 2R mod D; index 0: a = S - D, P = Q - 128 + R / D.
+  // The carry and stepR are registered (carry_q, rho_step_q) in the cycle after the division,
+  // so that the constants below are one carry chain from registers, not two in series.
   logic [CoordWidth+1:0] two_r;
-  logic                  carry;
+  logic                  carry, carry_q;
   assign two_r = {div_rem_q, 1'b0};
   assign carry = (two_r >= {2'b00, dst_q});
 
-  logic [CoordWidth:0] rho_step;
+  logic [CoordWidth:0] rho_step, rho_step_q;
   assign rho_step = carry ? (CoordWidth + 1)'(two_r - {2'b00, dst_q}) : two_r[CoordWidth:0];
+
+  always_ff @(posedge clk_i) begin
+    if (!div_busy_q && !pre_ok_q && !changed_q) begin
+      carry_q    <= carry;
+      rho_step_q <= rho_step;
+    end
+  end
 
   // Constants of the tap pipeline: steps, S-1, S-2 (s_lt2: S < 2, no S-2).
   logic [9:0]            step_pos1_q;
@@ -197,11 +212,11 @@ module kpa_resize_dda #(
   logic                  s_lt2_q;
 
   always_ff @(posedge clk_i) begin
-    if (!div_busy_q && !const_ok_q && !changed_q) begin
-      step_pos_q     <= {div_quo_q[8:0], carry};
-      step_pos1_q    <= {div_quo_q[8:0], carry} + 10'd1;
-      step_rho_q     <= rho_step;
-      step_rhod_q    <= {1'b0, rho_step} - {2'b00, dst_q};
+    if (pre_ok_q && !const_ok_q && !changed_q) begin
+      step_pos_q     <= {div_quo_q[8:0], carry_q};
+      step_pos1_q    <= {div_quo_q[8:0], carry_q} + 10'd1;
+      step_rho_q     <= rho_step_q;
+      step_rhod_q    <= {1'b0, rho_step_q} - {2'b00, dst_q};
       s_m1_q         <= src_q - 1'b1;
       s_m1_w_q       <= {1'b0, src_q} - 1'b1;
       s_m2_w_q       <= {1'b0, src_q} - (CoordWidth + 1)'(2);
@@ -227,7 +242,7 @@ module kpa_resize_dda #(
   end
 
   always_ff @(posedge clk_i) begin
-    if (!div_busy_q && !const_ok_q && !changed_q) begin
+    if (pre_ok_q && !const_ok_q && !changed_q) begin
       init_next_q.pos <= PosWidth'(div_quo_q) - PosWidth'(128);
       init_next_q.rho <= div_rem_q;
     end else if (const_ok_q && init_ph_q != 2'd3) begin
@@ -289,6 +304,9 @@ module kpa_resize_dda #(
   a_quotient: assert property (@(posedge clk_i) disable iff (!rst_ni)
       ready_o && (restart_i || advance_i) |->
           div_quo_q >= NumWidth'(128) && div_quo_q < NumWidth'(256));
+  // The registered step carry and remainder are those of the division held.
+  a_pre: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      pre_ok_q |-> carry_q == carry && rho_step_q == rho_step);
   // Taps are used only once the set-up is done.
   a_used_ready: assert property (@(posedge clk_i) disable iff (!rst_ni)
       advance_i |-> ready_o);

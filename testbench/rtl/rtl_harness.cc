@@ -110,7 +110,7 @@ void RtlDetect::Tick() {
 
 void RtlDetect::Configure(const Config& config) {
   SetPorts(config);
-  // Let the pyramid taps settle for the new sizes (24 cycles).
+  // Let the pyramid taps settle for the new sizes (25 cycles).
   for (int i = 0; i < 32; ++i) Tick();
 }
 
