@@ -128,7 +128,9 @@ module kpa_select #(
   // before anything else uses it.
   // A stored candidate is registered first (inc0_q, bin0_q), so that its read's enable and
   // address start at flip-flops. A candidate read in cycle c0 has inc1_q in c1, inc2_q in c2
-  // (its read data out: forward or take it into hist_q) and inc3_q in c3 (write hist_q + 1).
+  // (its read data out: forward or take it into hist_q, and the count + 1 into hist_p1_q) and
+  // inc3_q in c3 (write hist_p1_q, so that the RAM's write data comes from a register through
+  // one LUT).
   // The only write that its read can miss is the previous candidate's, two or three cycles
   // before it (candidates at least two cycles apart): written in c1 (wr_q in c2, two cycles
   // apart) or in c0 (three apart; a read of that bin is then not made, and col2_q in c2 says
@@ -144,7 +146,9 @@ module kpa_select #(
   logic                  acc_q;           // the bin in hist_q is being accumulated and cleared
   logic [7:0]            acc1_bin_q, acc2_bin_q, acc_bin_q;
   logic [CountWidth-1:0] hist_rdata;
-  logic [CountWidth-1:0] hist_q;          // the count, read or forwarded
+  logic [CountWidth-1:0] hist_fwd;        // the count, read or forwarded ...
+  logic [CountWidth-1:0] hist_q;          // ... registered ...
+  logic [CountWidth-1:0] hist_p1_q;       // ... and plus one (asserted: a_hist_p1)
   logic                  wr_q;            // an increment was written last cycle ...
   logic [7:0]            wr_bin_q;        // ... to this bin ...
   logic [CountWidth-1:0] wr_val_q;        // ... with this count
@@ -162,7 +166,7 @@ module kpa_select #(
     hist_raddr = bin0_q;
     hist_we    = 1'b0;
     hist_waddr = bin3_q;
-    hist_wdata = hist_q + 1'b1;
+    hist_wdata = hist_p1_q;
     if (scan_q) begin
       hist_re    = 1'b1;
       hist_raddr = scan_bin_q;
@@ -188,10 +192,15 @@ module kpa_select #(
     .rdata_o(hist_rdata)
   );
 
+  always_comb begin
+    if (inc2_q && col2_q) hist_fwd = wr2_val_q;
+    else if (inc2_q && wr_q && bin2_q == wr_bin_q) hist_fwd = wr_val_q;
+    else hist_fwd = hist_rdata;
+  end
+
   always_ff @(posedge clk_i) begin
-    if (inc2_q && col2_q) hist_q <= wr2_val_q;
-    else if (inc2_q && wr_q && bin2_q == wr_bin_q) hist_q <= wr_val_q;
-    else hist_q <= hist_rdata;
+    hist_q    <= hist_fwd;
+    hist_p1_q <= hist_fwd + 1'b1;
   end
 
   // Cut-off search: sum of the bins at and above the one being accumulated. need_m1_q is
@@ -314,6 +323,8 @@ module kpa_select #(
   a_count_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_p1_q == {1'b0, count_q} + 1'b1);
   // The two forwarding cases never meet.
+  a_hist_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      hist_p1_q == hist_q + 1'b1);
   a_one_forward: assert property (@(posedge clk_i) disable iff (!rst_ni)
       inc2_q && col2_q |-> !wr_q);
   a_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
