@@ -17,8 +17,8 @@
 // from the set-up registers it enables). Then a restoring divider computes 128 S = Q D + R in
 // 18 cycles, the step's carry and remainder are registered in one more, and the tap
 // pipeline's state at index 0 is computed in three more; ready_o is low from the cycle after
-// the change until then (24 cycles). restart_i loads index 0, advance_i
-// moves to the next index; both take one cycle, so a tap can be used every cycle.
+// the change until then (24 cycles). restart_i loads index 0, advance_i moves to the next
+// index; both take one cycle, so a tap can be used every cycle.
 // ready_ahead_o is ready_o of the next cycle, from flip-flops only, for a user that decides a
 // cycle ahead. Neither sees a change in the cycle it is made: that user must track changes
 // itself for two cycles.

@@ -2,10 +2,9 @@
 //
 // During the frame every candidate (x, y, score) is appended to the candidate memory in raster
 // order and counted in a 256-bin score histogram (the candidate registered as it arrives and
-// again as it is stored, then a
-// read-modify-write over four cycles: read, the block RAM's two read stages, its own output
-// register the second, then register the count and write it incremented; candidates are at
-// least two cycles apart). A candidate whose read comes before the previous candidate's write
+// again as it is stored, then a read-modify-write over four cycles: read, the block RAM's two
+// read stages, its own output register the second, then register the count and write it
+// incremented; candidates are at least two cycles apart). A candidate whose read comes before the previous candidate's write
 // has reached the memory, and is of the same bin, takes that write's count instead; when that
 // write is in the cycle of the read, the read is not made (the block RAM leaves a read of the
 // address being written undefined). A candidate that finds the memory full (capacity_i
