@@ -4,12 +4,13 @@
 // order and counted in a 256-bin score histogram (the candidate registered as it arrives and
 // again as it is stored, then a read-modify-write over four cycles: read, the block RAM's two
 // read stages, its own output register the second, then register the count and write it
-// incremented; candidates are at least two cycles apart). A candidate whose read comes before the previous candidate's write
-// has reached the memory, and is of the same bin, takes that write's count instead; when that
-// write is in the cycle of the read, the read is not made (the block RAM leaves a read of the
-// address being written undefined). A candidate that finds the memory full (capacity_i
-// entries) is dropped, counted in dropped_o and flagged in overflow_o; it does not enter the
-// histogram, so the kept set is the tie-inclusive best of what was stored.
+// incremented; candidates are at least two cycles apart). A candidate whose read comes before
+// the previous candidate's write has reached the memory, and is of the same bin, takes that
+// write's count instead; when that write is in the cycle of the read, the read is not made
+// (the block RAM leaves a read of the address being written undefined). A candidate that
+// finds the memory full (capacity_i entries) is dropped, counted in dropped_o and flagged in
+// overflow_o; it does not enter the histogram, so the kept set is the tie-inclusive best of
+// what was stored.
 //
 // scan_i starts a 260-cycle pass over the histogram from bin 255 down, which clears every bin
 // and finds cutoff_o = the largest s with count(score >= s) >= features_i (0 = keep all when
@@ -321,9 +322,9 @@ module kpa_select #(
       cand_valid_q |-> room_q == (count_q < capacity_i));
   a_count_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_p1_q == {1'b0, count_q} + 1'b1);
-  // The two forwarding cases never meet.
   a_hist_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       hist_p1_q == hist_q + 1'b1);
+  // The two forwarding cases never meet.
   a_one_forward: assert property (@(posedge clk_i) disable iff (!rst_ni)
       inc2_q && col2_q |-> !wr_q);
   a_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
