@@ -272,20 +272,25 @@ module kpa_fast #(
   end
 
   // 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32. Levels of 62 pixels or less keep nothing.
-  // in_border is a flip-flop set with n_x_q and n_y_q (from v_x_q and v_y_q), against the
-  // limits W-28 and H-28 held in registers (negative, bit CoordWidth set, for sizes below 28),
-  // so that one comparison a bound lies between flip-flops.
+  // in_border is a flip-flop set with n_x_q and n_y_q. The two bounds of each axis are tested
+  // a stage before, on u_x_q and u_y_q (border_x_q, border_y_q, set with v_x_q and v_y_q), so
+  // that the position register that addresses the score line buffer (v_x_q, placed by that
+  // RAM) drives no comparison. The limits W-28 and H-28 are held in registers (negative, bit
+  // CoordWidth set, for sizes below 28), so that one comparison a bound lies between
+  // flip-flops.
   localparam int unsigned HiMargin = EdgeThreshold + 1 - NmsDelay;
   logic [CoordWidth:0] x_lim_q, y_lim_q;
+  logic                border_x_q, border_y_q;
   logic                border_q;
 
   always_ff @(posedge clk_i) begin
-    x_lim_q  <= {1'b0, width_i} - (CoordWidth + 1)'(HiMargin);
-    y_lim_q  <= {1'b0, height_i} - (CoordWidth + 1)'(HiMargin);
-    border_q <= (v_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !x_lim_q[CoordWidth] &&
-                ({1'b0, v_x_q} <= x_lim_q) &&
-                (v_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !y_lim_q[CoordWidth] &&
-                ({1'b0, v_y_q} <= y_lim_q);
+    x_lim_q    <= {1'b0, width_i} - (CoordWidth + 1)'(HiMargin);
+    y_lim_q    <= {1'b0, height_i} - (CoordWidth + 1)'(HiMargin);
+    border_x_q <= (u_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !x_lim_q[CoordWidth] &&
+                  ({1'b0, u_x_q} <= x_lim_q);
+    border_y_q <= (u_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !y_lim_q[CoordWidth] &&
+                  ({1'b0, u_y_q} <= y_lim_q);
+    border_q   <= border_x_q && border_y_q;
   end
   assign in_border = border_q;
 
