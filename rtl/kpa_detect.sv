@@ -107,7 +107,7 @@ module kpa_detect #(
   state_e state_q, state_d;
   // The frame's record count is summed one level a cycle in StSum (an eight-operand adder in
   // one cycle would set the clock), each level's count registered before its addition (see
-  // sum_kept_q).
+  // sum_part_q).
   logic [2:0] sum_idx_q;
 
   logic       v_start, v_pix_valid, v_last, v_abort, v_short, v_long, v_sof, v_drop;
@@ -677,12 +677,36 @@ module kpa_detect #(
     end
   end
 
-  // The kept count: in StSum, level sum_idx_q's count is chosen into sum_kept_q (zero for a
-  // level off), and added to total_kept_q in the next cycle, so that the eight-way multiplexer
-  // and the 32-bit carry chain are apart. The last level is added in StEmit's first cycle,
-  // before any record leaves (the first push comes four cycles after the first read; asserted:
-  // a_sum_done).
+  // The kept count: in StSum, level sum_idx_q's count is taken in three registered steps, so
+  // that no multiplexer spans the chip. sum_on_q[k] marks level k's cycle, a cycle late (one
+  // flip-flop a level, placed by its select); sum_part_q[k] is level k's count in the cycle
+  // after (zero for a level off, and outside its cycle), from that level's own flip-flops;
+  // sum_kept_q is the OR of the eight parts (at most one non-zero), added to total_kept_q in
+  // the next cycle, so that the OR and the 32-bit carry chain are apart. The last level is in
+  // total_kept_q from StEmit's fourth cycle, before any record leaves (the first push comes
+  // four cycles after the first read, which is in StEmit's first cycle at the earliest;
+  // asserted: a_sum_done).
+  logic [MaxLevels-1:0]  sum_on_q;
+  logic [CountWidth-1:0] sum_part_q [MaxLevels];
+  logic [CountWidth-1:0] sum_or;
   logic [CountWidth-1:0] sum_kept_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      sum_on_q <= '0;
+      for (int k = 0; k < MaxLevels; k++) sum_part_q[k] <= '0;
+    end else begin
+      for (int k = 0; k < MaxLevels; k++) begin
+        sum_on_q[k]   <= (state_q == StSum) && (sum_idx_q == 3'(k)) && lvl_on_q[k];
+        sum_part_q[k] <= sum_on_q[k] ? sel_kept[k] : '0;
+      end
+    end
+  end
+
+  always_comb begin
+    sum_or = '0;
+    for (int k = 0; k < MaxLevels; k++) sum_or |= sum_part_q[k];
+  end
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       sum_kept_q   <= '0;
@@ -691,7 +715,7 @@ module kpa_detect #(
       sum_kept_q   <= '0;
       total_kept_q <= '0;
     end else begin
-      sum_kept_q   <= (state_q == StSum && lvl_on_q[sum_idx_q]) ? sel_kept[sum_idx_q] : '0;
+      sum_kept_q   <= sum_or;
       total_kept_q <= total_kept_q + 32'(sum_kept_q);
     end
   end
@@ -784,7 +808,8 @@ module kpa_detect #(
       scan_wait_q |-> scan_busy != '0);
   // The sum is complete before the first record leaves.
   a_sum_done: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      push_q |-> state_q == StEmit && $past(state_q) == StEmit && sum_kept_q == '0);
+      push_q |-> state_q == StEmit && $past(state_q) == StEmit && sum_on_q == '0 &&
+                 sum_or == '0 && sum_kept_q == '0);
   // The records that leave are exactly the kept count of the scan.
   a_kept_count: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StDone |-> pushed_q == total_kept_q);
