@@ -64,6 +64,16 @@ execute_process(
 if(NOT _kpa_gen_rc EQUAL 0)
   message(FATAL_ERROR "compiling kpa_gen_tables for the RTL tables failed")
 endif()
+# The SHA-256 of the generator's inputs, in sha256sum's format with paths from the source root,
+# so that scripts/fpga-report --accel can check that this binary was built from the sources it
+# synthesizes (by content: a fresh checkout of the same commit passes).
+set(_kpa_gen_sums "")
+foreach(_f hls/tools/kpa_gen_tables.cc golden/orb_pattern.cc golden/constants.h
+           golden/orb_pattern.h)
+  file(SHA256 ${PROJECT_SOURCE_DIR}/${_f} _kpa_sum)
+  string(APPEND _kpa_gen_sums "${_kpa_sum}  ${_f}\n")
+endforeach()
+file(WRITE ${KPA_RTL_GENERATED_DIR}/kpa_gen_tables.sha256 "${_kpa_gen_sums}")
 execute_process(
   COMMAND ${KPA_RTL_GENERATED_DIR}/kpa_gen_tables --header ${KPA_RTL_GENERATED_DIR}/kpa_tables.h
           --sv ${KPA_RTL_GENERATED_DIR}/kpa_tables_pkg.sv --memh ${KPA_RTL_GENERATED_DIR}
