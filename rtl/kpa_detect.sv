@@ -678,14 +678,14 @@ module kpa_detect #(
   end
 
   // The kept count: in StSum, level sum_idx_q's count is taken in three registered steps, so
-  // that no multiplexer spans the chip. sum_on_q[k] marks level k's cycle, a cycle late (one
-  // flip-flop a level, placed by its select); sum_part_q[k] is level k's count in the cycle
-  // after (zero for a level off, and outside its cycle), from that level's own flip-flops;
-  // sum_kept_q is the OR of the eight parts (at most one non-zero), added to total_kept_q in
-  // the next cycle, so that the OR and the 32-bit carry chain are apart. The last level is in
-  // total_kept_q from StEmit's fourth cycle, before any record leaves (the first push comes
-  // four cycles after the first read, which is in StEmit's first cycle at the earliest;
-  // asserted: a_sum_done).
+  // that no multiplexer spans the chip. sum_on_q[k] marks level k's cycle, a cycle late (a
+  // flip-flop a level, which the placer may put by that level's select); sum_part_q[k] is
+  // level k's count in the cycle after (zero for a level off, and outside its cycle), from that
+  // level's flip-flops alone; sum_kept_q is the OR of the eight parts (at most one non-zero),
+  // added to total_kept_q in the next cycle, so that the OR and the 32-bit carry chain are
+  // apart. The last level is in total_kept_q from StEmit's fourth cycle, before any record
+  // leaves (the first push comes four cycles after the first read, which is in StEmit's first
+  // cycle at the earliest; asserted: a_sum_done).
   logic [MaxLevels-1:0]  sum_on_q;
   logic [CountWidth-1:0] sum_part_q [MaxLevels];
   logic [CountWidth-1:0] sum_or;

@@ -274,8 +274,8 @@ module kpa_fast #(
   // 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32. Levels of 62 pixels or less keep nothing.
   // in_border is a flip-flop set with n_x_q and n_y_q. The two bounds of each axis are tested
   // a stage before, on u_x_q and u_y_q (border_x_q, border_y_q, set with v_x_q and v_y_q), so
-  // that the position register that addresses the score line buffer (v_x_q, placed by that
-  // RAM) drives no comparison. The limits W-28 and H-28 are held in registers (negative, bit
+  // that v_x_q, the score line buffer's write address (which the placer keeps by that RAM),
+  // drives no comparison. The limits W-28 and H-28 are held in registers (negative, bit
   // CoordWidth set, for sizes below 28), so that one comparison a bound lies between
   // flip-flops.
   localparam int unsigned HiMargin = EdgeThreshold + 1 - NmsDelay;
