@@ -220,6 +220,7 @@ module kpa_detect #(
   logic [CoordWidth-1:0]         cand_y [MaxLevels];
   logic [7:0]                    cand_score [MaxLevels];
   logic                          scan_pulse;
+  logic [MaxLevels-1:0]          scan_req_q;     // scan_pulse, a flip-flop a level
   logic [MaxLevels-1:0]          scan_busy;
   logic [CountWidth-1:0]         sel_count [MaxLevels];
   logic [31:0]                   sel_dropped [MaxLevels];
@@ -350,7 +351,7 @@ module kpa_detect #(
       .cand_x_i    (cand_x[k]),
       .cand_y_i    (cand_y[k]),
       .cand_score_i(cand_score[k]),
-      .scan_i      (scan_pulse),
+      .scan_i      (scan_req_q[k]),
       .scan_busy_o (scan_busy[k]),
       .count_o     (sel_count[k]),
       .overflow_o  (overflow_o[k]),
@@ -430,6 +431,7 @@ module kpa_detect #(
   // ------------------------------------------------------------------------------------------
   logic [FlushWidth-1:0] flush_q;
   logic                  flush_end_q;  // flush_q == FlushCycles in StFlush, set a cycle ahead
+  logic                  flush_pre_q;  // flush_q == FlushCycles - 1 in StFlush, likewise
   logic                  good_q;       // the frame in flight was well formed
   logic                  scan_wait_q;  // scan requested, busy not yet seen
   logic                  em_done;
@@ -455,10 +457,18 @@ module kpa_detect #(
     else scan_idle_q <= (scan_busy == '0);
   end
 
-  // The scan request of the eight selects is the flush's end flip-flop itself, which is high
-  // only in StFlush's last cycle (asserted: a_flush_end), so no state logic lies between it and
-  // the selects far apart on the chip.
+  // The scan request is the flush's end flip-flop itself, which is high only in StFlush's last
+  // cycle (asserted: a_flush_end). The eight selects, far apart on the chip, each take it from
+  // a flip-flop of their own, scan_req_q[k], set from flush_pre_q a cycle ahead (asserted equal
+  // to scan_pulse: a_scan_req), so that the one net from the sequencer reaches eight
+  // flip-flops, not the scan logic of eight levels. Its term !scan_busy[k] is always true there
+  // (no scan is running in StFlush, asserted: a_scan_req) and keeps the eight flip-flops apart
+  // in synthesis.
   assign scan_pulse = flush_end_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) scan_req_q <= '0;
+    else scan_req_q <= {MaxLevels{flush_pre_q}} & ~scan_busy;
+  end
 
   always_comb begin
     state_d    = state_q;
@@ -479,6 +489,7 @@ module kpa_detect #(
       state_q     <= StIdle;
       flush_q     <= '0;
       flush_end_q <= 1'b0;
+      flush_pre_q <= 1'b0;
       good_q      <= 1'b0;
       scan_wait_q <= 1'b0;
     end else begin
@@ -487,6 +498,7 @@ module kpa_detect #(
       if (state_q != StFlush) flush_q <= '0;
       else flush_q <= flush_q + 1'b1;
       flush_end_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 1));
+      flush_pre_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 2));
       if (v_start) good_q <= 1'b1;
       if (v_abort) good_q <= 1'b0;
       if (state_q == StFlush && state_d == StScan && !levels_ok_q) good_q <= 1'b0;
@@ -793,6 +805,11 @@ module kpa_detect #(
   end
   a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
       flush_end_q == (state_q == StFlush && flush_q == FlushWidth'(FlushCycles)));
+  a_flush_pre: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      flush_pre_q == (state_q == StFlush && flush_q == FlushWidth'(FlushCycles - 1)));
+  // Each select's scan request is the sequencer's, and no scan is running when it comes.
+  a_scan_req: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      scan_req_q == {MaxLevels{scan_pulse}} && (!flush_pre_q || scan_busy == '0));
   // The registered level flags equal their comparisons wherever they are read.
   a_lvl_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
       start_en_q || state_q != StIdle || v_in_frame |-> lvl_on_q == lvl_on);
