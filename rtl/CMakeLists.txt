@@ -52,10 +52,13 @@ set_tests_properties(rtl_lint PROPERTIES LABELS rtl)
 # the same generator now, with the project's floating-point flags, into generated-rtl/. The
 # test rtl_tables_match checks that these files equal the build-time ones.
 set(KPA_RTL_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated-rtl)
+# The generator's inputs, from the source root: its two sources and the headers they include.
+set(_kpa_gen_inputs hls/tools/kpa_gen_tables.cc golden/orb_pattern.cc golden/constants.h
+                    golden/orb_pattern.h)
 set(_kpa_gen_srcs ${PROJECT_SOURCE_DIR}/hls/tools/kpa_gen_tables.cc
                   ${PROJECT_SOURCE_DIR}/golden/orb_pattern.cc)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_kpa_gen_srcs}
-             ${PROJECT_SOURCE_DIR}/golden/constants.h ${PROJECT_SOURCE_DIR}/golden/orb_pattern.h)
+list(TRANSFORM _kpa_gen_inputs PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE _kpa_gen_paths)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_kpa_gen_paths})
 file(MAKE_DIRECTORY ${KPA_RTL_GENERATED_DIR})
 execute_process(
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -O2 -ffp-contract=off -I${PROJECT_SOURCE_DIR}
@@ -68,8 +71,7 @@ endif()
 # so that scripts/fpga-report --accel can check that this binary was built from the sources it
 # synthesizes (by content: a fresh checkout of the same commit passes).
 set(_kpa_gen_sums "")
-foreach(_f hls/tools/kpa_gen_tables.cc golden/orb_pattern.cc golden/constants.h
-           golden/orb_pattern.h)
+foreach(_f IN LISTS _kpa_gen_inputs)
   file(SHA256 ${PROJECT_SOURCE_DIR}/${_f} _kpa_sum)
   string(APPEND _kpa_gen_sums "${_kpa_sum}  ${_f}\n")
 endforeach()
