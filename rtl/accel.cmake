@@ -38,6 +38,7 @@ set(KPA_RTL_ACCEL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_burst.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mem_writer.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_frame_reader.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_ram_fifo.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_regs.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel.sv
   CACHE INTERNAL "SystemVerilog sources of the kpa_accel top, waivers and packages first")

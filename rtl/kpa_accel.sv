@@ -16,15 +16,24 @@
 //           x and through its kpa_blur to BLUR_ADDR + offset_k + y*w_k + x (the interior
 //           pixels 3 <= x < w_k-3, 3 <= y < h_k-3 only) by kpa_mem_writer. Candidates stay on
 //           chip in kpa_detect (capacity min(CAND_CAPACITY, CandDepth)); CAND_ADDR is not
-//           used. The pass ends when every enabled stream is complete and every write has its
-//           B response.
-//   Pass 2  kpa_detect's kept candidates become jobs of kpa_describe (image and blur base
-//           of the level, stride w_k, bins); its reads go out on AR/R (split at 4 KiB pages);
-//           record i goes to OUT_ADDR + 16 + 48 i (6-beat bursts, split at a 4 KiB page)
-//           while i < OUT_CAPACITY, else OUT_DROPPED counts it and STATUS.OUT_OVERFLOW is set.
-//   Header  after the last record's B response (or the flush of an aborted frame), the
-//           16-byte header at OUT_ADDR (hls::PackHeader: OUT_COUNT, OUT_DROPPED, the STATUS
-//           flags, the magic "KPA1"); done after its B response. A refused frame has none.
+//           used. The pass ends when every enabled stream is complete and every image write
+//           has its B response. kpa_detect's kept records go into the kept queue (a block-RAM
+//           FIFO) as its emitter produces them, and an end mark closes the frame's.
+//   Pass 2  from the hand-over (below): the kept records become jobs of kpa_describe (image
+//           and blur base of the level, stride w_k, bins); its reads go out on AR/R (split at
+//           4 KiB pages); record i goes to OUT_ADDR + 16 + 48 i (6-beat bursts, split at a
+//           4 KiB page) while i < OUT_CAPACITY, else OUT_DROPPED counts it and
+//           STATUS.OUT_OVERFLOW is set.
+//   Header  after the end mark and the last record's B response, the 16-byte header at
+//           OUT_ADDR (hls::PackHeader: OUT_COUNT, OUT_DROPPED, the STATUS flags, the magic
+//           "KPA1"); done after its B response. A refused frame has none.
+// Two engines run these: pass 1 (check, pass 1) and pass 2 (pass 2, header, done). A frame
+// goes from the first to the second when the second is free, with its configuration and, once
+// kpa_detect has emitted it, its pass-1 status; the first then takes the next start. So the
+// next frame's detection runs during this frame's description, unless it must wait for this
+// frame's done: a frame from memory (the frame reader and the describe engine share AR/R), or
+// one whose level_mem or blur_mem meets this frame's level_mem, blur_mem or out_mem (always so
+// with AUTO_RESTART, which keeps the buffers). Frames finish in the order of their starts.
 // A malformed input frame is aborted by kpa_detect (err_o): the top waits for it to recover,
 // flushes what the writers hold, and finishes the frame with done, STATUS.BAD_STREAM and no
 // records. STREAM_ERRORS = the beats kpa_detect took outside a frame while this frame ran
@@ -36,17 +45,19 @@
 // off ORB's pyramid run as C-sim runs them) is also aborted and reported as BAD_REGS (then,
 // unlike a refusal, the frame was read and level images were written).
 //
-// Status (valid at done): STATUS flags as hls::kFlag*, OUT_COUNT, OUT_DROPPED, STREAM_ERRORS,
-// CYCLES (cycles after the accepted start up to done), CAND_COUNT[k] (kpa_detect's candidate
-// observation stream: after the border drop, stored or not), CAND_DROPPED[k] (those minus the
-// stored count), CUTOFF[k], KEPT[k] (records of level k on the kept stream, written or
-// dropped); levels >= LEVELS read 0. STATUS.BUS_ERROR (no hls::kFlag: C-sim has no bus): a
-// B or R response other than OKAY during the frame, or a write the memory writer lost.
+// Status (taken at done, held until the next frame's done): STATUS flags as hls::kFlag*,
+// OUT_COUNT, OUT_DROPPED, STREAM_ERRORS, CYCLES (cycles after the accepted start up to done),
+// CAND_COUNT[k] (kpa_detect's candidate observation stream: after the border drop, stored or
+// not), CAND_DROPPED[k] (those minus the stored count), CUTOFF[k], KEPT[k] (records of level
+// k on the kept stream, written or dropped); levels >= LEVELS read 0. STATUS.BUS_ERROR (no hls::kFlag: C-sim has no bus): a
+// B or R response other than OKAY during the frame, or a write the memory writer lost (while
+// two frames are in flight, both report it).
 module kpa_accel #(
   parameter int unsigned MaxWidth  = 1920,
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,
+  parameter int unsigned KeptDepth = 4096,  // the kept queue: records between the two passes
   parameter PatternFile64 = "kpa_pattern64.memh",  // untyped, as kpa_describe's
   parameter PatternFile32 = "kpa_pattern32.memh"
 ) (
@@ -100,7 +111,7 @@ module kpa_accel #(
   // ------------------------------------------------------------------------------------------
   // Register file.
   // ------------------------------------------------------------------------------------------
-  logic                    core_idle, start, done;
+  logic                    core_idle, core_ready, start, done;
   logic [31:0]             r_width, r_height, r_levels, r_threshold, r_bins, r_input;
   logic [MaxLevels*32-1:0] r_lw, r_lh, r_lf;
   logic [63:0]             r_frame_addr, r_level_addr, r_blur_addr, r_cand_addr, r_out_addr;
@@ -108,6 +119,10 @@ module kpa_accel #(
   logic [31:0]             st_flags_q, st_out_count_q, st_out_dropped_q, st_stream_err_q;
   logic [63:0]             st_cycles_q;
   logic [MaxLevels*32-1:0] st_cand_count, st_cand_dropped, st_cutoff, st_kept;
+  logic [31:0]             st_cand_count_q [MaxLevels];
+  logic [31:0]             st_cand_dropped_q [MaxLevels];
+  logic [8:0]              st_cutoff_q [MaxLevels];
+  logic [31:0]             st_kept_q [MaxLevels];
 
   kpa_regs #(.MaxWidth(MaxWidth), .MaxHeight(MaxHeight), .MaxLevels(MaxLevels)) u_regs (
     .clk_i,
@@ -131,6 +146,7 @@ module kpa_accel #(
     .rresp_o         (s_axil_rresp_o),
     .interrupt_o,
     .core_idle_i     (core_idle),
+    .core_ready_i    (core_ready),
     .start_o         (start),
     .done_i          (done),
     .width_o         (r_width),
@@ -213,24 +229,34 @@ module kpa_accel #(
   // ------------------------------------------------------------------------------------------
   // Sequencer.
   // ------------------------------------------------------------------------------------------
+  // The pass-1 sequencer, and the pass-2 one's states (its logic is below; the two engines and
+  // when a frame must wait for the last one's done are in the header).
   typedef enum logic [3:0] {
     StIdle,
     StCheck,   // validity registered
     StArea,    // area of level k (the multiplier, registered)
     StOffset,  // offset_k, level stream pointer, running sum
     StBlurPtr, // blur stream pointer of level k
-    StDecide,
+    StDecide,  // refused, or wait for pass 2 if the frame must, then pass 1
     StPass1,
     StDrain,   // an aborted frame: let the units run dry, then flush the writers
     StFlush,
-    StPass2,
-    StHeader,  // the header words into the serializer
-    StHdrWait, // until the header has its B response
-    StFinish,
-    StDone
+    StHand,    // until pass 2 is free: the frame goes to it
+    StTail     // until kpa_detect has emitted the frame's kept records: the end mark, status
   } state_e;
 
-  state_e state_q;
+  typedef enum logic [2:0] {
+    P2Idle,
+    P2Run,     // jobs from the kept queue up to the frame's end mark, records
+    P2Header,  // the header words into the serializer
+    P2HdrWait, // until the header has its B response
+    P2Finish,
+    P2Done
+  } p2_state_e;
+
+  state_e    state_q;
+  p2_state_e p2_state_q;
+  logic      p2_busy, hand, p1_refused_q, p1_aborted_q, conflict_q, tail_go;
   logic [2:0]  chk_k_q;
   logic        valid_q;
   logic [21:0] area_q;
@@ -240,13 +266,16 @@ module kpa_accel #(
   logic [31:0] off_q [MaxLevels];
   logic [21:0] lvl_area_q [MaxLevels];
   logic [5:0]  drain_q;
-  logic        pass1_done, pass2_done, det_aborted, writer_idle, writer_hold, reader_busy;
+  logic        pass1_done, det_aborted, writer_idle, writer_hold, reader_busy;
   logic        det_started_q, det_done_q, det_err_clear;
   logic [3:0]  det_err;
   logic        det_idle, det_done;
 
-  assign core_idle     = (state_q == StIdle);
-  assign done          = (state_q == StDone);
+  assign core_idle     = (state_q == StIdle) && (p2_state_q == P2Idle);
+  assign core_ready    = (state_q == StIdle);
+  assign done          = (p2_state_q == P2Done);
+  assign p2_busy       = (p2_state_q != P2Idle);
+  assign hand          = (state_q == StHand) && !p2_busy;
   assign det_err_clear = (state_q == StCheck);
   // kpa_detect went back to idle without done: the frame was aborted.
   assign det_aborted   = det_started_q && det_idle && !det_done_q && (det_err != '0);
@@ -262,6 +291,8 @@ module kpa_accel #(
       lvl_tmp_q      <= '0;
       blur_tmp_q     <= '0;
       drain_q        <= '0;
+      p1_refused_q   <= 1'b0;
+      p1_aborted_q   <= 1'b0;
       c_width_q      <= '0;
       c_height_q     <= '0;
       c_levels_q     <= '0;
@@ -308,10 +339,12 @@ module kpa_accel #(
           state_q <= StCheck;
         end
         StCheck: begin
-          valid_q <= regs_ok;
-          chk_k_q <= '0;
-          sum_q   <= '0;
-          state_q <= StArea;
+          valid_q      <= regs_ok;
+          chk_k_q      <= '0;
+          sum_q        <= '0;
+          p1_refused_q <= 1'b0;
+          p1_aborted_q <= 1'b0;
+          state_q      <= StArea;
         end
         StArea: begin
           // Only levels in use add to the sum (unused sizes may be anything).
@@ -333,28 +366,81 @@ module kpa_accel #(
           state_q <= (chk_k_q == 3'(MaxLevels - 1)) ? StDecide : StArea;
         end
         StDecide: begin
-          state_q <= (valid_q && c_level_bytes_q >= sum_q) ? StPass1 : StFinish;
+          if (!(valid_q && c_level_bytes_q >= sum_q)) begin
+            p1_refused_q <= 1'b1;
+            state_q      <= StHand;
+          end else if (!p2_busy || (!c_from_mem_q && !conflict_q)) begin
+            state_q <= StPass1;
+          end
         end
         StPass1: begin
-          if (det_aborted) state_q <= StDrain;
-          else if (pass1_done) state_q <= StPass2;
+          if (det_aborted) begin
+            p1_aborted_q <= 1'b1;
+            state_q      <= StDrain;
+          end else if (pass1_done) begin
+            state_q <= StHand;
+          end
           drain_q <= '0;
         end
         StDrain: begin
           drain_q <= drain_q + 1'b1;
           if (drain_q == 6'(DrainCycles)) state_q <= StFlush;
         end
-        StFlush: if (writer_idle && !reader_busy) state_q <= StHeader;
-        StPass2: begin
-          if (det_aborted) state_q <= StFlush;
-          else if (pass2_done) state_q <= StHeader;
-        end
-        StHeader:  state_q <= StHdrWait;
-        StHdrWait: if (!ser_busy_q && writer_idle) state_q <= StFinish;
-        StFinish: state_q <= StDone;
-        StDone:   state_q <= StIdle;
-        default:  state_q <= StIdle;
+        StFlush: if (bytes_acked_q && !reader_busy) state_q <= StHand;
+        StHand:  if (hand) state_q <= StTail;
+        StTail:  if (tail_go) state_q <= StIdle;
+        default: state_q <= StIdle;
       endcase
+    end
+  end
+
+  // The windows of the frame in pass 1 against those of the frame in pass 2 (p_*, below), in
+  // registered steps: the operands are stable from a cycle after the accepted start (c_*) and
+  // from the hand-over (p_*), and StDecide comes some 25 cycles after the start, while pass 2
+  // cannot take another frame. An empty window counts as meeting one it lies in.
+  logic [63:0] c_level_end_q, c_blur_end_q, c_out_end_q;
+  logic [63:0] p_level_addr_q, p_blur_addr_q, p_out_addr_q;
+  logic [63:0] p_level_end_q, p_blur_end_q, p_out_end_q;
+  logic [11:0] below_q;  // pairwise "a begins below b's end"
+  always_ff @(posedge clk_i) begin
+    c_level_end_q <= c_level_addr_q + 64'(c_level_bytes_q);
+    c_blur_end_q  <= c_blur_addr_q + 64'(c_level_bytes_q);
+    c_out_end_q   <= c_out_addr_q + 64'(HeaderWords) * 8 + 64'(c_out_cap_q) * 48;
+    below_q <= {c_level_addr_q < p_level_end_q, p_level_addr_q < c_level_end_q,
+                c_level_addr_q < p_blur_end_q,  p_blur_addr_q < c_level_end_q,
+                c_level_addr_q < p_out_end_q,   p_out_addr_q < c_level_end_q,
+                c_blur_addr_q < p_level_end_q,  p_level_addr_q < c_blur_end_q,
+                c_blur_addr_q < p_blur_end_q,   p_blur_addr_q < c_blur_end_q,
+                c_blur_addr_q < p_out_end_q,    p_out_addr_q < c_blur_end_q};
+    conflict_q <= (below_q[11] && below_q[10]) || (below_q[9] && below_q[8]) ||
+                  (below_q[7] && below_q[6]) || (below_q[5] && below_q[4]) ||
+                  (below_q[3] && below_q[2]) || (below_q[1] && below_q[0]);
+  end
+
+  // Write fences on kpa_mem_writer's burst counters (B responses come in AW order): once the
+  // byte ports are empty after the frame's last pixel, every image burst is among the bursts
+  // taken so far, and the images are in memory when that many have their B. Pass 1 ends there
+  // (while pass 2's records may still be on their way), and likewise pass 2 for the records
+  // and the header on the word port.
+  logic        w_bytes_empty, w_word_empty;
+  logic [31:0] w_taken, w_acked;
+  logic [31:0] fence_q, wfence_q;
+  logic        fence_set_q, bytes_acked_q, wfence_set_q, words_acked_q, wfence_arm;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      fence_q       <= '0;
+      fence_set_q   <= 1'b0;
+      bytes_acked_q <= 1'b0;
+    end else if (state_q == StCheck) begin
+      fence_set_q   <= 1'b0;
+      bytes_acked_q <= 1'b0;
+    end else begin
+      if (!fence_set_q && (state_q == StPass1 || state_q == StFlush) && (&s_done_q) &&
+          s_flush_q == '0 && w_bytes_empty) begin
+        fence_set_q <= 1'b1;
+        fence_q     <= w_taken;
+      end
+      bytes_acked_q <= fence_set_q && ($signed(w_acked - fence_q) >= 32'sd0);
     end
   end
 
@@ -372,7 +458,12 @@ module kpa_accel #(
   logic [7:0]  rd_arlen;
 
   assign rd_start = (state_q == StDecide) && valid_q && (c_level_bytes_q >= sum_q) &&
-                    c_from_mem_q;
+                    c_from_mem_q && !p2_busy;
+  // The frame reader has AR/R from the start of its pass 1 to its end; pass 2 is idle then
+  // (asserted: a_ar_exclusive).
+  logic ar_reader;
+  assign ar_reader = c_from_mem_q && (state_q == StPass1 || state_q == StDrain ||
+                                      state_q == StFlush);
 
   kpa_frame_reader u_reader (
     .clk_i,
@@ -383,10 +474,10 @@ module kpa_accel #(
     .height_i (c_lh_q[0][CoordWidth-1:0]),
     .bytes_i  (32'(lvl_area_q[0])),
     .arvalid_o(rd_arvalid),
-    .arready_i(m_axi_arready_i && (state_q != StPass2)),
+    .arready_i(m_axi_arready_i && ar_reader),
     .araddr_o (rd_araddr),
     .arlen_o  (rd_arlen),
-    .rvalid_i (m_axi_rvalid_i && (state_q != StPass2)),
+    .rvalid_i (m_axi_rvalid_i && ar_reader),
     .rready_o (rd_rready),
     .rdata_i  (m_axi_rdata_i),
     .m_valid_o(rd_valid),
@@ -638,9 +729,57 @@ module kpa_accel #(
 
 
   // ------------------------------------------------------------------------------------------
-  // Pass 2: jobs, describe, records.
+  // The kept queue: kpa_detect's kept records, each frame's closed by an end mark (pushed in
+  // StTail, after kpa_detect has emitted the frame), in a block-RAM FIFO of KeptDepth. It
+  // frees kpa_detect for the next frame while pass 2 still describes this one; a frame with
+  // more kept records than fit waits, in kpa_detect's emitter, for pass 2 to take them.
+  // Entry: {end mark, level, score, y, x}.
   // ------------------------------------------------------------------------------------------
-  logic        job_valid_q, job_fire, job_ready, job_load, job_drop, m_fire;
+  localparam int unsigned KeptWidth = 1 + 3 + 8 + 2 * CoordWidth;
+  logic                 kq_in_valid, kq_in_ready, kq_out_valid, kq_out_ready, kq_mark_push;
+  logic [KeptWidth-1:0] kq_in_data, kq_out_data;
+  logic [$clog2(KeptDepth + 3 + 1)-1:0] kq_usage;
+
+  assign kq_mark_push = (state_q == StTail) && tail_go;
+  assign det_m_ready  = kq_in_ready && !kq_mark_push;
+  assign kq_in_valid  = (det_m_valid && !kq_mark_push) || kq_mark_push;
+  assign kq_in_data   = kq_mark_push ? {1'b1, (KeptWidth - 1)'(0)}
+                                     : {1'b0, det_m_data[34:32], det_m_data[47:40],
+                                        det_m_data[26:16], det_m_data[10:0]};
+  // StTail ends once kpa_detect is through with the frame (done, or never started: refused,
+  // or aborted) and the queue has room for the end mark.
+  assign tail_go = kq_in_ready &&
+                   (p1_refused_q || (p1_aborted_q ? det_idle : det_done_q));
+
+  kpa_ram_fifo #(.Width(KeptWidth), .Depth(KeptDepth)) u_kept (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (kq_in_valid),
+    .in_ready_o (kq_in_ready),
+    .in_data_i  (kq_in_data),
+    .out_valid_o(kq_out_valid),
+    .out_ready_i(kq_out_ready),
+    .out_data_o (kq_out_data),
+    .usage_o    (kq_usage)
+  );
+
+  // ------------------------------------------------------------------------------------------
+  // Pass 2: the frame handed over (its configuration and pass-1 status in p_*), jobs,
+  // describe, records, header, done.
+  // ------------------------------------------------------------------------------------------
+  logic [63:0] p_start_q;           // cycle of the frame's accepted start
+  logic [31:0] p_out_cap_q;
+  logic        p_bins64_q, p_refused_q, p_status_valid_q, p_mark_q;
+  logic [15:0] p_lw_q [MaxLevels];
+  logic [31:0] p_off_q [MaxLevels];
+  logic [31:0] p_cand_q [MaxLevels];
+  logic [CountWidth-1:0] p_stored_q [MaxLevels];
+  logic [8:0]  p_cutoff_q [MaxLevels];
+  logic [MaxLevels-1:0] p_lvl_on_q;
+  logic [31:0] p_flags_q, p_stream_err_q;
+  logic        p2_end;
+
+  logic        job_valid_q, job_fire, job_ready, job_load, job_drop, m_fire, kq_rec;
   logic [10:0] job_x_q, job_y_q, job_stride_q;
   logic [3:0]  job_level_q;
   logic [7:0]  job_score_q;
@@ -649,14 +788,15 @@ module kpa_accel #(
   logic [31:0] kept_q [MaxLevels];
   logic [2:0]  m_level;
 
-  assign m_level     = det_m_data[34:32];
-  assign job_fire    = job_valid_q && job_ready;
-  // A record is taken when the job register is free (or frees now); it becomes a job while
-  // out_mem has room, else it is dropped and counted.
-  assign det_m_ready = (state_q == StPass2) && (!job_valid_q || job_fire);
-  assign m_fire      = det_m_valid && det_m_ready;
-  assign job_load    = m_fire && (jobs_q < c_out_cap_q);
-  assign job_drop    = m_fire && !(jobs_q < c_out_cap_q);
+  assign m_level      = kq_out_data[32:30];
+  assign job_fire     = job_valid_q && job_ready;
+  // An entry is taken in P2Run, up to the frame's end mark, when the job register is free (or
+  // frees now); a record becomes a job while out_mem has room, else it is dropped and counted.
+  assign kq_out_ready = (p2_state_q == P2Run) && !p_mark_q && (!job_valid_q || job_fire);
+  assign m_fire       = kq_out_valid && kq_out_ready;
+  assign kq_rec       = m_fire && !kq_out_data[KeptWidth-1];
+  assign job_load     = kq_rec && (jobs_q < p_out_cap_q);
+  assign job_drop     = kq_rec && !(jobs_q < p_out_cap_q);
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -670,25 +810,28 @@ module kpa_accel #(
       job_blur_q   <= '0;
       jobs_q       <= '0;
       dropped_q    <= '0;
+      p_mark_q     <= 1'b0;
       for (int k = 0; k < MaxLevels; k++) kept_q[k] <= '0;
-    end else if (state_q == StCheck) begin
+    end else if (hand) begin
       jobs_q    <= '0;
       dropped_q <= '0;
+      p_mark_q  <= 1'b0;
       for (int k = 0; k < MaxLevels; k++) kept_q[k] <= '0;
     end else begin
       if (job_fire) job_valid_q <= 1'b0;
-      if (m_fire) kept_q[m_level] <= kept_q[m_level] + 1'b1;
+      if (m_fire && kq_out_data[KeptWidth-1]) p_mark_q <= 1'b1;
+      if (kq_rec) kept_q[m_level] <= kept_q[m_level] + 1'b1;
       if (job_drop) dropped_q <= dropped_q + 1'b1;
       if (job_load) begin
         job_valid_q  <= 1'b1;
         jobs_q       <= jobs_q + 1'b1;
-        job_x_q      <= det_m_data[10:0];
-        job_y_q      <= det_m_data[26:16];
+        job_x_q      <= kq_out_data[10:0];
+        job_y_q      <= kq_out_data[21:11];
         job_level_q  <= {1'b0, m_level};
-        job_score_q  <= det_m_data[47:40];
-        job_stride_q <= c_lw_q[m_level][CoordWidth-1:0];
-        job_image_q  <= c_level_addr_q + 64'(off_q[m_level]);
-        job_blur_q   <= c_blur_addr_q + 64'(off_q[m_level]);
+        job_score_q  <= kq_out_data[29:22];
+        job_stride_q <= p_lw_q[m_level][CoordWidth-1:0];
+        job_image_q  <= p_level_addr_q + 64'(p_off_q[m_level]);
+        job_blur_q   <= p_blur_addr_q + 64'(p_off_q[m_level]);
       end
     end
   end
@@ -709,7 +852,7 @@ module kpa_accel #(
     .job_y_i          (job_y_q),
     .job_level_i      (job_level_q),
     .job_score_i      (job_score_q),
-    .job_bins64_i     (c_bins_q == 8'd64),
+    .job_bins64_i     (p_bins64_q),
     .job_stride_i     (job_stride_q),
     .job_image_addr_i (job_image_q),
     .job_blur_addr_i  (job_blur_q),
@@ -733,7 +876,7 @@ module kpa_accel #(
   logic [9:0]  dr_to_page;
 
   assign dr_to_page   = 10'd512 - 10'(dr_req_addr[11:3]);
-  assign dr_req_ready = (state_q == StPass2) && !dr_pend_q && !dr_second_q;
+  assign dr_req_ready = (p2_state_q == P2Run) && !dr_pend_q && !dr_second_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -767,15 +910,15 @@ module kpa_accel #(
     end
   end
 
-  assign dr_data_valid = m_axi_rvalid_i && (state_q == StPass2);
+  assign dr_data_valid = m_axi_rvalid_i && !ar_reader;
 
-  // AR and R: the frame reader in pass 1, the describe engine in pass 2.
-  assign m_axi_arvalid_o = (state_q == StPass2) ? dr_pend_q : rd_arvalid;
-  assign m_axi_araddr_o  = (state_q == StPass2) ? dr_addr_q : rd_araddr;
-  assign m_axi_arlen_o   = (state_q == StPass2) ? dr_len_q : rd_arlen;
+  // AR and R: the frame reader in its pass 1, else the describe engine.
+  assign m_axi_arvalid_o = ar_reader ? rd_arvalid : dr_pend_q;
+  assign m_axi_araddr_o  = ar_reader ? rd_araddr : dr_addr_q;
+  assign m_axi_arlen_o   = ar_reader ? rd_arlen : dr_len_q;
   assign m_axi_arsize_o  = 3'd3;
   assign m_axi_arburst_o = 2'b01;
-  assign m_axi_rready_o  = (state_q == StPass2) ? dr_data_ready : rd_rready;
+  assign m_axi_rready_o  = ar_reader ? rd_rready : dr_data_ready;
 
   // Records -> words: record i at OUT_ADDR + 16 + 48 i, one burst of 6 words (split at a
   // page); after the last record (or the flush of an aborted frame) the header, 2 words at
@@ -788,7 +931,7 @@ module kpa_accel #(
   logic [60:0] out_wa_q, hdr_wa_q;
   logic [31:0] frame_flags;
 
-  assign rec_ready  = !ser_busy_q && (state_q != StHeader);
+  assign rec_ready  = !ser_busy_q && (p2_state_q != P2Header);
   assign word_valid = ser_busy_q;
   assign ser_last   = ser_hdr_q ? 3'd1 : 3'd5;
 
@@ -801,7 +944,7 @@ module kpa_accel #(
       out_wa_q   <= '0;
       hdr_wa_q   <= '0;
       recs_q     <= '0;
-    end else if (state_q == StCheck) begin
+    end else if (hand) begin
       out_wa_q <= c_out_addr_q[63:3] + 61'(HeaderWords);
       hdr_wa_q <= c_out_addr_q[63:3];
       recs_q   <= '0;
@@ -813,7 +956,7 @@ module kpa_accel #(
         ser_rec_q  <= rec_data;
         recs_q     <= recs_q + 1'b1;
       end
-      if (state_q == StHeader) begin
+      if (p2_state_q == P2Header) begin
         ser_busy_q        <= 1'b1;
         ser_hdr_q         <= 1'b1;
         ser_idx_q         <= '0;
@@ -829,7 +972,7 @@ module kpa_accel #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Memory writer: the level and blur streams in pass 1, the records in pass 2.
+  // Memory writer: the level and blur streams of pass 1, the records and header of pass 2.
   // ------------------------------------------------------------------------------------------
   logic        writer_fault;
   logic        writer_bresp_err;
@@ -859,6 +1002,10 @@ module kpa_accel #(
     .bready_o    (m_axi_bready_o),
     .bresp_i     (m_axi_bresp_i),
     .idle_o      (writer_idle),
+    .bytes_empty_o(w_bytes_empty),
+    .word_empty_o(w_word_empty),
+    .taken_o     (w_taken),
+    .acked_o     (w_acked),
     .hold_o      (writer_hold),
     .fault_o     (writer_fault),
     .bresp_err_o (writer_bresp_err)
@@ -866,93 +1013,207 @@ module kpa_accel #(
   assign m_axi_awsize_o  = 3'd3;
   assign m_axi_awburst_o = 2'b01;
 
-  assign pass1_done = (&s_done_q) && (s_flush_q == '0) && writer_idle && !reader_busy;
-  assign pass2_done = det_done_q && !job_valid_q && (recs_q == jobs_q) && !ser_busy_q &&
-                      writer_idle;
+  // Pass 1 ends when every stream is complete and its writes have their B (the fence above).
+  assign pass1_done = (&s_done_q) && (s_flush_q == '0) && bytes_acked_q && !reader_busy;
+
+  // ------------------------------------------------------------------------------------------
+  // Pass 2 sequencer.
+  // ------------------------------------------------------------------------------------------
+  // The records' (then the header's) fence: armed when the word port has nothing left to take.
+  assign p2_end     = p_mark_q && !job_valid_q && (recs_q == jobs_q) && !ser_busy_q;
+  assign wfence_arm = ((p2_state_q == P2Run && p2_end) || (p2_state_q == P2HdrWait &&
+                       !ser_busy_q)) && w_word_empty;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      wfence_q      <= '0;
+      wfence_set_q  <= 1'b0;
+      words_acked_q <= 1'b0;
+    end else if (hand || p2_state_q == P2Header) begin
+      wfence_set_q  <= 1'b0;
+      words_acked_q <= 1'b0;
+    end else begin
+      if (!wfence_set_q && wfence_arm) begin
+        wfence_set_q <= 1'b1;
+        wfence_q     <= w_taken;
+      end
+      words_acked_q <= wfence_set_q && ($signed(w_acked - wfence_q) >= 32'sd0);
+    end
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) p2_state_q <= P2Idle;
+    else begin
+      unique case (p2_state_q)
+        P2Idle:    if (hand) p2_state_q <= P2Run;
+        // A refused frame has no header; the others (an aborted one too) have one.
+        P2Run:     if (p2_end && words_acked_q) p2_state_q <= p_refused_q ? P2Finish : P2Header;
+        P2Header:  p2_state_q <= P2HdrWait;
+        P2HdrWait: if (!ser_busy_q && words_acked_q) p2_state_q <= P2Finish;
+        P2Finish:  p2_state_q <= P2Done;
+        P2Done:    p2_state_q <= P2Idle;
+        default:   p2_state_q <= P2Idle;
+      endcase
+    end
+  end
 
   // ------------------------------------------------------------------------------------------
   // Status.
   // ------------------------------------------------------------------------------------------
   logic [31:0] cand_q [MaxLevels];
-  logic [63:0] cyc_q;
-  logic        bad_regs;
+  logic [63:0] now_q, p1_start_q;
   // A memory response other than OKAY, or a write lost in the memory writer (a design fault,
   // asserted never to happen; sticky in the writer): the frame's memory is not to be trusted.
-  logic        bus_err_q;
+  // While two frames are in flight, both report it.
+  logic        p1_bus_err_q, p2_bus_err_q;
   logic        bus_err;
   assign bus_err = writer_bresp_err || writer_fault ||
                    (m_axi_rvalid_i && m_axi_rready_o && m_axi_rresp_i != 2'b00);
 
-  assign bad_regs = (state_q == StDecide) && !(valid_q && c_level_bytes_q >= sum_q);
+  // The flags pass 1 found, taken into p_flags_q at the end of StTail.
+  logic [31:0] p1_flags;
+  always_comb begin
+    p1_flags = '0;
+    if ((det_overflow & lvl_on) != '0) p1_flags[kpa_regmap_pkg::StatusCandOverflowBit] = 1'b1;
+    if (det_drop_count != '0 || det_err[2:0] != '0)
+      p1_flags[kpa_regmap_pkg::StatusBadStreamBit] = 1'b1;
+    if (det_err[3] || p1_refused_q) p1_flags[kpa_regmap_pkg::StatusBadRegsBit] = 1'b1;
+  end
 
   // The frame's STATUS flags (the header takes them before its own write, STATUS at finish).
   always_comb begin
-    frame_flags = st_flags_q;
+    frame_flags = p_flags_q;
     if (dropped_q != '0) frame_flags[kpa_regmap_pkg::StatusOutOverflowBit] = 1'b1;
-    if ((det_overflow & lvl_on) != '0) frame_flags[kpa_regmap_pkg::StatusCandOverflowBit] = 1'b1;
-    if (det_drop_count != '0 || det_err[2:0] != '0)
-      frame_flags[kpa_regmap_pkg::StatusBadStreamBit] = 1'b1;
-    if (det_err[3]) frame_flags[kpa_regmap_pkg::StatusBadRegsBit] = 1'b1;
-    if (bus_err_q || bus_err) frame_flags[kpa_regmap_pkg::StatusBusErrorBit] = 1'b1;
+    if (p2_bus_err_q || bus_err) frame_flags[kpa_regmap_pkg::StatusBusErrorBit] = 1'b1;
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      cyc_q            <= '0;
-      bus_err_q        <= 1'b0;
+      now_q        <= '0;
+      p1_start_q   <= '0;
+      p1_bus_err_q <= 1'b0;
+      p2_bus_err_q <= 1'b0;
+      for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
+    end else begin
+      now_q <= now_q + 1'b1;
+      if (state_q == StIdle && start) p1_start_q <= now_q;
+      if (state_q == StCheck) p1_bus_err_q <= 1'b0;
+      else if (bus_err) p1_bus_err_q <= 1'b1;
+      if (hand) p2_bus_err_q <= p1_bus_err_q || bus_err;
+      else if (bus_err) p2_bus_err_q <= 1'b1;
+      if (state_q == StCheck) begin
+        for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
+      end
+      for (int k = 0; k < MaxLevels; k++)
+        if (det_cand_valid[k] && lvl_on[k] && state_q != StIdle) cand_q[k] <= cand_q[k] + 1'b1;
+    end
+  end
+
+  // The frame's configuration for pass 2, at the hand-over; its pass-1 status at the end of
+  // StTail (kpa_detect's counts and cut-offs are final then and change with the next frame).
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      p_start_q        <= '0;
+      p_out_cap_q      <= '0;
+      p_bins64_q       <= 1'b0;
+      p_refused_q      <= 1'b0;
+      p_level_addr_q   <= '0;
+      p_blur_addr_q    <= '0;
+      p_out_addr_q     <= '0;
+      p_level_end_q    <= '0;
+      p_blur_end_q     <= '0;
+      p_out_end_q      <= '0;
+      p_status_valid_q <= 1'b0;
+      p_lvl_on_q       <= '0;
+      p_flags_q        <= '0;
+      p_stream_err_q   <= '0;
+      for (int k = 0; k < MaxLevels; k++) begin
+        p_lw_q[k]     <= '0;
+        p_off_q[k]    <= '0;
+        p_cand_q[k]   <= '0;
+        p_stored_q[k] <= '0;
+        p_cutoff_q[k] <= '0;
+      end
+    end else begin
+      if (hand) begin
+        p_start_q      <= p1_start_q;
+        p_out_cap_q    <= c_out_cap_q;
+        p_bins64_q     <= (c_bins_q == 8'd64);
+        p_refused_q    <= p1_refused_q;
+        p_level_addr_q <= c_level_addr_q;
+        p_blur_addr_q  <= c_blur_addr_q;
+        p_out_addr_q   <= c_out_addr_q;
+        p_level_end_q  <= c_level_end_q;
+        p_blur_end_q   <= c_blur_end_q;
+        p_out_end_q    <= c_out_end_q;
+        for (int k = 0; k < MaxLevels; k++) begin
+          p_lw_q[k]  <= c_lw_q[k];
+          p_off_q[k] <= off_q[k];
+        end
+      end
+      if (kq_mark_push) begin
+        p_status_valid_q <= det_done_q;
+        p_lvl_on_q       <= lvl_on;
+        p_flags_q        <= p1_flags;
+        p_stream_err_q   <= det_drop_count + 32'(det_err[0]) + 32'(det_err[1]) +
+                            32'(det_err[2]);
+        for (int k = 0; k < MaxLevels; k++) begin
+          p_cand_q[k]   <= cand_q[k];
+          p_stored_q[k] <= det_cand_count[CountWidth*k +: CountWidth];
+          p_cutoff_q[k] <= det_cutoff[9*k +: 9];
+        end
+      end
+    end
+  end
+
+  // The status registers: the last finished frame's, taken at its P2Finish. Per level: 0 for a
+  // refused frame and for levels not in use; the cut-off only of a frame that reached its
+  // selection (an aborted frame has none).
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
       st_flags_q       <= '0;
       st_out_count_q   <= '0;
       st_out_dropped_q <= '0;
       st_stream_err_q  <= '0;
       st_cycles_q      <= '0;
-      for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
-    end else begin
-      if (state_q == StIdle) cyc_q <= '0;
-      else cyc_q <= cyc_q + 1'b1;
-      if (state_q == StCheck) bus_err_q <= 1'b0;
-      else if (bus_err) bus_err_q <= 1'b1;
-      if (state_q == StCheck) begin
-        st_flags_q <= '0;
-        for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
+      for (int k = 0; k < MaxLevels; k++) begin
+        st_cand_count_q[k]   <= '0;
+        st_cand_dropped_q[k] <= '0;
+        st_cutoff_q[k]       <= '0;
+        st_kept_q[k]         <= '0;
       end
-      if (bad_regs) st_flags_q[kpa_regmap_pkg::StatusBadRegsBit] <= 1'b1;
-      for (int k = 0; k < MaxLevels; k++)
-        if (det_cand_valid[k] && lvl_on[k] && state_q != StIdle) cand_q[k] <= cand_q[k] + 1'b1;
-      if (state_q == StFinish) begin
-        st_out_count_q   <= recs_q;
-        st_out_dropped_q <= dropped_q;
-        st_stream_err_q  <= det_drop_count + 32'(det_err[0]) + 32'(det_err[1]) + 32'(det_err[2]);
-        st_cycles_q      <= cyc_q + 1'b1;
-        st_flags_q       <= frame_flags;
+    end else if (p2_state_q == P2Finish) begin
+      st_out_count_q   <= recs_q;
+      st_out_dropped_q <= dropped_q;
+      st_stream_err_q  <= p_stream_err_q;
+      st_cycles_q      <= now_q - p_start_q;
+      st_flags_q       <= frame_flags;
+      for (int k = 0; k < MaxLevels; k++) begin
+        st_cand_count_q[k]   <= p_cand_q[k];
+        st_cand_dropped_q[k] <= p_status_valid_q ? p_cand_q[k] - 32'(p_stored_q[k]) : '0;
+        st_cutoff_q[k]       <= (p_status_valid_q && p_lvl_on_q[k]) ? p_cutoff_q[k] : '0;
+        st_kept_q[k]         <= kept_q[k];
       end
     end
   end
-
-  // Per-level status: 0 for a refused frame and for levels not in use; the cut-off only of a
-  // frame that reached its selection (an aborted frame has none).
-  logic status_valid;
-  assign status_valid = det_done_q;
   for (genvar k = 0; k < MaxLevels; k++) begin : g_status
-    logic [31:0] stored;
-    assign stored = 32'(det_cand_count[CountWidth*k +: CountWidth]);
-    assign st_cand_count[32*k +: 32]   = cand_q[k];
-    assign st_cand_dropped[32*k +: 32] = status_valid ? cand_q[k] - stored : '0;
-    assign st_cutoff[32*k +: 32]       = (status_valid && lvl_on[k]) ?
-                                         32'(det_cutoff[9*k +: 9]) : '0;
-    assign st_kept[32*k +: 32]         = kept_q[k];
+    assign st_cand_count[32*k +: 32]   = st_cand_count_q[k];
+    assign st_cand_dropped[32*k +: 32] = st_cand_dropped_q[k];
+    assign st_cutoff[32*k +: 32]       = 32'(st_cutoff_q[k]);
+    assign st_kept[32*k +: 32]         = st_kept_q[k];
   end
 
   logic unused;
   assign unused = &{1'b0, det_m_last, det_m_data[63:48], det_m_data[39:35], det_m_data[31:27],
                     det_m_data[15:11], det_cand_dropped, det_kept_count, det_fifo_max,
-                    det_cand_data, m_axi_rlast_i, r_input,
+                    det_cand_data, m_axi_rlast_i, r_input, writer_idle, kq_usage,
                     r_threshold[31:8], r_bins[31:8], r_cand_addr[63:2], r_lw, r_lh,
                     r_lf};
 
 `ifndef SYNTHESIS
-  // The frame reader and the describe engine never use the read channels together.
+  // The frame reader and the describe engine never use the read channels together: pass 2 is
+  // idle while the reader has them, and the reader is quiet otherwise.
   a_ar_exclusive: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      !(rd_arvalid && dr_pend_q) && !(state_q == StPass2 && reader_busy));
+      ar_reader ? (p2_state_q == P2Idle && !dr_pend_q) : !rd_arvalid);
   a_ar_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_arvalid_o && !m_axi_arready_i |=> m_axi_arvalid_o &&
       $stable({m_axi_araddr_o, m_axi_arlen_o}));
@@ -960,8 +1221,8 @@ module kpa_accel #(
       m_axi_arvalid_o |-> 32'(m_axi_araddr_o[11:3]) + 32'(m_axi_arlen_o) < 512);
   a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_awvalid_o |-> 32'(m_axi_awaddr_o[11:3]) + 32'(m_axi_awlen_o) < 512);
-  // Writes stay inside the windows (whole words): level_mem and blur_mem in pass 1 (and the
-  // flush of an aborted frame), out_mem (header and records) after it.
+  // Writes stay inside the windows (whole words): level_mem and blur_mem of the frame in pass 1
+  // (and the flush of an aborted frame), out_mem (header and records) of the frame in pass 2.
   function automatic logic in_window(logic [63:0] a, logic [7:0] len, logic [63:0] base,
                                      logic [63:0] bytes);
     logic [63:0] lo, hi;
@@ -971,20 +1232,25 @@ module kpa_accel #(
   endfunction
   a_aw_window: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_awvalid_o |->
-      (state_q != StPass2 && (in_window(m_axi_awaddr_o, m_axi_awlen_o, c_level_addr_q,
-                                        64'(c_level_bytes_q)) ||
-                              in_window(m_axi_awaddr_o, m_axi_awlen_o, c_blur_addr_q,
-                                        64'(c_level_bytes_q)))) ||
-      (state_q != StPass1 && in_window(m_axi_awaddr_o, m_axi_awlen_o, c_out_addr_q,
-                                       64'(HeaderWords) * 8 + 64'(c_out_cap_q) * 48)));
+      in_window(m_axi_awaddr_o, m_axi_awlen_o, c_level_addr_q, 64'(c_level_bytes_q)) ||
+      in_window(m_axi_awaddr_o, m_axi_awlen_o, c_blur_addr_q, 64'(c_level_bytes_q)) ||
+      (p2_busy && in_window(m_axi_awaddr_o, m_axi_awlen_o, p_out_addr_q,
+                            64'(HeaderWords) * 8 + 64'(p_out_cap_q) * 48)));
+  // No frame in pass 1 writes where the frame in pass 2 reads or writes (StDecide's check).
+  a_no_conflict: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      state_q == StPass1 && p2_busy |-> !conflict_q && !c_from_mem_q);
   // The header is the frame's last write: no record is taken once it is under way.
   a_header_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      rec_valid && rec_ready |-> state_q != StHdrWait);
+      rec_valid && rec_ready |-> p2_state_q != P2HdrWait);
   a_no_write_refused: assert property (@(posedge clk_i) disable iff (!rst_ni)
       s_valid != '0 |-> state_q == StPass1 || state_q == StDrain);
   a_writer_no_fault: assert property (@(posedge clk_i) disable iff (!rst_ni) !writer_fault);
   a_rec_room: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      rec_valid && rec_ready |-> recs_q < c_out_cap_q);
+      rec_valid && rec_ready |-> recs_q < p_out_cap_q);
+  // One end mark a frame: pass 2 takes nothing past it, and StTail pushes it only after
+  // kpa_detect's last record of the frame.
+  a_mark_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      kq_mark_push |-> !det_m_valid);
   a_stream_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)
       s_axis_tready_o |-> state_q == StPass1);
 `endif

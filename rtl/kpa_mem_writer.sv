@@ -60,6 +60,13 @@ module kpa_mem_writer #(
   input  logic [1:0]                bresp_i,
   // Status.
   output logic                      idle_o,       // nothing held, queued or unacknowledged
+  output logic                      bytes_empty_o,  // the byte ports hold nothing: every burst
+                                                    // of theirs is taken (counted in taken_o)
+  output logic                      word_empty_o,   // likewise the word port
+  output logic [31:0]               taken_o,      // bursts taken into AW so far (wraps)
+  output logic [31:0]               acked_o,      // B responses so far (wraps): in AW order, so
+                                                  // acked_o - t >= 0 says every burst of the
+                                                  // first t has its B
   output logic                      hold_o,       // a byte port is close to full: stop input (a
                                                   // flip-flop, a cycle after the condition)
   output logic                      fault_o,      // a byte port found its FIFO full (sticky)
@@ -145,7 +152,7 @@ module kpa_mem_writer #(
   logic [7:0]          wlen;
   logic [7:0]          beat_q;
   logic                w_fire, w_last_fire;
-  logic [31:0]         outstanding_q;
+  logic [31:0]         outstanding_q, taken_q, acked_q;
   logic [$clog2(WqDepth + 1)-1:0] wq_usage;
 
   // The first wanting port after last_q, else the first wanting port at or below it: the
@@ -210,6 +217,8 @@ module kpa_mem_writer #(
       awlen_q       <= '0;
       beat_q        <= '0;
       outstanding_q <= '0;
+      taken_q       <= '0;
+      acked_q       <= '0;
     end else begin
       if (take) begin
         aw_pend_q <= 1'b1;
@@ -222,11 +231,17 @@ module kpa_mem_writer #(
       if (w_last_fire) beat_q <= '0;
       else if (w_fire) beat_q <= beat_q + 1'b1;
       outstanding_q <= outstanding_q + 32'(awvalid_o && awready_i) - 32'(bvalid_i);
+      taken_q       <= taken_q + 32'(take);
+      acked_q       <= acked_q + 32'(bvalid_i);
     end
   end
 
   assign idle_o      = !aw_pend_q && !wq_valid && (&p_empty) && !(|pk_pending) &&
                        (outstanding_q == '0);
+  assign bytes_empty_o = (&p_empty[NumBytePorts-1:0]) && !(|pk_pending);
+  assign word_empty_o  = p_empty[NumBytePorts];
+  assign taken_o       = taken_q;
+  assign acked_o       = acked_q;
   logic hold_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) hold_q <= 1'b0;

@@ -1,14 +1,16 @@
 // kpa_regs: the AXI4-Lite register file of the kpa_accel top (docs/register-map.md), decoded
 // with the generated package kpa_regmap_pkg (scripts/kpa_regmap.py from rtl/kpa_regmap.json).
 //
-// CTRL in the ap_ctrl_hs layout: AP_START (written by the host; accepted while the core is
-// idle, then cleared unless AUTO_RESTART is set), AP_DONE and AP_READY (set by the events,
-// cleared by the read of CTRL; an event in the cycle of the read is kept), AP_IDLE (the core),
-// AUTO_RESTART. GIE/IER/ISR: ISR bits are set by done/ready when enabled in IER and toggled by
-// writing 1; interrupt_o = GIE & |(ISR & IER). The configuration registers hold the 32 bits
-// last written (byte strobes honoured); the core takes them at the accepted start. The status
-// registers show the core's status inputs; CYCLES_HI reads the high half latched by the last
-// read of CYCLES_LO.
+// CTRL in the ap_ctrl_hs layout: AP_START (written by the host; accepted while the core can
+// take a frame, core_ready_i, then cleared unless AUTO_RESTART is set), AP_DONE and AP_READY
+// (set by the events, cleared by the read of CTRL; an event in the cycle of the read is kept),
+// AP_IDLE (the core: no frame in progress), AUTO_RESTART. The core takes a frame while the
+// previous one is still being described (kpa_accel), so core_ready_i may be high while
+// core_idle_i is low. GIE/IER/ISR: ISR bits are set by done/ready when enabled in IER and
+// toggled by writing 1; interrupt_o = GIE & |(ISR & IER). The configuration registers hold the
+// 32 bits last written (byte strobes honoured); the core takes them at the accepted start. The
+// status registers show the core's status inputs; CYCLES_HI reads the high half latched by the
+// last read of CYCLES_LO.
 //
 // Addresses outside the map (holes, and the unaligned bytes of a register) answer SLVERR, read
 // data 0, and a write there changes nothing. Writes to read-only registers answer OKAY and
@@ -48,7 +50,8 @@ module kpa_regs
   output logic [1:0]             rresp_o,
   output logic                   interrupt_o,
   // Core handshake.
-  input  logic                   core_idle_i,
+  input  logic                   core_idle_i,   // no frame in progress (AP_IDLE)
+  input  logic                   core_ready_i,  // a start can be accepted now
   output logic                   start_o,     // one pulse: the start is accepted
   input  logic                   done_i,      // one pulse: the frame is done
   // Configuration (the registers as written).
@@ -177,7 +180,7 @@ module kpa_regs
   logic rd_ctrl;     // CTRL is read this cycle (clears AP_DONE, AP_READY)
   logic accept;
 
-  assign accept  = ap_start_q && core_idle_i;
+  assign accept  = ap_start_q && core_ready_i;
   assign start_o = accept;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin

@@ -78,7 +78,11 @@ Device::Device(Bus& bus) : bus_(bus) {
 }
 
 void Device::Configure(int width, int height, const Params& params, const BufferOptions& options) {
-  if (busy_) throw std::logic_error("Configure while a frame is in progress");
+  if (stuck_ || !in_flight_.empty())
+    throw std::logic_error("Configure while a frame is in progress");
+  if (options.slots != 1 && options.slots != 2)
+    throw std::invalid_argument("buffer slots must be 1 or 2, got " +
+                                std::to_string(options.slots));
   if (const std::string e = params.Check(); !e.empty()) throw std::invalid_argument(e);
   if (width < kMinWidth || height < kMinHeight || width > info_.max_width ||
       height > info_.max_height)
@@ -114,6 +118,9 @@ void Device::Configure(int width, int height, const Params& params, const Buffer
   p.blur = take(p.level_bytes);
   p.cand = take(uint64_t(p.cand_capacity) * 4 * params.levels);
   p.out = take(hls::OutMemWords(p.out_capacity) * 8);
+  p.slots = options.slots;
+  p.slot_stride = at - p.frame;
+  at += p.slot_stride * uint64_t(p.slots - 1);
   p.end = at;
   if (p.end > bus_.MemoryBase() + bus_.MemoryBytes())
     throw std::invalid_argument("device memory too small for a " + std::to_string(width) + "x" +
@@ -135,11 +142,9 @@ void Device::Configure(int width, int height, const Params& params, const Buffer
     bus_.Write32(regmap::LevelHeight(k), r.level_height[k]);
     bus_.Write32(regmap::LevelFeatures(k), r.level_features[k]);
   }
-  Write64(bus_, regmap::kFrameAddrLo, regmap::kFrameAddrHi, p.frame);
-  Write64(bus_, regmap::kLevelAddrLo, regmap::kLevelAddrHi, p.level);
-  Write64(bus_, regmap::kBlurAddrLo, regmap::kBlurAddrHi, p.blur);
-  Write64(bus_, regmap::kCandAddrLo, regmap::kCandAddrHi, p.cand);
-  Write64(bus_, regmap::kOutAddrLo, regmap::kOutAddrHi, p.out);
+  plan_ = p;
+  WriteSlotAddresses(0);
+  next_slot_ = 0;
   bus_.Write32(regmap::kLevelBytes, p.level_bytes);
   bus_.Write32(regmap::kCandCapacity, p.cand_capacity);
   bus_.Write32(regmap::kOutCapacity, p.out_capacity);
@@ -151,12 +156,31 @@ void Device::Configure(int width, int height, const Params& params, const Buffer
   height_ = height;
   params_ = params;
   options_ = options;
-  plan_ = p;
   configured_ = true;
 }
 
-void Device::Submit(const cv::Mat& grey) {
+void Device::WriteSlotAddresses(int slot) {
+  const uint64_t d = plan_.slot_stride * uint64_t(slot);
+  Write64(bus_, regmap::kFrameAddrLo, regmap::kFrameAddrHi, plan_.frame + d);
+  Write64(bus_, regmap::kLevelAddrLo, regmap::kLevelAddrHi, plan_.level + d);
+  Write64(bus_, regmap::kBlurAddrLo, regmap::kBlurAddrHi, plan_.blur + d);
+  Write64(bus_, regmap::kCandAddrLo, regmap::kCandAddrHi, plan_.cand + d);
+  Write64(bus_, regmap::kOutAddrLo, regmap::kOutAddrHi, plan_.out + d);
+  regs_slot_ = slot;
+}
+
+uint32_t Device::ReadCtrl() {
+  const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // the read clears ap_done
+  if (ctrl & regmap::kCtrlApDone) ++dones_seen_;
+  return ctrl;
+}
+
+void Device::Submit(const cv::Mat& grey, std::chrono::milliseconds timeout) {
   if (!configured_) throw std::logic_error("Submit before Configure");
+  if (stuck_ || int(in_flight_.size()) == plan_.slots)
+    throw std::logic_error("Submit while " + std::to_string(in_flight_.size()) +
+                           " frame(s) are in progress (the plan has " +
+                           std::to_string(plan_.slots) + " buffer slot(s)): Wait first");
   if (grey.empty() || grey.type() != CV_8UC1)
     throw std::invalid_argument("the frame must be 8-bit single-channel grey");
   if (grey.cols != width_ || grey.rows != height_)
@@ -164,41 +188,74 @@ void Device::Submit(const cv::Mat& grey) {
                                 std::to_string(grey.rows) + " but the device is configured for " +
                                 std::to_string(width_) + "x" + std::to_string(height_));
   if (options_.frame_from_memory) {
+    // The slot's frame buffer is not the one a frame in flight may still be read from.
+    const uint64_t frame = plan_.frame + plan_.slot_stride * uint64_t(next_slot_);
     for (int y = 0; y < grey.rows; ++y)
-      bus_.WriteMemory(plan_.frame + uint64_t(y) * uint64_t(width_), grey.ptr<uint8_t>(y),
+      bus_.WriteMemory(frame + uint64_t(y) * uint64_t(width_), grey.ptr<uint8_t>(y),
                        size_t(width_));
   }
-  Start();
+  Start(timeout);
 }
 
-void Device::Start() {
+void Device::Start(std::chrono::milliseconds timeout) {
   if (!configured_) throw std::logic_error("Start before Configure");
-  if (busy_) throw std::logic_error("Start while a frame is in progress");
-  const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // also clears a stale ap_done
-  if (!(ctrl & regmap::kCtrlApIdle))
-    throw std::runtime_error("kpa_accel is not idle (CTRL " + Hex(ctrl) +
-                             "): a frame is still running");
+  if (stuck_ || int(in_flight_.size()) == plan_.slots)
+    throw std::logic_error("Start while " + std::to_string(in_flight_.size()) +
+                           " frame(s) are in progress (the plan has " +
+                           std::to_string(plan_.slots) + " buffer slot(s)): Wait first");
+  if (in_flight_.empty()) {
+    dones_seen_ = 0;
+    const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // also clears a stale ap_done
+    if (!(ctrl & regmap::kCtrlApIdle))
+      throw std::runtime_error("kpa_accel is not idle (CTRL " + Hex(ctrl) +
+                               "): a frame is still running");
+  } else {
+    // The frame in flight has its configuration taken once its AP_START is cleared.
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (uint32_t ctrl = ReadCtrl(); ctrl & regmap::kCtrlApStart; ctrl = ReadCtrl()) {
+      if (std::chrono::steady_clock::now() >= deadline)
+        throw TimeoutError("kpa_accel did not take the previous frame's start within " +
+                           std::to_string(timeout.count()) + " ms (CTRL " + Hex(ctrl) + ")");
+      bus_.Idle();
+    }
+  }
+  const int slot = next_slot_;
+  if (slot != regs_slot_) WriteSlotAddresses(slot);
   // The header is cleared so that ReadResults tells this frame's header from a stale one.
   const uint64_t zero[hls::kHeaderWords] = {};
-  bus_.WriteMemory(plan_.out, zero, sizeof zero);
+  bus_.WriteMemory(plan_.out + plan_.slot_stride * uint64_t(slot), zero, sizeof zero);
   bus_.Write32(regmap::kCtrl, regmap::kCtrlApStart);
-  busy_ = true;
+  in_flight_.push_back(slot);
+  next_slot_ = (slot + 1) % plan_.slots;
 }
 
 FrameStatus Device::Wait(std::chrono::milliseconds timeout) {
-  if (!busy_) throw std::logic_error("Wait without a frame started");
+  if (in_flight_.empty()) throw std::logic_error("Wait without a frame started");
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  uint32_t ctrl = 0;
-  for (;;) {
-    ctrl = bus_.Read32(regmap::kCtrl);  // the read clears ap_done
-    if (ctrl & regmap::kCtrlApDone) break;
-    if (std::chrono::steady_clock::now() >= deadline)
+  while (dones_seen_ == 0) {
+    const uint32_t ctrl = ReadCtrl();
+    if (dones_seen_ != 0) {
+      // One AP_DONE bit for two frames: with both in flight and the device idle, both have
+      // finished since the last read, and the status registers hold only the second's.
+      if (in_flight_.size() == 2 && (ctrl & regmap::kCtrlApIdle)) {
+        stuck_ = true;
+        throw std::runtime_error(
+            "kpa_accel finished two frames between two reads of CTRL: the first one's status "
+            "registers were overwritten (poll more often)");
+      }
+      break;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      stuck_ = true;
       throw TimeoutError("kpa_accel did not signal done within " + std::to_string(timeout.count()) +
                          " ms (CTRL " + Hex(ctrl) + ")");
+    }
     bus_.Idle();
   }
-  busy_ = false;
+  --dones_seen_;
   FrameStatus st;
+  st.slot = in_flight_.front();
+  in_flight_.pop_front();
   st.flags = bus_.Read32(regmap::kStatus);
   st.out_count = bus_.Read32(regmap::kOutCount);
   st.out_dropped = bus_.Read32(regmap::kOutDropped);
@@ -226,8 +283,12 @@ Detection Device::ReadResults(const FrameStatus& st) {
   if (st.out_count > plan_.out_capacity)
     throw std::runtime_error("kpa_accel reports " + std::to_string(st.out_count) +
                              " records in a buffer of " + std::to_string(plan_.out_capacity));
+  if (st.slot < 0 || st.slot >= plan_.slots)
+    throw std::logic_error("FrameStatus of buffer slot " + std::to_string(st.slot) +
+                           " in a plan of " + std::to_string(plan_.slots));
   std::vector<uint64_t> words(hls::kHeaderWords + size_t(st.out_count) * hls::kRecordWords);
-  bus_.ReadMemory(plan_.out, words.data(), words.size() * 8);
+  bus_.ReadMemory(plan_.out + plan_.slot_stride * uint64_t(st.slot), words.data(),
+                  words.size() * 8);
   // The header in memory and the status registers are two reports of one frame.
   const hls::Header h = hls::UnpackHeader(words.data());
   if (h.magic != hls::kHeaderMagic)

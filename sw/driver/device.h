@@ -10,10 +10,21 @@
 //
 // Frames after the first need only Submit + Wait + ReadResults while the size and parameters
 // stay (the configuration registers keep their values); Configure again to change them.
+//
+// With BufferOptions::slots = 2 the plan has two sets of buffers and frames alternate between
+// them; a second frame may be submitted before the first is waited for, so that the device
+// detects it while it still describes the first (kpa_accel takes the next frame as soon as
+// the last one's detection is over, when their buffers do not meet; docs/rtl.md):
+//
+//   dev.Submit(a); dev.Submit(b);          // b waits in Submit until the device has taken a
+//   FrameStatus sa = dev.Wait(t);          // a's status (frames finish in order)
+//   Detection da = dev.ReadResults(sa);    // from a's buffers: read before submitting a third
+//   dev.Submit(c); ...
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <stdexcept>
 #include <string>
 
@@ -45,13 +56,17 @@ struct BufferOptions {
   uint32_t cand_capacity = 0;     // candidate records per level
   uint32_t guard_bytes = 0;       // unused bytes left after each buffer (for overrun checks)
   bool frame_from_memory = true;  // INPUT.FROM_MEMORY; false: the AXI4-Stream video input
+  int slots = 1;  // 1 or 2 sets of buffers (frame, level, blur, candidates, output), see above
 };
 
-// Device addresses and sizes of the buffers, as written to the registers.
+// Device addresses and sizes of the buffers, as written to the registers. The buffers of slot
+// s are those of slot 0 plus s * slot_stride.
 struct BufferPlan {
   uint64_t frame = 0, level = 0, blur = 0, cand = 0, out = 0;
   uint32_t frame_bytes = 0, level_bytes = 0, cand_capacity = 0, out_capacity = 0;
-  uint64_t end = 0;  // first address after the last buffer (and its guard)
+  int slots = 1;
+  uint64_t slot_stride = 0;
+  uint64_t end = 0;  // first address after the last slot's last buffer (and its guard)
 };
 
 // The status registers of one finished frame.
@@ -61,6 +76,7 @@ struct FrameStatus {
   uint64_t cycles = 0;
   uint32_t cand_count[kMaxLevels] = {}, cand_dropped[kMaxLevels] = {};
   uint32_t cutoff[kMaxLevels] = {}, kept[kMaxLevels] = {};
+  int slot = 0;                  // the buffer set the frame used (BufferPlan)
   int64_t Dropped() const;       // out_dropped plus every level's cand_dropped
   std::string Describe() const;  // one line: flags in words and the counts
 };
@@ -81,15 +97,20 @@ class Device {
 
   // Writes the frame to device memory (when the frame comes from memory) and sets ap_start.
   // Throws std::invalid_argument when the frame is not the configured size or not 8-bit grey,
-  // std::logic_error before Configure or while a frame is in progress.
-  void Submit(const cv::Mat& grey);
-  // Clears the header at OUT_ADDR and sets ap_start without writing a frame (the AXI4-Stream
-  // input).
-  void Start();
+  // std::logic_error before Configure or while BufferOptions::slots frames are in flight.
+  // With a frame in flight, it first waits (up to `timeout`, else TimeoutError) until the
+  // device has taken that frame's start, as the next frame's buffer addresses go into the
+  // same registers.
+  void Submit(const cv::Mat& grey,
+              std::chrono::milliseconds timeout = std::chrono::milliseconds(60000));
+  // The same without writing a frame (the AXI4-Stream input): the slot's buffer addresses,
+  // the header at its OUT_ADDR cleared, ap_start.
+  void Start(std::chrono::milliseconds timeout = std::chrono::milliseconds(60000));
+  int InFlight() const { return int(in_flight_.size()); }
 
-  // Polls CTRL until ap_done; throws TimeoutError when it does not come within `timeout`
-  // (the device is then still busy, and this Device refuses further frames: the map has no
-  // soft reset, so only a reset of the device itself recovers it).
+  // Polls CTRL until the oldest frame in flight is done; throws TimeoutError when it is not
+  // within `timeout` (the device is then still busy, and this Device refuses further frames:
+  // the map has no soft reset, so only a reset of the device itself recovers it).
   FrameStatus Wait(std::chrono::milliseconds timeout);
 
   // The records the device wrote (FrameStatus::out_count of them), in canonical order, with
@@ -103,7 +124,13 @@ class Device {
   Bus& bus_;
   DeviceInfo info_;
   bool configured_ = false;
-  bool busy_ = false;
+  bool stuck_ = false;          // a Wait timed out
+  std::deque<int> in_flight_;   // slots of the frames started and not yet waited for
+  int next_slot_ = 0;
+  int dones_seen_ = 0;          // AP_DONE read (and so cleared) by Start, not yet taken by Wait
+  int regs_slot_ = 0;           // the slot whose buffer addresses the registers hold
+  void WriteSlotAddresses(int slot);
+  uint32_t ReadCtrl();          // reads CTRL, counting AP_DONE into dones_seen_
   int width_ = 0, height_ = 0;
   Params params_;
   BufferOptions options_;

@@ -429,9 +429,18 @@ void RtlBus::OnStart() {
   const uint64_t out = addr(regmap::kOutAddrLo, regmap::kOutAddrHi);
   const uint64_t level_bytes = reg(regmap::kLevelBytes);
   const uint64_t out_bytes = hls::OutMemWords(uint32_t(reg(regmap::kOutCapacity))) * 8;
-  memory_.SetWriteWindows({{"level_mem", level, level + level_bytes},
-                           {"blur_mem", blur, blur + level_bytes},
-                           {"out_mem", out, out + out_bytes}});
+  // The frame before this one may still be in its description (kpa_accel overlaps the two):
+  // its windows stay open beside this frame's.
+  std::vector<WriteWindow> windows = {{"level_mem", level, level + level_bytes},
+                                      {"blur_mem", blur, blur + level_bytes},
+                                      {"out_mem", out, out + out_bytes}};
+  for (size_t i = 0; i < 3 && i < last_windows_.size(); ++i) {
+    WriteWindow w = last_windows_[i];
+    w.name = "the previous frame's " + w.name;
+    windows.push_back(w);
+  }
+  last_windows_.assign(windows.begin(), windows.begin() + 3);
+  memory_.SetWriteWindows(std::move(windows));
   memory_.ResetCounters();
   start_cycle_ = cycle_;
   started_ = true;

@@ -238,6 +238,7 @@ class RtlBus : public Bus {
   uint32_t stall_threshold_;
 
   std::vector<uint32_t> shadow_;  // the values written to each register
+  std::vector<WriteWindow> last_windows_;  // the write windows of the last start
   uint64_t start_cycle_ = 0;
   bool started_ = false;
 };

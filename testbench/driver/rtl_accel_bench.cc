@@ -7,6 +7,11 @@
 // model's memory traffic per frame, frames per second at --clock-mhz, and cv::ORB (same N,
 // 8 levels, scale 1.2, FAST threshold, FAST score) wall time on one core of this machine
 // (cv::setNumThreads(1)), median of 5.
+// Then the same frames pipelined: through the video input, two buffer slots, three frames in
+// a row with two in flight (the next frame submitted before the last one is waited for), so
+// that kpa_accel detects a frame while it describes the one before; the period is the cycles
+// from one frame's done to the next one's (seen by polling every 16 cycles), the last of the
+// two periods printed (the first follows a frame that had no predecessor to overlap).
 // Every frame is also compared with the golden model (keypoint count and equality).
 // Run: rtl_accel_bench [--clock-mhz F]   (default: the ECP5-85F clock of docs/results/fpga.md,
 // read from the file when the benchmark starts)
@@ -23,6 +28,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "golden/golden.h"
+#include "hls/kpa_types.h"
 #include "sw/driver/device.h"
 #include "sw/driver/rtl_backend.h"
 #include "sw/driver/rtl_bus.h"
@@ -166,6 +172,63 @@ int main(int argc, char** argv) {
           double(st.cycles) / pixels, (unsigned long long)fs.bytes_read,
           (unsigned long long)fs.bytes_written, clock_mhz * 1e6 / double(st.cycles),
           OrbMedianMs(f.grey, p), exact ? "yes" : "NO");
+      std::fflush(stdout);
+    }
+  }
+
+  std::printf(
+      "\nPipelined: video input, 2 buffer slots, 3 frames in a row; period = cycles from one "
+      "frame's done to the next one's\n\n"
+      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | fps | == golden |\n"
+      "|---|---|---|---|---|---|---|---|\n");
+  for (const Frame& f : frames) {
+    for (int n : {500, 2000}) {
+      kpa::Params p;
+      p.levels = 8;
+      p.threshold = 20;
+      p.features = n;
+      p.bins = 64;
+      kpa::driver::RtlBusOptions o;
+      o.stall_probability = 0.0;
+      o.max_latency = 4;
+      o.idle_cycles = 16;
+      o.frame_timeout_cycles = 2 * kpa::driver::RtlFrameCycleLimit(f.grey.cols, f.grey.rows, n);
+      kpa::driver::RtlBus bus(o);
+      kpa::driver::Device dev(bus);
+      kpa::driver::BufferOptions b;
+      b.frame_from_memory = false;
+      b.slots = 2;
+      dev.Configure(f.grey.cols, f.grey.rows, p, b);
+      const kpa::golden::Result want = kpa::golden::Run(f.grey, p);
+      std::vector<kpa::hls::AxisPixel> beats;
+      for (int y = 0; y < f.grey.rows; ++y)
+        for (int x = 0; x < f.grey.cols; ++x)
+          beats.push_back({f.grey.at<uint8_t>(y, x), x == 0 && y == 0, x == f.grey.cols - 1});
+      std::vector<uint64_t> done;
+      bool exact = true;
+      size_t kept = 0;
+      auto wait_one = [&] {
+        const kpa::driver::FrameStatus st = dev.Wait(std::chrono::hours(2));
+        done.push_back(bus.Cycles());
+        const kpa::driver::Detection d = dev.ReadResults(st);
+        kept = d.keypoints.size();
+        exact = exact && d.flags == 0 && d.keypoints == want.kept &&
+                cv::countNonZero(d.descriptors != want.descriptors) == 0;
+        return st.cycles;
+      };
+      uint64_t cycles = 0;
+      for (int i = 0; i < 3; ++i) {
+        bus.QueueStream(beats);
+        dev.Start();
+        if (i >= 1) cycles = wait_one();
+      }
+      cycles = wait_one();
+      all_exact = all_exact && exact;
+      const uint64_t period = done[2] - done[1];
+      std::printf("| %s | %d | %zu | %llu | %.4f | %llu | %.1f | %s |\n", f.name.c_str(), n, kept,
+                  (unsigned long long)period, double(period) / double(f.grey.total()),
+                  (unsigned long long)cycles, clock_mhz * 1e6 / double(period),
+                  exact ? "yes" : "NO");
       std::fflush(stdout);
     }
   }

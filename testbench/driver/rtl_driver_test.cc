@@ -392,6 +392,114 @@ TEST(RtlBackend, ReprogrammingBetweenFrames) {
   }
 }
 
+// Frames in flight two at a time (BufferOptions::slots = 2, the video input): kpa_accel takes
+// the next frame while it still describes the last one. Small frames with many keypoints, so
+// that a frame's description (about 325 cycles a keypoint) is longer than the next one's
+// detection (about a cycle a pixel). Each frame is exact, and the three together take less
+// than the same frames one at a time by more than 1.8 frames' worth of pixel clocks: the
+// second and third frames' detection ran during the first and second's description.
+TEST(RtlBackend, PipelinedFramesOverlapAndAreBitExact) {
+  const Params p = Make(8, 64, 400, 12);
+  std::vector<cv::Mat> frames;
+  for (const char* name : {"graf1.png", "box_in_scene.png", "building.jpg"})
+    frames.push_back(Crop(testutil::SampleGrey(name), 160, 120));
+  const uint64_t pixels = frames[0].total();
+
+  uint64_t serial = 0;  // the frames one at a time, each from its start to its done
+  {
+    RtlBus bus(Timing(4, kStall, 16));
+    Device dev(bus);
+    for (const cv::Mat& f : frames) serial += RunOne(bus, dev, f, p, false).cycles;
+  }
+
+  RtlBusOptions t = Timing(4, kStall, 16);
+  t.idle_cycles = 32;
+  RtlBus bus(t);
+  Device dev(bus);
+  BufferOptions o;
+  o.frame_from_memory = false;
+  o.slots = 2;
+  dev.Configure(160, 120, p, o);
+  bus.SetFrameTimeoutCycles(2 * driver::RtlFrameCycleLimit(160, 120, p.features));
+  const uint64_t begin = bus.Cycles();
+  std::vector<FrameStatus> st;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    bus.QueueStream(Beats(frames[i]));
+    dev.Start();
+    EXPECT_EQ(dev.InFlight(), i == 0 ? 1 : 2);
+    if (i >= 1) {
+      st.push_back(dev.Wait(kTimeout));
+      ExpectExact(dev.ReadResults(st.back()), golden::Run(frames[i - 1], p), "pipelined");
+    }
+  }
+  st.push_back(dev.Wait(kTimeout));
+  ExpectExact(dev.ReadResults(st.back()), golden::Run(frames.back(), p), "pipelined last");
+  const uint64_t pipelined = bus.Cycles() - begin;
+  for (size_t i = 0; i < st.size(); ++i) {
+    EXPECT_EQ(st[i].flags, 0u) << st[i].Describe();
+    EXPECT_EQ(st[i].slot, int(i % 2));
+  }
+  EXPECT_LT(pipelined + pixels * 18 / 10, serial)
+      << "pipelined " << pipelined << " cycles, one at a time " << serial;
+}
+
+// The device does not overlap frames when it must not: a frame from memory waits for the last
+// one's description (the frame reader and the describe engine share the read channels), and
+// so does a frame whose image buffers are the last one's (the start written to CTRL by hand
+// while the first frame is in flight, the configuration unchanged). Both are exact, and in
+// both the second frame ends at least its pixel clocks after the first.
+TEST(RtlBackend, FramesThatMustWaitAreNotOverlappedAndAreBitExact) {
+  const Params p = Make(8, 64, 400, 12);
+  const cv::Mat a = Crop(testutil::SampleGrey("graf1.png"), 160, 120);
+  const cv::Mat b = Crop(testutil::SampleGrey("box_in_scene.png"), 160, 120);
+  const uint64_t pixels = a.total();
+  RtlBusOptions t = Timing(5, kStall, 16);
+  t.idle_cycles = 32;
+  {
+    SCOPED_TRACE("from memory");
+    RtlBus bus(t);
+    Device dev(bus);
+    BufferOptions o;
+    o.slots = 2;
+    dev.Configure(160, 120, p, o);
+    bus.SetFrameTimeoutCycles(2 * driver::RtlFrameCycleLimit(160, 120, p.features));
+    dev.Submit(a);
+    dev.Submit(b);
+    const FrameStatus sa = dev.Wait(kTimeout);
+    const uint64_t done_a = bus.Cycles();
+    ExpectExact(dev.ReadResults(sa), golden::Run(a, p), "first");
+    const FrameStatus sb = dev.Wait(kTimeout);
+    ExpectExact(dev.ReadResults(sb), golden::Run(b, p), "second");
+    EXPECT_GE(bus.Cycles() - done_a, pixels);
+  }
+  {
+    SCOPED_TRACE("the same buffers");
+    RtlBus bus(t);
+    Device dev(bus);
+    BufferOptions o;
+    o.frame_from_memory = false;
+    dev.Configure(160, 120, p, o);
+    bus.SetFrameTimeoutCycles(2 * driver::RtlFrameCycleLimit(160, 120, p.features));
+    bus.QueueStream(Beats(a));
+    bus.QueueStream(Beats(b));
+    dev.Start();
+    while (bus.Read32(regmap::kCtrl) & regmap::kCtrlApStart) bus.Idle();
+    bus.Write32(regmap::kCtrl, regmap::kCtrlApStart);  // b, into a's buffers
+    const FrameStatus sa = dev.Wait(kTimeout);
+    const uint64_t done_a = bus.Cycles();
+    ExpectExact(dev.ReadResults(sa), golden::Run(a, p), "first");
+    // b, polled by hand (the Device knows of one frame only).
+    while (!(bus.Read32(regmap::kCtrl) & regmap::kCtrlApDone)) bus.Idle();
+    EXPECT_GE(bus.Cycles() - done_a, pixels);
+    FrameStatus sb;
+    sb.flags = bus.Read32(regmap::kStatus);
+    sb.out_count = bus.Read32(regmap::kOutCount);
+    sb.out_dropped = bus.Read32(regmap::kOutDropped);
+    EXPECT_EQ(sb.flags, 0u);
+    ExpectExact(dev.ReadResults(sb), golden::Run(b, p), "second");
+  }
+}
+
 // Output buffer too small: exactly the first `capacity` golden records, the rest counted, the
 // guard bytes after out_mem untouched (and the bus refuses any write outside the buffers).
 TEST(RtlBackend, OutputOverflowIsCountedAndNothingIsWrittenPastTheBuffer) {
