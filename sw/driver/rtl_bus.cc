@@ -330,6 +330,8 @@ void RtlBus::Cycle() {
   p.arburst = top_->m_axi_arburst_o;
   p.rready = top_->m_axi_rready_o;
   const bool beat_taken = tvalid_ && top_->s_axis_tready_o;
+  if (tvalid_ && !beat_taken && in_frame_ && !stream_.front().user) ++input_stalls_;
+  if (beat_taken && stream_.front().user) in_frame_ = true;
   if (lite_.awvalid && top_->s_axil_awready_o) lite_.aw_done = true;
   if (lite_.wvalid && top_->s_axil_wready_o) lite_.w_done = true;
   if (lite_.bready && top_->s_axil_bvalid_o) {

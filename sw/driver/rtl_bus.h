@@ -200,6 +200,10 @@ class RtlBus : public Bus {
   // model runs (any beats, malformed ones included).
   void QueueStream(const std::vector<hls::AxisPixel>& beats);
   size_t StreamBeatsLeft() const { return stream_.size(); }
+  // Cycles in which the source offered a beat inside a frame (after a start-of-frame beat was
+  // taken, the beat offered not the next one's) and the model did not take it: the time a
+  // camera would have to wait. Counted since the bus was made.
+  uint64_t InputStalls() const { return input_stalls_; }
 
   void SetFrameTimeoutCycles(uint64_t cycles) { options_.frame_timeout_cycles = cycles; }
   // AxiMemory::SetErrorInjection, counted from each accepted start.
@@ -234,6 +238,8 @@ class RtlBus : public Bus {
 
   std::deque<hls::AxisPixel> stream_;
   bool tvalid_ = false;  // a beat is offered and must stay until taken
+  bool in_frame_ = false;  // a start-of-frame beat has been taken
+  uint64_t input_stalls_ = 0;
   uint64_t rng_;
   uint32_t stall_threshold_;
 

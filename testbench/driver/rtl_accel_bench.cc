@@ -11,7 +11,9 @@
 // a row with two in flight (the next frame submitted before the last one is waited for), so
 // that kpa_accel detects a frame while it describes the one before; the period is the cycles
 // from one frame's done to the next one's (seen by polling every 16 cycles), the last of the
-// two periods printed (the first follows a frame that had no predecessor to overlap).
+// two periods printed (the first follows a frame that had no predecessor to overlap), and the
+// cycles the source was kept waiting inside a frame (RtlBus::InputStalls, the three frames'
+// sum): the input held while kpa_mem_writer's FIFOs are close to full.
 // Every frame is also compared with the golden model (keypoint count and equality).
 // Run: rtl_accel_bench [--clock-mhz F]   (default: the ECP5-85F clock of docs/results/fpga.md,
 // read from the file when the benchmark starts)
@@ -179,8 +181,9 @@ int main(int argc, char** argv) {
   std::printf(
       "\nPipelined: video input, 2 buffer slots, 3 frames in a row; period = cycles from one "
       "frame's done to the next one's\n\n"
-      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | fps | == golden |\n"
-      "|---|---|---|---|---|---|---|---|\n");
+      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | input held | fps | == golden "
+      "|\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
   for (const Frame& f : frames) {
     for (int n : {500, 2000}) {
       kpa::Params p;
@@ -225,10 +228,10 @@ int main(int argc, char** argv) {
       cycles = wait_one();
       all_exact = all_exact && exact;
       const uint64_t period = done[2] - done[1];
-      std::printf("| %s | %d | %zu | %llu | %.4f | %llu | %.1f | %s |\n", f.name.c_str(), n, kept,
-                  (unsigned long long)period, double(period) / double(f.grey.total()),
-                  (unsigned long long)cycles, clock_mhz * 1e6 / double(period),
-                  exact ? "yes" : "NO");
+      std::printf("| %s | %d | %zu | %llu | %.4f | %llu | %llu | %.1f | %s |\n", f.name.c_str(), n,
+                  kept, (unsigned long long)period, double(period) / double(f.grey.total()),
+                  (unsigned long long)cycles, (unsigned long long)bus.InputStalls(),
+                  clock_mhz * 1e6 / double(period), exact ? "yes" : "NO");
       std::fflush(stdout);
     }
   }
