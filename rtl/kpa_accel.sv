@@ -981,7 +981,7 @@ module kpa_accel #(
   // word, so a 16-beat burst of level 0 (a byte a clock) sat 128 cycles in its 32-word FIFO
   // before it could go, and with what came while the other ports were served the FIFO was
   // often within the 9 words of hold_o: the input was held some 4% of the cycles of a 640x480
-  // frame and 5% of a 1920x1080 one, into a memory that never stalls (1.4% and 2.7% with 8;
+  // frame and 5% of a 1920x1080 one, into a memory that never stalls (0.5% and 2.7% with 8;
   // docs/rtl.md, "Memory traffic of a frame").
   kpa_mem_writer #(.NumBytePorts(NumStreams), .MaxBeats(8)) u_writer (
     .clk_i,
