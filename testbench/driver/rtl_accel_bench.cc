@@ -88,6 +88,27 @@ double ReportedClockMhz() {
   return 0.0;
 }
 
+// The benchmark's parameters: 8 levels, threshold 20, 64 bins, n features.
+kpa::Params BenchParams(int n) {
+  kpa::Params p;
+  p.levels = 8;
+  p.threshold = 20;
+  p.features = n;
+  p.bins = 64;
+  return p;
+}
+
+// A memory that never stalls and answers within 1..5 cycles; the cycle limit of `frames`
+// frames of this size.
+kpa::driver::RtlBusOptions BenchMemory(const cv::Mat& grey, int n, int frames) {
+  kpa::driver::RtlBusOptions o;
+  o.stall_probability = 0.0;
+  o.max_latency = 4;
+  o.frame_timeout_cycles =
+      uint64_t(frames) * kpa::driver::RtlFrameCycleLimit(grey.cols, grey.rows, n);
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,9 +119,11 @@ int main(int argc, char** argv) {
       std::printf(
           "usage: rtl_accel_bench [--clock-mhz F]\n"
           "Cycles, memory traffic and frames per second of the kpa_accel RTL model through the\n"
-          "driver, and cv::ORB's wall time on one core of this machine. --clock-mhz: the clock the frames\n"
-          "per second are computed at (default: the ECP5-85F clock after place and route in\n"
-          "docs/results/fpga.md).\n");
+          "driver, one frame at a time and pipelined (two frames in flight, the next one detected\n"
+          "while the last one is described), and cv::ORB's wall time on one core of this machine.\n"
+          "Every frame is compared with the golden model; exit status 1 if one differs.\n"
+          "--clock-mhz: the clock the frames per second are computed at (default: the ECP5-85F\n"
+          "clock after place and route in docs/results/fpga.md).\n");
       return 0;
     }
     if (a == "--clock-mhz" && i + 1 < argc) {
@@ -143,16 +166,8 @@ int main(int argc, char** argv) {
   bool all_exact = true;
   for (const Frame& f : frames) {
     for (int n : {500, 2000}) {
-      kpa::Params p;
-      p.levels = 8;
-      p.threshold = 20;
-      p.features = n;
-      p.bins = 64;
-      kpa::driver::RtlBusOptions o;
-      o.stall_probability = 0.0;
-      o.max_latency = 4;
-      o.frame_timeout_cycles = kpa::driver::RtlFrameCycleLimit(f.grey.cols, f.grey.rows, n);
-      kpa::driver::RtlBus bus(o);
+      const kpa::Params p = BenchParams(n);
+      kpa::driver::RtlBus bus(BenchMemory(f.grey, n, 1));
       kpa::driver::Device dev(bus);
       dev.Configure(f.grey.cols, f.grey.rows, p);
       dev.Submit(f.grey);
@@ -186,16 +201,9 @@ int main(int argc, char** argv) {
       "|---|---|---|---|---|---|---|---|---|\n");
   for (const Frame& f : frames) {
     for (int n : {500, 2000}) {
-      kpa::Params p;
-      p.levels = 8;
-      p.threshold = 20;
-      p.features = n;
-      p.bins = 64;
-      kpa::driver::RtlBusOptions o;
-      o.stall_probability = 0.0;
-      o.max_latency = 4;
+      const kpa::Params p = BenchParams(n);
+      kpa::driver::RtlBusOptions o = BenchMemory(f.grey, n, 2);
       o.idle_cycles = 16;
-      o.frame_timeout_cycles = 2 * kpa::driver::RtlFrameCycleLimit(f.grey.cols, f.grey.rows, n);
       kpa::driver::RtlBus bus(o);
       kpa::driver::Device dev(bus);
       kpa::driver::BufferOptions b;
