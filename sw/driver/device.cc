@@ -171,7 +171,21 @@ void Device::WriteSlotAddresses(int slot) {
 
 uint32_t Device::ReadCtrl() {
   const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // the read clears ap_done
-  if (ctrl & regmap::kCtrlApDone) ++dones_seen_;
+  const size_t running = in_flight_.size() - done_.size();
+  if (!(ctrl & regmap::kCtrlApDone) || running == 0) return ctrl;
+  // Frames finish in order: this done is the oldest running frame's. The status registers
+  // hold it until the next frame's done, so they are read now. One AP_DONE bit for two
+  // frames: with both running, the second one's start taken (AP_START clear) and the device
+  // idle, both have finished since the last read, and the first one's status is lost.
+  if (running == 2 && (ctrl & regmap::kCtrlApIdle) && !(ctrl & regmap::kCtrlApStart)) {
+    stuck_ = true;
+    throw std::runtime_error(
+        "kpa_accel finished two frames between two reads of CTRL: the first one's status "
+        "registers were overwritten (poll more often)");
+  }
+  FrameStatus st = ReadStatus();
+  st.slot = in_flight_[done_.size()];
+  done_.push_back(st);
   return ctrl;
 }
 
@@ -204,7 +218,7 @@ void Device::Start(std::chrono::milliseconds timeout) {
                            " frame(s) are in progress (the plan has " +
                            std::to_string(plan_.slots) + " buffer slot(s)): Wait first");
   if (in_flight_.empty()) {
-    dones_seen_ = 0;
+    done_.clear();
     const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // also clears a stale ap_done
     if (!(ctrl & regmap::kCtrlApIdle))
       throw std::runtime_error("kpa_accel is not idle (CTRL " + Hex(ctrl) +
@@ -232,19 +246,9 @@ void Device::Start(std::chrono::milliseconds timeout) {
 FrameStatus Device::Wait(std::chrono::milliseconds timeout) {
   if (in_flight_.empty()) throw std::logic_error("Wait without a frame started");
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (dones_seen_ == 0) {
+  while (done_.empty()) {
     const uint32_t ctrl = ReadCtrl();
-    if (dones_seen_ != 0) {
-      // One AP_DONE bit for two frames: with both in flight and the device idle, both have
-      // finished since the last read, and the status registers hold only the second's.
-      if (in_flight_.size() == 2 && (ctrl & regmap::kCtrlApIdle)) {
-        stuck_ = true;
-        throw std::runtime_error(
-            "kpa_accel finished two frames between two reads of CTRL: the first one's status "
-            "registers were overwritten (poll more often)");
-      }
-      break;
-    }
+    if (!done_.empty()) break;
     if (std::chrono::steady_clock::now() >= deadline) {
       stuck_ = true;
       throw TimeoutError("kpa_accel did not signal done within " + std::to_string(timeout.count()) +
@@ -252,10 +256,14 @@ FrameStatus Device::Wait(std::chrono::milliseconds timeout) {
     }
     bus_.Idle();
   }
-  --dones_seen_;
-  FrameStatus st;
-  st.slot = in_flight_.front();
+  const FrameStatus st = done_.front();
+  done_.pop_front();
   in_flight_.pop_front();
+  return st;
+}
+
+FrameStatus Device::ReadStatus() {
+  FrameStatus st;
   st.flags = bus_.Read32(regmap::kStatus);
   st.out_count = bus_.Read32(regmap::kOutCount);
   st.out_dropped = bus_.Read32(regmap::kOutDropped);

@@ -127,10 +127,11 @@ class Device {
   bool stuck_ = false;          // a Wait timed out
   std::deque<int> in_flight_;   // slots of the frames started and not yet waited for
   int next_slot_ = 0;
-  int dones_seen_ = 0;          // AP_DONE read (and so cleared) by Start, not yet taken by Wait
+  std::deque<FrameStatus> done_;  // frames seen done (status read), not yet taken by Wait
   int regs_slot_ = 0;           // the slot whose buffer addresses the registers hold
   void WriteSlotAddresses(int slot);
-  uint32_t ReadCtrl();          // reads CTRL, counting AP_DONE into dones_seen_
+  uint32_t ReadCtrl();          // reads CTRL; at AP_DONE, the status of the frame into done_
+  FrameStatus ReadStatus();     // the status registers (and ISR acknowledged)
   int width_ = 0, height_ = 0;
   Params params_;
   BufferOptions options_;

@@ -191,6 +191,50 @@ TEST(Driver, BufferAddressesAreProgrammedAndAbove4GiB) {
   EXPECT_EQ(m.bus.Read32(regmap::kOutCapacity), plan.out_capacity);
 }
 
+// Two buffer slots on the register model (which finishes a frame at its start): frames
+// alternate between the slots, the addresses of the slot are in the registers at each start,
+// and a frame's results stay readable while the next one runs in the other slot. More than
+// the slots in flight, or a slot count other than 1 or 2, is refused.
+TEST(Driver, TwoBufferSlotsAlternate) {
+  ModelFixture m;
+  Device dev(m.bus);
+  const Params p = Make(8, 64);
+  BufferOptions o;
+  o.slots = 3;
+  EXPECT_THROW(dev.Configure(97, 131, p, o), std::invalid_argument);
+  o.slots = 2;
+  dev.Configure(97, 131, p, o);
+  const driver::BufferPlan& plan = dev.Plan();
+  ASSERT_EQ(plan.slots, 2);
+  EXPECT_GE(plan.slot_stride, plan.out + hls::OutMemWords(plan.out_capacity) * 8 - plan.frame);
+  EXPECT_EQ(plan.end, plan.frame + 2 * plan.slot_stride);
+  const std::vector<cv::Mat> frames = Frames();
+  auto out_addr = [&] {
+    return uint64_t(m.bus.Read32(regmap::kOutAddrLo)) |
+           uint64_t(m.bus.Read32(regmap::kOutAddrHi)) << 32;
+  };
+  dev.Submit(frames[0]);
+  EXPECT_EQ(out_addr(), plan.out);
+  dev.Submit(frames[1]);
+  EXPECT_EQ(out_addr(), plan.out + plan.slot_stride);
+  EXPECT_EQ(dev.InFlight(), 2);
+  EXPECT_THROW(dev.Submit(frames[2]), std::logic_error);
+  const FrameStatus s0 = dev.Wait(kTimeout);
+  const FrameStatus s1 = dev.Wait(kTimeout);
+  EXPECT_EQ(s0.slot, 0);
+  EXPECT_EQ(s1.slot, 1);
+  ExpectExact(dev.ReadResults(s1), golden::Run(frames[1], p), "slot 1");
+  ExpectExact(dev.ReadResults(s0), golden::Run(frames[0], p), "slot 0");
+  dev.Submit(frames[2]);
+  EXPECT_EQ(out_addr(), plan.out);
+  ExpectExact(dev.ReadResults(dev.Wait(kTimeout)), golden::Run(frames[2], p), "slot 0 again");
+
+  Device one(m.bus);
+  one.Configure(97, 131, p);
+  one.Submit(frames[0]);
+  EXPECT_THROW(one.Submit(frames[1]), std::logic_error);
+}
+
 // Output buffer too small: exact prefix, count and dropped reported, guard bytes untouched.
 TEST(Driver, OutputOverflowIsCountedAndNothingIsWrittenPastTheBuffer) {
   ModelFixture m;
