@@ -266,7 +266,7 @@ module kpa_accel #(
   logic [31:0] off_q [MaxLevels];
   logic [21:0] lvl_area_q [MaxLevels];
   logic [5:0]  drain_q;
-  logic        pass1_done, det_aborted, writer_idle, writer_hold, reader_busy;
+  logic        pass1_done, det_aborted, writer_hold, reader_busy;
   logic        det_started_q, det_done_q, det_err_clear;
   logic [3:0]  det_err;
   logic        det_idle, det_done;
@@ -1007,7 +1007,6 @@ module kpa_accel #(
     .bvalid_i    (m_axi_bvalid_i),
     .bready_o    (m_axi_bready_o),
     .bresp_i     (m_axi_bresp_i),
-    .idle_o      (writer_idle),
     .bytes_empty_o(w_bytes_empty),
     .word_empty_o(w_word_empty),
     .taken_o     (w_taken),
@@ -1211,7 +1210,7 @@ module kpa_accel #(
   logic unused;
   assign unused = &{1'b0, det_m_last, det_m_data[63:48], det_m_data[39:35], det_m_data[31:27],
                     det_m_data[15:11], det_cand_dropped, det_kept_count, det_fifo_max,
-                    det_cand_data, m_axi_rlast_i, r_input, writer_idle, kq_usage,
+                    det_cand_data, m_axi_rlast_i, r_input, kq_usage,
                     r_threshold[31:8], r_bins[31:8], r_cand_addr[63:2], r_lw, r_lh,
                     r_lf};
 

@@ -6,9 +6,10 @@
 // one word port (the output records) with back-pressure. Every port has its burst builder
 // (kpa_accel_burst: bursts of up to MaxBeats beats, never across 4 KiB). An arbiter takes one
 // burst command a cycle into AW and a queue of the bursts whose W beats are to go; W streams
-// them back to back; the bursts whose B has not come back are counted. It serves round robin, but ports
-// whose data FIFO is at least half full first (round robin among them): plain round robin over
-// 17 ports would let the level-0 streams (a byte a clock each) wait behind 16 full bursts.
+// them back to back; the bursts taken and the B responses are counted (taken_o, acked_o, for
+// the top's write fences). It serves round robin, but ports whose data FIFO is at least half
+// full first (round robin among them): plain round robin over 17 ports would let the level-0
+// streams (a byte a clock each) wait behind 16 full bursts.
 //
 // Bandwidth: W beats go back to back (8 bytes a cycle while the memory takes them) against
 // about 3.0 + 2.7 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels
@@ -59,7 +60,6 @@ module kpa_mem_writer #(
   output logic                      bready_o,
   input  logic [1:0]                bresp_i,
   // Status.
-  output logic                      idle_o,       // nothing held, queued or unacknowledged
   output logic                      bytes_empty_o,  // the byte ports hold nothing: every burst
                                                     // of theirs is taken (counted in taken_o)
   output logic                      word_empty_o,   // likewise the word port
@@ -152,7 +152,7 @@ module kpa_mem_writer #(
   logic [7:0]          wlen;
   logic [7:0]          beat_q;
   logic                w_fire, w_last_fire;
-  logic [31:0]         outstanding_q, taken_q, acked_q;
+  logic [31:0]         taken_q, acked_q;
   logic [$clog2(WqDepth + 1)-1:0] wq_usage;
 
   // The first wanting port after last_q, else the first wanting port at or below it: the
@@ -216,7 +216,6 @@ module kpa_mem_writer #(
       awaddr_q      <= '0;
       awlen_q       <= '0;
       beat_q        <= '0;
-      outstanding_q <= '0;
       taken_q       <= '0;
       acked_q       <= '0;
     end else begin
@@ -230,14 +229,11 @@ module kpa_mem_writer #(
       end
       if (w_last_fire) beat_q <= '0;
       else if (w_fire) beat_q <= beat_q + 1'b1;
-      outstanding_q <= outstanding_q + 32'(awvalid_o && awready_i) - 32'(bvalid_i);
       taken_q       <= taken_q + 32'(take);
       acked_q       <= acked_q + 32'(bvalid_i);
     end
   end
 
-  assign idle_o      = !aw_pend_q && !wq_valid && (&p_empty) && !(|pk_pending) &&
-                       (outstanding_q == '0);
   assign bytes_empty_o = (&p_empty[NumBytePorts-1:0]) && !(|pk_pending);
   assign word_empty_o  = p_empty[NumBytePorts];
   assign taken_o       = taken_q;
@@ -266,7 +262,7 @@ module kpa_mem_writer #(
   a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
       awvalid_o |-> 32'(awaddr_o[11:3]) + 32'(awlen_o) < 512);
   a_b_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      bvalid_i |-> outstanding_q != '0 || (awvalid_o && awready_i));
+      bvalid_i |-> taken_q - acked_q != 32'(aw_pend_q) || (awvalid_o && awready_i));
   // The byte ports have no back-pressure: their FIFOs never fill (see the header).
   for (genvar i = 0; i < NumBytePorts; i++) begin : g_a_port
     a_byte_port_ready: assert property (@(posedge clk_i) disable iff (!rst_ni)
