@@ -169,6 +169,13 @@ void Device::WriteSlotAddresses(int slot) {
   regs_slot_ = slot;
 }
 
+void Device::CheckSlotFree(const char* what) const {
+  if (stuck_ || int(in_flight_.size()) == plan_.slots)
+    throw std::logic_error(std::string(what) + " while " + std::to_string(in_flight_.size()) +
+                           " frame(s) are in progress (the plan has " +
+                           std::to_string(plan_.slots) + " buffer slot(s)): Wait first");
+}
+
 uint32_t Device::ReadCtrl() {
   const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // the read clears ap_done
   const size_t running = in_flight_.size() - done_.size();
@@ -191,10 +198,7 @@ uint32_t Device::ReadCtrl() {
 
 void Device::Submit(const cv::Mat& grey, std::chrono::milliseconds timeout) {
   if (!configured_) throw std::logic_error("Submit before Configure");
-  if (stuck_ || int(in_flight_.size()) == plan_.slots)
-    throw std::logic_error("Submit while " + std::to_string(in_flight_.size()) +
-                           " frame(s) are in progress (the plan has " +
-                           std::to_string(plan_.slots) + " buffer slot(s)): Wait first");
+  CheckSlotFree("Submit");
   if (grey.empty() || grey.type() != CV_8UC1)
     throw std::invalid_argument("the frame must be 8-bit single-channel grey");
   if (grey.cols != width_ || grey.rows != height_)
@@ -213,10 +217,7 @@ void Device::Submit(const cv::Mat& grey, std::chrono::milliseconds timeout) {
 
 void Device::Start(std::chrono::milliseconds timeout) {
   if (!configured_) throw std::logic_error("Start before Configure");
-  if (stuck_ || int(in_flight_.size()) == plan_.slots)
-    throw std::logic_error("Start while " + std::to_string(in_flight_.size()) +
-                           " frame(s) are in progress (the plan has " +
-                           std::to_string(plan_.slots) + " buffer slot(s)): Wait first");
+  CheckSlotFree("Start");
   if (in_flight_.empty()) {
     done_.clear();
     const uint32_t ctrl = bus_.Read32(regmap::kCtrl);  // also clears a stale ap_done

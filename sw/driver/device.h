@@ -130,6 +130,9 @@ class Device {
   std::deque<FrameStatus> done_;  // frames seen done (status read), not yet taken by Wait
   int regs_slot_ = 0;           // the slot whose buffer addresses the registers hold
   void WriteSlotAddresses(int slot);
+  // std::logic_error naming `what` when every slot holds a frame in flight (or a Wait timed
+  // out): Submit checks before it writes the frame into the slot's buffer, Start again.
+  void CheckSlotFree(const char* what) const;
   uint32_t ReadCtrl();          // reads CTRL; at AP_DONE, the status of the frame into done_
   FrameStatus ReadStatus();     // the status registers (and ISR acknowledged)
   int width_ = 0, height_ = 0;
