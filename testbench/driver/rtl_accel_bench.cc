@@ -18,9 +18,9 @@
 // Run: rtl_accel_bench [--clock-mhz F]   (default: the ECP5-85F clock of docs/results/fpga.md,
 // read from the file when the benchmark starts)
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -80,8 +80,8 @@ double ReportedClockMhz() {
     const size_t mhz = line.find(" MHz");
     if (mhz == std::string::npos) return 0.0;
     size_t begin = mhz;
-    while (begin > 0 && (std::isdigit(static_cast<unsigned char>(line[begin - 1])) ||
-                         line[begin - 1] == '.'))
+    while (begin > 0 &&
+           (std::isdigit(static_cast<unsigned char>(line[begin - 1])) || line[begin - 1] == '.'))
       --begin;
     return begin == mhz ? 0.0 : std::strtod(line.c_str() + begin, nullptr);
   }
@@ -113,17 +113,23 @@ kpa::driver::RtlBusOptions BenchMemory(const cv::Mat& grey, int n, int frames) {
 
 int main(int argc, char** argv) {
   double clock_mhz = 0.0;
+  std::string only_frame;  // --frame: run the frames whose name contains it
+  int only_n = 0;          // --features: run only this N (500 or 2000)
+  std::string only_table;  // --table: "single" or "pipelined"
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help") {
       std::printf(
-          "usage: rtl_accel_bench [--clock-mhz F]\n"
+          "usage: rtl_accel_bench [--clock-mhz F] [--frame NAME] [--features N] [--table T]\n"
           "Cycles, memory traffic and frames per second of the kpa_accel RTL model through the\n"
           "driver, one frame at a time and pipelined (two frames in flight, the next one detected\n"
           "while the last one is described), and cv::ORB's wall time on one core of this machine.\n"
           "Every frame is compared with the golden model; exit status 1 if one differs.\n"
           "--clock-mhz: the clock the frames per second are computed at (default: the ECP5-85F\n"
-          "clock after place and route in docs/results/fpga.md).\n");
+          "clock after place and route in docs/results/fpga.md).\n"
+          "--frame NAME: only the frames whose name contains NAME (aero1, basketball1, aloeL).\n"
+          "--features N: only the rows with N features wanted (500 or 2000).\n"
+          "--table T: only the table T, 'single' (one frame at a time) or 'pipelined'.\n");
       return 0;
     }
     if (a == "--clock-mhz" && i + 1 < argc) {
@@ -131,6 +137,26 @@ int main(int argc, char** argv) {
       clock_mhz = std::strtod(argv[++i], &end);
       if (*end != '\0' || !(clock_mhz > 0.0) || clock_mhz > 1000.0) {
         std::fprintf(stderr, "--clock-mhz must be a number in (0, 1000], got '%s'\n", argv[i]);
+        return 2;
+      }
+      continue;
+    }
+    if (a == "--frame" && i + 1 < argc) {
+      only_frame = argv[++i];
+      continue;
+    }
+    if (a == "--features" && i + 1 < argc) {
+      only_n = std::atoi(argv[++i]);
+      if (only_n != 500 && only_n != 2000) {
+        std::fprintf(stderr, "--features must be 500 or 2000, got '%s'\n", argv[i]);
+        return 2;
+      }
+      continue;
+    }
+    if (a == "--table" && i + 1 < argc) {
+      only_table = argv[++i];
+      if (only_table != "single" && only_table != "pipelined") {
+        std::fprintf(stderr, "--table must be 'single' or 'pipelined', got '%s'\n", argv[i]);
         return 2;
       }
       continue;
@@ -154,53 +180,70 @@ int main(int argc, char** argv) {
         {std::string(name) + " 640x480", CentreCrop(kpa::testutil::SampleGrey(name), 640, 480)});
   frames.push_back({"aloeL.jpg resized to 1920x1080",
                     Resized(kpa::testutil::SampleGrey("aloeL.jpg"), 1920, 1080)});
+  if (!only_frame.empty()) {
+    std::vector<Frame> kept;
+    for (Frame& f : frames)
+      if (f.name.find(only_frame) != std::string::npos) kept.push_back(std::move(f));
+    if (kept.empty()) {
+      std::fprintf(stderr, "--frame '%s' matches no frame (see --help)\n", only_frame.c_str());
+      return 2;
+    }
+    frames = std::move(kept);
+  }
+  std::vector<int> counts;
+  for (int n : {500, 2000})
+    if (only_n == 0 || only_n == n) counts.push_back(n);
 
   std::printf(
       "kpa_accel RTL (Verilator) through the driver; 8 levels, threshold 20, frames from "
       "memory; fps at %.2f MHz\n\n",
       clock_mhz);
-  std::printf(
-      "| frame | N | kept | cycles | detection | description | cycles/(W*H) | read B | "
-      "written B | fps | cv::ORB ms | == golden |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool all_exact = true;
-  for (const Frame& f : frames) {
-    for (int n : {500, 2000}) {
-      const kpa::Params p = BenchParams(n);
-      kpa::driver::RtlBus bus(BenchMemory(f.grey, n, 1));
-      kpa::driver::Device dev(bus);
-      dev.Configure(f.grey.cols, f.grey.rows, p);
-      dev.Submit(f.grey);
-      const kpa::driver::FrameStatus st = dev.Wait(std::chrono::hours(2));
-      const kpa::driver::RtlFrameStats fs = bus.FrameStats();
-      const kpa::driver::Detection d = dev.ReadResults(st);
-      const kpa::golden::Result want = kpa::golden::Run(f.grey, p);
-      const bool exact = d.flags == 0 && d.keypoints == want.kept &&
-                         cv::countNonZero(d.descriptors != want.descriptors) == 0;
-      all_exact = all_exact && exact;
-      const uint64_t detection =
-          fs.first_describe_read > fs.start_cycle ? fs.first_describe_read - fs.start_cycle : 0;
-      const double pixels = double(f.grey.total());
-      std::printf(
-          "| %s | %d | %zu | %llu | %llu | %llu | %.4f | %llu | %llu | %.1f | %.2f | %s |\n",
-          f.name.c_str(), n, d.keypoints.size(), (unsigned long long)st.cycles,
-          (unsigned long long)detection,
-          (unsigned long long)(st.cycles > detection ? st.cycles - detection : 0),
-          double(st.cycles) / pixels, (unsigned long long)fs.bytes_read,
-          (unsigned long long)fs.bytes_written, clock_mhz * 1e6 / double(st.cycles),
-          OrbMedianMs(f.grey, p), exact ? "yes" : "NO");
-      std::fflush(stdout);
+  if (only_table != "pipelined") {
+    std::printf(
+        "| frame | N | kept | cycles | detection | description | cycles/(W*H) | read B | "
+        "written B | fps | cv::ORB ms | == golden |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const Frame& f : frames) {
+      for (int n : counts) {
+        const kpa::Params p = BenchParams(n);
+        kpa::driver::RtlBus bus(BenchMemory(f.grey, n, 1));
+        kpa::driver::Device dev(bus);
+        dev.Configure(f.grey.cols, f.grey.rows, p);
+        dev.Submit(f.grey);
+        const kpa::driver::FrameStatus st = dev.Wait(std::chrono::hours(2));
+        const kpa::driver::RtlFrameStats fs = bus.FrameStats();
+        const kpa::driver::Detection d = dev.ReadResults(st);
+        const kpa::golden::Result want = kpa::golden::Run(f.grey, p);
+        const bool exact = d.flags == 0 && d.keypoints == want.kept &&
+                           cv::countNonZero(d.descriptors != want.descriptors) == 0;
+        all_exact = all_exact && exact;
+        const uint64_t detection =
+            fs.first_describe_read > fs.start_cycle ? fs.first_describe_read - fs.start_cycle : 0;
+        const double pixels = double(f.grey.total());
+        std::printf(
+            "| %s | %d | %zu | %llu | %llu | %llu | %.4f | %llu | %llu | %.1f | %.2f | %s |\n",
+            f.name.c_str(), n, d.keypoints.size(), (unsigned long long)st.cycles,
+            (unsigned long long)detection,
+            (unsigned long long)(st.cycles > detection ? st.cycles - detection : 0),
+            double(st.cycles) / pixels, (unsigned long long)fs.bytes_read,
+            (unsigned long long)fs.bytes_written, clock_mhz * 1e6 / double(st.cycles),
+            OrbMedianMs(f.grey, p), exact ? "yes" : "NO");
+        std::fflush(stdout);
+      }
     }
   }
 
+  if (only_table == "single") return all_exact ? 0 : 1;
   std::printf(
       "\nPipelined: video input, 2 buffer slots, 3 frames in a row; period = cycles from one "
       "frame's done to the next one's\n\n"
-      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | input held | fps | == golden "
+      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | input held | fps | == "
+      "golden "
       "|\n"
       "|---|---|---|---|---|---|---|---|---|\n");
   for (const Frame& f : frames) {
-    for (int n : {500, 2000}) {
+    for (int n : counts) {
       const kpa::Params p = BenchParams(n);
       kpa::driver::RtlBusOptions o = BenchMemory(f.grey, n, 2);
       o.idle_cycles = 16;
