@@ -978,12 +978,18 @@ module kpa_accel #(
   logic        writer_bresp_err;
 
   // Bursts of up to 8 beats, not 16: a byte port's command is pushed after its burst's last
-  // word, so a 16-beat burst of level 0 (a byte a clock) sat 128 cycles in its 32-word FIFO
-  // before it could go, and with what came while the other ports were served the FIFO was
-  // often within the 9 words of hold_o: the input was held some 4% of the cycles of a 640x480
-  // frame and 5% of a 1920x1080 one, into a memory that never stalls (0.5% and 2.7% with 8;
-  // docs/rtl.md, "Memory traffic of a frame").
-  kpa_mem_writer #(.NumBytePorts(NumStreams), .MaxBeats(8)) u_writer (
+  // word, so a 16-beat burst of level 0 (a byte a clock) sat 128 cycles in its FIFO before it
+  // could go. FIFOs of 128 words and 16 bursts a port, not 32 and 8: while every level has a
+  // line in flight the streams bring some 9 bytes a cycle to the 8-byte bus, and the small
+  // FIFOs filled to hold_o's margin. Into a memory that never stalls, 16 beats and 32/8 held
+  // the input 4% of the cycles of a 640x480 frame and 5% of a 1920x1080 one. With 8 beats,
+  // the cycles held over three pipelined 1920x1080 frames with 2,000 features (rtl_accel_bench
+  // --frame aloeL --features 2000 --table pipelined; docs/rtl.md, "Memory traffic of a frame"):
+  // words/bursts 32/8: 176,357; 64/8: 48,398; 128/8: 221,582 (the command FIFO is then the
+  // limit); 64/16: 42,947; 128/16: 1,314.
+  kpa_mem_writer #(
+    .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .CmdDepth(16)
+  ) u_writer (
     .clk_i,
     .rst_ni,
     .byte_valid_i(s_valid),

@@ -1,7 +1,7 @@
 // kpa_fifo: synchronous first-word-fall-through FIFO for a valid/ready stream.
 //
-// Depth entries in registers (the design uses depths up to 32: output staging, the writer
-// ports, the frame reader). Full throughput, latency 1 from write to read. usage_o counts the
+// Depth entries in a register array read asynchronously (distributed RAM in synthesis; the
+// design uses depths up to 128: output staging, the writer ports, the frame reader). Full throughput, latency 1 from write to read. usage_o counts the
 // entries held, for occupancy statistics and for credit-based producers.
 module kpa_fifo #(
   parameter int unsigned Width = 8,
