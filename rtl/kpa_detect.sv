@@ -19,9 +19,9 @@
 //
 // Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
 // pixel: a flush of FlushCycles, the 259-cycle histogram scan, MaxLevels cycles to sum the
-// record count, then one cycle per stored candidate of the enabled levels plus two per level
-// while the records leave (longer only when the output is back-pressured). The next start of
-// frame waits (tready low) until then.
+// record count, then one cycle per EmitLanes (4) stored candidates of the enabled levels plus
+// two per level while the records leave, and at least a cycle a record (longer when the output
+// is back-pressured). The next start of frame waits (tready low) until then.
 // A malformed frame (short or long line, early start of frame) sets a sticky error bit, is
 // aborted and cleared (flush and scan, no output), and the block takes the next frame.
 module kpa_detect #(
@@ -29,12 +29,14 @@ module kpa_detect #(
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,   // candidate memory entries per level
-  parameter int unsigned OutDepth  = 6,      // output FIFO entries
+  parameter int unsigned OutDepth  = 6,      // output FIFO entries (of EmitLanes candidates)
+  parameter int unsigned EmitLanes = 4,      // candidates the emitter reads a clock
   localparam int unsigned CoordWidth = 11,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
   localparam int unsigned IdxWidth   = $clog2(CandDepth),
   localparam int unsigned RecWidth   = 2 * CoordWidth + 8,
-  localparam int unsigned UsageWidth = $clog2(OutDepth + 1)
+  localparam int unsigned UsageWidth = $clog2(OutDepth + 1),
+  localparam int unsigned LaneBits   = $clog2(EmitLanes)
 ) (
   input  logic                             clk_i,
   input  logic                             rst_ni,
@@ -228,9 +230,9 @@ module kpa_detect #(
   logic [MaxLevels-1:0]          sel_keep_none;
   logic [CountWidth-1:0]         sel_kept [MaxLevels];
   logic [MaxLevels-1:0]          sel_rd_en;
-  logic [CountWidth-1:0]         em_idx_q;  // may reach CandDepth when a memory is full
-  logic [CountWidth-1:0]         em_idx_p1_q;  // em_idx_q + 1 (asserted: a_em_idx_p1)
-  logic [RecWidth-1:0]           sel_rd_data [MaxLevels];
+  logic [CountWidth-1:0]         em_idx_q;  // a multiple of EmitLanes; may reach CandDepth
+  logic [CountWidth-1:0]         em_idx_next_q;  // em_idx_q + EmitLanes (a_em_idx_next)
+  logic [EmitLanes*RecWidth-1:0] sel_rd_data [MaxLevels];
 
   assign frame_start_o = v_start;
 
@@ -341,7 +343,7 @@ module kpa_detect #(
       .overrun_o   (fast_overrun[k])
     );
 
-    kpa_select #(.CandDepth(CandDepth)) u_select (
+    kpa_select #(.CandDepth(CandDepth), .Lanes(EmitLanes)) u_select (
       .clk_i,
       .rst_ni,
       .capacity_i  (c_capacity),
@@ -360,7 +362,7 @@ module kpa_detect #(
       .keep_none_o (sel_keep_none[k]),
       .kept_o      (sel_kept[k]),
       .rd_en_i     (sel_rd_en[k]),
-      .rd_idx_i    (em_idx_q[IdxWidth-1:0]),
+      .rd_idx_i    (em_idx_q[IdxWidth-1:LaneBits]),
       .rd_data_o   (sel_rd_data[k])
     );
 
@@ -552,8 +554,9 @@ module kpa_detect #(
   assign done_o       = (state_q == StDone);
 
   // ------------------------------------------------------------------------------------------
-  // Emitter: reads each enabled level's candidate memory in order and pushes the kept records
-  // into the output FIFO, with credit so that the FIFO never overflows.
+  // Emitter: reads each enabled level's candidate memory in order, EmitLanes candidates a read,
+  // and pushes the groups with a kept record into the output FIFO, with credit so that the
+  // FIFO never overflows; the records leave it one a beat.
   // ------------------------------------------------------------------------------------------
   logic [2:0]            em_lvl_q;
   logic                  em_end_q;      // all levels read
@@ -563,52 +566,62 @@ module kpa_detect #(
   logic                  em_more_q;     // candidates left to read on this level, registered
   logic                  em_switch;     // this level is read: go to the next or end
   logic                  em_issue;
+  logic [EmitLanes-1:0]  em_mask;       // the lanes of this read inside the stored candidates
   logic [MaxLevels-1:0]  em_rd_on_q;    // level k's memory reads every cycle (see below)
-  logic                  rd_valid_q;    // a candidate memory returns a record
+  logic                  rd_valid_q;    // a candidate memory returns a group
   logic [2:0]            rd_lvl_q;
-  logic                  rd2_valid_q;   // sel_rd_data[rd2_lvl_q] holds that record
+  logic [EmitLanes-1:0]  rd_mask_q;
+  logic                  rd2_valid_q;   // sel_rd_data[rd2_lvl_q] holds that group
   logic [2:0]            rd2_lvl_q;
-  logic                  rec_valid_q;   // rec_q holds that record, registered
+  logic [EmitLanes-1:0]  rd2_mask_q;
+  logic                  rec_valid_q;   // rec_q holds that group, registered
   logic [2:0]            rec_lvl_q;
-  logic [RecWidth-1:0]   rec_q;
+  logic [EmitLanes-1:0]  rec_mask_q;
+  logic [EmitLanes*RecWidth-1:0] rec_q;
   logic [7:0]            rec_cutoff_q;  // cut-off and keep-none of rec_lvl_q
   logic                  rec_none_q;
   logic [UsageWidth-1:0] fifo_usage;
   logic [31:0]           total_kept_q;
-  logic [31:0]           pushed_q;
+  logic [31:0]           pushed_q;      // records that left
   logic [31:0]           pushed1_q;     // pushed_q + 1
-  logic                  pass;          // rec_q passes its level's cut-off
-  logic                  push_q;        // it passed: push_data_q enters the FIFO
-  logic                  drop_q;        // the record of rec_q a cycle before failed it
+  logic [EmitLanes-1:0]  pass;          // the lanes of rec_q that pass their level's cut-off
+  logic                  push_q;        // one did: push_data_q enters the FIFO
+  logic                  drop_q;        // none of the group of rec_q a cycle before did
   logic                  push_ready;
-  logic [63:0]           push_data_q;
+  logic [3 + EmitLanes + EmitLanes*RecWidth-1:0] push_data_q;  // {level, pass, rec_q}
   logic                  fifo_max_en;
   logic [UsageWidth-1:0] fifo_max_q;
 
-  // Four records may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
+  // Four groups may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
   // rec_valid_q, and push_q or drop_q): each level's memory has its output register
   // (kpa_select's OutReg, read latency 2) before the level multiplexer, so no block-RAM output
   // travels to the FIFO in one cycle, and the cut-off test is registered (push_q, drop_q)
-  // before the FIFO's write and the credit, which are far from it on the chip. With the sink
-  // always ready the FIFO holds one record, so OutDepth 6 keeps a read every cycle. The credit
-  // is one counter, em_free_q = OutDepth - FIFO usage - records in flight: a read takes a
-  // place, a record leaving the FIFO or dropped by the cut-off gives it back.
+  // before the FIFO's write and the credit, which are far from it on the chip. A group none of
+  // whose records pass is not pushed. With the sink always ready and at most one record of a
+  // group kept, the FIFO holds one group, so OutDepth 6 keeps a read every cycle. The credit is
+  // one counter, em_free_q = OutDepth - FIFO usage - groups in flight: a read takes a place, a
+  // group leaving the FIFO (after its last kept record) or dropped gives it back.
   //
   // The read decision starts at flip-flops: em_more_q is em_cnt_ok_q && em_idx_q < em_cnt_q,
-  // computed a cycle ahead (on a read from em_idx_p1_q, em_idx_q + 1 kept beside it; from
-  // sel_count != 0 in the cycle after a level change, when the index is 0). The memories are
-  // far apart on the chip, so their read enables are flip-flops too: em_rd_on_q[k] holds
+  // computed a cycle ahead (on a read from em_idx_next_q, em_idx_q + EmitLanes kept beside it;
+  // from sel_count != 0 in the cycle after a level change, when the index is 0). The memories
+  // are far apart on the chip, so their read enables are flip-flops too: em_rd_on_q[k] holds
   // level k's memory reading on every cycle while the emitter is on level k (from StSum for
   // level 0), and a read only takes the output of the cycles it issued. The other reads are
   // of no effect (the address wraps: CandDepth is a power of two); em_issue implies
-  // em_rd_on_q[em_lvl_q] (asserted).
+  // em_rd_on_q[em_lvl_q] (asserted). Lane j of a read is candidate em_idx_q + j, which is
+  // em_idx_q | j (em_idx_q is a multiple of EmitLanes): the lanes at or above the level's count
+  // are masked off, here and not in the read decision.
   assign em_lvl_count = sel_count[em_lvl_q];
   logic [UsageWidth-1:0] em_free_q;
-  logic                  em_pop, em_drop;  // a record leaves the FIFO; one fails the cut-off
-  assign em_pop    = m_axis_tvalid_o && m_axis_tready_i;
+  logic                  em_pop, em_drop;  // a group leaves the FIFO; one is dropped
+  logic                  out_fire;         // a record leaves
   assign em_drop   = drop_q;
   assign em_issue  = (state_q == StEmit) && !em_end_q && em_more_q && (em_free_q != '0);
   assign em_switch = (state_q == StEmit) && !em_end_q && em_cnt_ok_q && !em_more_q;
+  for (genvar j = 0; j < EmitLanes; j++) begin : g_em_mask
+    assign em_mask[j] = ((em_idx_q | CountWidth'(j)) < em_cnt_q);
+  end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) em_free_q <= UsageWidth'(OutDepth);
@@ -623,7 +636,7 @@ module kpa_detect #(
     end else begin
       if (state_q == StScan || em_switch) em_more_q <= 1'b0;
       else if (!em_cnt_ok_q) em_more_q <= (em_lvl_count != '0);
-      else if (em_issue) em_more_q <= (em_idx_p1_q < em_cnt_q);
+      else if (em_issue) em_more_q <= (em_idx_next_q < em_cnt_q);
       for (int k = 0; k < MaxLevels; k++) begin
         em_rd_on_q[k] <= (state_q == StSum || state_q == StEmit) && !em_end_q &&
                          (em_lvl_q == 3'(k));
@@ -634,46 +647,52 @@ module kpa_detect #(
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      em_lvl_q     <= '0;
-      em_idx_q     <= '0;
-      em_idx_p1_q  <= CountWidth'(1);
-      em_end_q     <= 1'b0;
-      em_cnt_ok_q  <= 1'b0;
-      rd_valid_q   <= 1'b0;
-      rd_lvl_q     <= '0;
-      rd2_valid_q  <= 1'b0;
-      rd2_lvl_q    <= '0;
-      rec_valid_q  <= 1'b0;
-      rec_lvl_q    <= '0;
-      pushed_q     <= '0;
-      pushed1_q    <= 32'd1;
-      sum_idx_q    <= '0;
+      em_lvl_q      <= '0;
+      em_idx_q      <= '0;
+      em_idx_next_q <= CountWidth'(EmitLanes);
+      em_end_q      <= 1'b0;
+      em_cnt_ok_q   <= 1'b0;
+      rd_valid_q    <= 1'b0;
+      rd_lvl_q      <= '0;
+      rd_mask_q     <= '0;
+      rd2_valid_q   <= 1'b0;
+      rd2_lvl_q     <= '0;
+      rd2_mask_q    <= '0;
+      rec_valid_q   <= 1'b0;
+      rec_lvl_q     <= '0;
+      rec_mask_q    <= '0;
+      pushed_q      <= '0;
+      pushed1_q     <= 32'd1;
+      sum_idx_q     <= '0;
     end else begin
       rd_valid_q  <= em_issue;
       rd_lvl_q    <= em_lvl_q;
+      rd_mask_q   <= em_mask;
       rd2_valid_q <= rd_valid_q;
       rd2_lvl_q   <= rd_lvl_q;
+      rd2_mask_q  <= rd_mask_q;
       rec_valid_q <= rd2_valid_q;
       rec_lvl_q   <= rd2_lvl_q;
+      rec_mask_q  <= rd2_mask_q;
       em_cnt_ok_q <= 1'b1;
       if (state_q == StScan) begin
-        em_lvl_q     <= '0;
-        em_idx_q     <= '0;
-        em_idx_p1_q  <= CountWidth'(1);
-        em_end_q     <= 1'b0;
-        em_cnt_ok_q  <= 1'b0;
-        pushed_q     <= '0;
-        pushed1_q    <= 32'd1;
-        sum_idx_q    <= '0;
+        em_lvl_q      <= '0;
+        em_idx_q      <= '0;
+        em_idx_next_q <= CountWidth'(EmitLanes);
+        em_end_q      <= 1'b0;
+        em_cnt_ok_q   <= 1'b0;
+        pushed_q      <= '0;
+        pushed1_q     <= 32'd1;
+        sum_idx_q     <= '0;
       end else if (state_q == StSum) begin
         sum_idx_q <= sum_idx_q + 1'b1;
       end else if (state_q == StEmit) begin
         if (em_issue) begin
-          em_idx_q    <= em_idx_q + 1'b1;
-          em_idx_p1_q <= em_idx_p1_q + 1'b1;
+          em_idx_q      <= em_idx_q + CountWidth'(EmitLanes);
+          em_idx_next_q <= em_idx_next_q + CountWidth'(EmitLanes);
         end else if (em_switch) begin
-          em_idx_q    <= '0;
-          em_idx_p1_q <= CountWidth'(1);
+          em_idx_q      <= '0;
+          em_idx_next_q <= CountWidth'(EmitLanes);
           if ({1'b0, em_lvl_q} == c_levels - 1'b1) begin
             em_end_q <= 1'b1;
           end else begin
@@ -681,7 +700,7 @@ module kpa_detect #(
             em_cnt_ok_q <= 1'b0;
           end
         end
-        if (push_q) begin
+        if (out_fire) begin
           pushed_q  <= pushed_q + 1'b1;
           pushed1_q <= pushed1_q + 1'b1;
         end
@@ -739,7 +758,10 @@ module kpa_detect #(
     rec_none_q   <= sel_keep_none[rd2_lvl_q];
   end
 
-  assign pass    = rec_valid_q && !rec_none_q && (rec_q[2*CoordWidth +: 8] >= rec_cutoff_q);
+  for (genvar j = 0; j < EmitLanes; j++) begin : g_pass
+    assign pass[j] = rec_valid_q && rec_mask_q[j] && !rec_none_q &&
+                     (rec_q[RecWidth*j + 2*CoordWidth +: 8] >= rec_cutoff_q);
+  end
   assign em_done = em_end_q && !rd_valid_q && !rd2_valid_q && !rec_valid_q && !push_q &&
                    !drop_q && (fifo_usage == '0);
 
@@ -748,28 +770,58 @@ module kpa_detect #(
       push_q <= 1'b0;
       drop_q <= 1'b0;
     end else begin
-      push_q <= pass;
-      drop_q <= rec_valid_q && !pass;
+      push_q <= (pass != '0);
+      drop_q <= rec_valid_q && (pass == '0);
     end
   end
 
-  always_ff @(posedge clk_i) begin
-    push_data_q <= {16'd0, rec_q[2*CoordWidth +: 8], 5'd0, rec_lvl_q,
-                    5'd0, rec_q[CoordWidth +: CoordWidth],
-                    5'd0, rec_q[0 +: CoordWidth]};
-  end
+  always_ff @(posedge clk_i) push_data_q <= {rec_lvl_q, pass, rec_q};
 
-  kpa_fifo #(.Width(65), .Depth(OutDepth), .CreditOnly(1'b1)) u_out_fifo (
+  // The FIFO of groups, and the records out of its head in lane order: sent_q marks the lanes
+  // of the head already sent, the lowest lane kept and not sent goes out, and the head leaves
+  // with its last kept record. tlast: the record that brings the count to the frame's kept
+  // count (total_kept_q is complete before the first group enters, a_sum_done).
+  logic                          head_valid;
+  logic [2:0]                    head_lvl;
+  logic [EmitLanes-1:0]          head_pass, head_left, sent_q;
+  logic [EmitLanes*RecWidth-1:0] head_rec;
+  logic [LaneBits-1:0]           out_lane;
+  logic [RecWidth-1:0]           out_rec;
+
+  kpa_fifo #(.Width(3 + EmitLanes + EmitLanes * RecWidth), .Depth(OutDepth), .CreditOnly(1'b1))
+  u_out_fifo (
     .clk_i,
     .rst_ni,
     .in_valid_i (push_q),
     .in_ready_o (push_ready),
-    .in_data_i  ({pushed1_q == total_kept_q, push_data_q}),
-    .out_valid_o(m_axis_tvalid_o),
-    .out_ready_i(m_axis_tready_i),
-    .out_data_o ({m_axis_tlast_o, m_axis_tdata_o}),
+    .in_data_i  (push_data_q),
+    .out_valid_o(head_valid),
+    .out_ready_i(em_pop),
+    .out_data_o ({head_lvl, head_pass, head_rec}),
     .usage_o    (fifo_usage)
   );
+
+  assign head_left = head_pass & ~sent_q;
+  always_comb begin
+    out_lane = '0;  // the lowest lane of head_left (assigned last wins)
+    for (int j = EmitLanes - 1; j >= 0; j--) begin
+      if (head_left[j]) out_lane = LaneBits'(j);
+    end
+  end
+  assign out_rec  = head_rec[RecWidth*out_lane +: RecWidth];
+  assign out_fire = m_axis_tvalid_o && m_axis_tready_i;
+  assign em_pop   = out_fire && ((head_left & ~(EmitLanes'(1) << out_lane)) == '0);
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) sent_q <= '0;
+    else if (em_pop) sent_q <= '0;
+    else if (out_fire) sent_q <= sent_q | (EmitLanes'(1) << out_lane);
+  end
+
+  assign m_axis_tvalid_o = head_valid;
+  assign m_axis_tdata_o  = {16'd0, out_rec[2*CoordWidth +: 8], 5'd0, head_lvl,
+                            5'd0, out_rec[CoordWidth +: CoordWidth], 5'd0, out_rec[0 +: CoordWidth]};
+  assign m_axis_tlast_o  = (pushed1_q == total_kept_q);
 
   assign fifo_max_en = (fifo_usage > fifo_max_q);
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -794,14 +846,21 @@ module kpa_detect #(
   a_em_more: assert property (@(posedge clk_i) disable iff (!rst_ni)
       (state_q == StSum || state_q == StEmit) && !em_end_q |->
           em_more_q == (em_cnt_ok_q && em_idx_q < em_cnt_q));
-  a_em_idx_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      em_idx_p1_q == em_idx_q + 1'b1);
+  a_em_idx_next: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      em_idx_next_q == em_idx_q + CountWidth'(EmitLanes));
+  // A group in the FIFO has a record to send.
+  a_head_left: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      head_valid |-> head_left != '0);
   a_em_rd_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
       em_issue |-> em_rd_on_q[em_lvl_q]);
   a_em_rd_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
       em_issue |-> em_idx_q < em_lvl_count);
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
     $error("CandDepth must be a power of two (the emitter's read address wraps)");
+  end
+  if (EmitLanes < 2 || (EmitLanes & (EmitLanes - 1)) != 0 || EmitLanes >= CandDepth) begin
+    : g_emit_lanes
+    $error("EmitLanes must be a power of two, at least 2 and below CandDepth");
   end
   a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
       flush_end_q == (state_q == StFlush && flush_q == FlushWidth'(FlushCycles)));

@@ -20,10 +20,16 @@
 // rd_*: a candidate is kept when its score >= cutoff_o (and keep_none_o is low). rd_en_i is a
 // plain memory read enable: the emitter also reads on cycles whose output it does not take,
 // and checks the reads it takes against count_o.
+// The memory is Lanes banks of CandDepth / Lanes entries: candidate i in bank i mod Lanes at
+// i / Lanes, so that a read returns Lanes consecutive candidates (rd_idx_i = i / Lanes, the
+// candidate Lanes * rd_idx_i + j at lane j of rd_data_o), and the emitter reads Lanes a clock.
 module kpa_select #(
   parameter int unsigned CandDepth = 4096,
+  parameter int unsigned Lanes = 4,  // a power of two, at most CandDepth
   localparam int unsigned CoordWidth = 11,
   localparam int unsigned IdxWidth = $clog2(CandDepth),
+  localparam int unsigned LaneBits = $clog2(Lanes),
+  localparam int unsigned RowWidth = (IdxWidth > LaneBits) ? IdxWidth - LaneBits : 1,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
   localparam int unsigned RecWidth = 2 * CoordWidth + 8
 ) (
@@ -45,8 +51,9 @@ module kpa_select #(
   output logic                  keep_none_o,
   output logic [CountWidth-1:0] kept_o,
   input  logic                  rd_en_i,
-  input  logic [IdxWidth-1:0]   rd_idx_i,
-  output logic [RecWidth-1:0]   rd_data_o    // {score, y, x}, valid 2 cycles after rd_en_i
+  input  logic [RowWidth-1:0]   rd_idx_i,    // candidates Lanes * rd_idx_i + j, j < Lanes
+  output logic [Lanes*RecWidth-1:0] rd_data_o  // lane j at [RecWidth*j +: RecWidth]: {score, y,
+                                               // x}, valid 2 cycles after rd_en_i
 );
 
   // ------------------------------------------------------------------------------------------
@@ -111,16 +118,19 @@ module kpa_select #(
   assign overflow_o = overflow_q;
   assign dropped_o  = dropped_q;
 
-  // Read latency 2 (OutReg): the block RAM's own output register drives rd_data_o.
-  kpa_ram #(.Width(RecWidth), .Depth(CandDepth), .OutReg(1'b1)) u_cands (
-    .clk_i,
-    .we_i   (store),
-    .waddr_i(count_q[IdxWidth-1:0]),
-    .wdata_i(cand_rec_q),
-    .re_i   (rd_en_i),
-    .raddr_i(rd_idx_i),
-    .rdata_o(rd_data_o)
-  );
+  // Read latency 2 (OutReg): the block RAM's own output register drives rd_data_o. The banks
+  // hold the same bits as one memory of CandDepth entries, in as many block RAMs.
+  for (genvar j = 0; j < Lanes; j++) begin : g_bank
+    kpa_ram #(.Width(RecWidth), .Depth(CandDepth / Lanes), .OutReg(1'b1)) u_cands (
+      .clk_i,
+      .we_i   (store && (32'(count_q) % Lanes == j)),
+      .waddr_i(count_q[IdxWidth-1:IdxWidth-RowWidth]),
+      .wdata_i(cand_rec_q),
+      .re_i   (rd_en_i),
+      .raddr_i(rd_idx_i),
+      .rdata_o(rd_data_o[RecWidth*j +: RecWidth])
+    );
+  end
 
   // ------------------------------------------------------------------------------------------
   // Histogram: increment during the frame, scan-and-clear at its end. The block RAM's read has
@@ -300,6 +310,9 @@ module kpa_select #(
   assign keep_none_o = (features_i == 16'd0);
   assign kept_o      = kept_q;
 
+  if (Lanes == 0 || (Lanes & (Lanes - 1)) != 0 || Lanes >= CandDepth) begin : g_lanes
+    $error("kpa_select: Lanes %0d must be a power of two below CandDepth", Lanes);
+  end
   // need_m1_q - bin stays within 17 signed bits while the cut-off is not found.
   if (CandDepth > 65536) begin : g_cand_depth
     $error("kpa_select: CandDepth %0d is more than 65536", CandDepth);
