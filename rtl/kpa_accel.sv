@@ -405,7 +405,9 @@ module kpa_accel #(
   always_ff @(posedge clk_i) begin
     c_level_end_q <= c_level_addr_q + 64'(c_level_bytes_q);
     c_blur_end_q  <= c_blur_addr_q + 64'(c_level_bytes_q);
-    c_out_end_q   <= c_out_addr_q + 64'(HeaderWords) * 8 + 64'(c_out_cap_q) * 48;
+    // 48 x capacity as 32 x + 16 x: two shifts and an adder, not a multiplier.
+    c_out_end_q   <= c_out_addr_q + 64'(HeaderWords) * 8 + (64'(c_out_cap_q) << 5) +
+                     (64'(c_out_cap_q) << 4);
     below_q <= {c_level_addr_q < p_level_end_q, p_level_addr_q < c_level_end_q,
                 c_level_addr_q < p_blur_end_q,  p_blur_addr_q < c_level_end_q,
                 c_level_addr_q < p_out_end_q,   p_out_addr_q < c_level_end_q,
