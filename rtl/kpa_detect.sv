@@ -69,7 +69,7 @@ module kpa_detect #(
   output logic [MaxLevels*CountWidth-1:0]  cand_count_o,
   output logic [31:0]                      kept_count_o,    // records of the last frame
   output logic [MaxLevels*9-1:0]           cutoff_o,        // per level; 256: keep none
-  output logic [UsageWidth-1:0]            out_fifo_max_o,  // largest output FIFO occupancy
+  output logic [UsageWidth-1:0]            out_fifo_max_o,  // largest output FIFO use (groups)
   // Observation of the frame start, level streams and candidates (verification; no effect on
   // function). frame_start_o pulses two cycles after the start-of-frame beat entered.
   output logic                             frame_start_o,
@@ -820,7 +820,8 @@ module kpa_detect #(
 
   assign m_axis_tvalid_o = head_valid;
   assign m_axis_tdata_o  = {16'd0, out_rec[2*CoordWidth +: 8], 5'd0, head_lvl,
-                            5'd0, out_rec[CoordWidth +: CoordWidth], 5'd0, out_rec[0 +: CoordWidth]};
+                            5'd0, out_rec[CoordWidth +: CoordWidth],
+                            5'd0, out_rec[0 +: CoordWidth]};
   assign m_axis_tlast_o  = (pushed1_q == total_kept_q);
 
   assign fifo_max_en = (fifo_usage > fifo_max_q);
@@ -858,8 +859,9 @@ module kpa_detect #(
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
     $error("CandDepth must be a power of two (the emitter's read address wraps)");
   end
-  if (EmitLanes < 2 || (EmitLanes & (EmitLanes - 1)) != 0 || EmitLanes >= CandDepth) begin
-    : g_emit_lanes
+  localparam bit LanesOk = EmitLanes >= 2 && (EmitLanes & (EmitLanes - 1)) == 0 &&
+                           EmitLanes < CandDepth;
+  if (!LanesOk) begin : g_emit_lanes
     $error("EmitLanes must be a power of two, at least 2 and below CandDepth");
   end
   a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
