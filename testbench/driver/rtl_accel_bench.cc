@@ -15,8 +15,9 @@
 // cycles the source was kept waiting inside a frame (RtlBus::InputStalls, the three frames'
 // sum): the input held while kpa_mem_writer's FIFOs are close to full.
 // Every frame is also compared with the golden model (keypoint count and equality).
-// Run: rtl_accel_bench [--clock-mhz F]   (default: the ECP5-85F clock of docs/results/fpga.md,
-// read from the file when the benchmark starts)
+// Run: rtl_accel_bench [--clock-mhz F] [--frame NAME] [--features N] [--table T]
+// (default clock: the ECP5-85F clock of docs/results/fpga.md, read from the file when the
+// benchmark starts; --frame, --features, --table run a part of it, see --help)
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -238,9 +239,8 @@ int main(int argc, char** argv) {
   std::printf(
       "\nPipelined: video input, 2 buffer slots, 3 frames in a row; period = cycles from one "
       "frame's done to the next one's\n\n"
-      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | input held | fps | == "
-      "golden "
-      "|\n"
+      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | input held | fps | "
+      "== golden |\n"
       "|---|---|---|---|---|---|---|---|---|\n");
   for (const Frame& f : frames) {
     for (int n : counts) {
