@@ -859,10 +859,10 @@ module kpa_detect #(
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth
     $error("CandDepth must be a power of two (the emitter's read address wraps)");
   end
-  localparam bit LanesOk = EmitLanes >= 2 && (EmitLanes & (EmitLanes - 1)) == 0 &&
-                           EmitLanes < CandDepth;
-  if (!LanesOk) begin : g_emit_lanes
-    $error("EmitLanes must be a power of two, at least 2 and below CandDepth");
+  // kpa_select checks that EmitLanes (its Lanes) is a power of two below CandDepth; the lane
+  // index out_lane needs at least one bit.
+  if (EmitLanes < 2) begin : g_emit_lanes
+    $error("EmitLanes must be at least 2");
   end
   a_flush_end: assert property (@(posedge clk_i) disable iff (!rst_ni)
       flush_end_q == (state_q == StFlush && flush_q == FlushWidth'(FlushCycles)));

@@ -25,11 +25,11 @@
 // candidate Lanes * rd_idx_i + j at lane j of rd_data_o), and the emitter reads Lanes a clock.
 module kpa_select #(
   parameter int unsigned CandDepth = 4096,
-  parameter int unsigned Lanes = 4,  // a power of two, at most CandDepth
+  parameter int unsigned Lanes = 4,  // a power of two below CandDepth (checked below)
   localparam int unsigned CoordWidth = 11,
   localparam int unsigned IdxWidth = $clog2(CandDepth),
   localparam int unsigned LaneBits = $clog2(Lanes),
-  localparam int unsigned RowWidth = (IdxWidth > LaneBits) ? IdxWidth - LaneBits : 1,
+  localparam int unsigned RowWidth = IdxWidth - LaneBits,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
   localparam int unsigned RecWidth = 2 * CoordWidth + 8
 ) (
