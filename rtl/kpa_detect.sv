@@ -29,7 +29,7 @@ module kpa_detect #(
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,   // candidate memory entries per level
-  parameter int unsigned OutDepth  = 6,      // output FIFO entries (of EmitLanes candidates)
+  parameter int unsigned OutDepth  = 7,      // output FIFO entries (of EmitLanes candidates)
   parameter int unsigned EmitLanes = 4,      // candidates the emitter reads a clock
   localparam int unsigned CoordWidth = 11,
   localparam int unsigned CountWidth = $clog2(CandDepth + 1),
@@ -574,6 +574,12 @@ module kpa_detect #(
   logic                  rd2_valid_q;   // sel_rd_data[rd2_lvl_q] holds that group
   logic [2:0]            rd2_lvl_q;
   logic [EmitLanes-1:0]  rd2_mask_q;
+  logic [MaxLevels-1:0]  rd2_on_q;      // rd2_lvl_q one-hot, a flip-flop a level
+  logic                  rd3_valid_q;   // lv_rec_q[rd3_lvl_q] holds that group, the others 0
+  logic [2:0]            rd3_lvl_q;
+  logic [EmitLanes-1:0]  rd3_mask_q;
+  logic [EmitLanes*RecWidth-1:0] lv_rec_q [MaxLevels];
+  logic [EmitLanes*RecWidth-1:0] lv_or;
   logic                  rec_valid_q;   // rec_q holds that group, registered
   logic [2:0]            rec_lvl_q;
   logic [EmitLanes-1:0]  rec_mask_q;
@@ -592,13 +598,17 @@ module kpa_detect #(
   logic                  fifo_max_en;
   logic [UsageWidth-1:0] fifo_max_q;
 
-  // Four groups may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
-  // rec_valid_q, and push_q or drop_q): each level's memory has its output register
-  // (kpa_select's OutReg, read latency 2) before the level multiplexer, so no block-RAM output
-  // travels to the FIFO in one cycle, and the cut-off test is registered (push_q, drop_q)
-  // before the FIFO's write and the credit, which are far from it on the chip. A group none of
-  // whose records pass is not pushed. With the sink always ready and at most one record of a
-  // group kept, the FIFO holds one group, so OutDepth 6 keeps a read every cycle. The credit is
+  // Five groups may be in flight between the read and the FIFO (rd_valid_q, rd2_valid_q,
+  // rd3_valid_q, rec_valid_q, and push_q or drop_q): each level's memory has its output
+  // register (kpa_select's OutReg, read latency 2), then a register of its own, lv_rec_q[k],
+  // which holds the group of the level being read and 0 for the others (the select is a
+  // flip-flop a level, rd2_on_q[k], so lv_rec_q can sit between its memory and the others);
+  // rec_q takes the OR of the eight. So neither a block-RAM output nor a level multiplexer is
+  // in series with the route across the chip, and no block-RAM output travels to the FIFO in
+  // one cycle. The cut-off test is registered (push_q, drop_q) before the FIFO's write and the
+  // credit, which are far from it on the chip. A group none of whose records pass is not
+  // pushed. With the sink always ready and at most one record of a group kept, the FIFO holds
+  // one group, so OutDepth 7 keeps a read every cycle. The credit is
   // one counter, em_free_q = OutDepth - FIFO usage - groups in flight: a read takes a place, a
   // group leaving the FIFO (after its last kept record) or dropped gives it back.
   //
@@ -658,6 +668,9 @@ module kpa_detect #(
       rd2_valid_q   <= 1'b0;
       rd2_lvl_q     <= '0;
       rd2_mask_q    <= '0;
+      rd3_valid_q   <= 1'b0;
+      rd3_lvl_q     <= '0;
+      rd3_mask_q    <= '0;
       rec_valid_q   <= 1'b0;
       rec_lvl_q     <= '0;
       rec_mask_q    <= '0;
@@ -671,9 +684,12 @@ module kpa_detect #(
       rd2_valid_q <= rd_valid_q;
       rd2_lvl_q   <= rd_lvl_q;
       rd2_mask_q  <= rd_mask_q;
-      rec_valid_q <= rd2_valid_q;
-      rec_lvl_q   <= rd2_lvl_q;
-      rec_mask_q  <= rd2_mask_q;
+      rd3_valid_q <= rd2_valid_q;
+      rd3_lvl_q   <= rd2_lvl_q;
+      rd3_mask_q  <= rd2_mask_q;
+      rec_valid_q <= rd3_valid_q;
+      rec_lvl_q   <= rd3_lvl_q;
+      rec_mask_q  <= rd3_mask_q;
       em_cnt_ok_q <= 1'b1;
       if (state_q == StScan) begin
         em_lvl_q      <= '0;
@@ -715,7 +731,7 @@ module kpa_detect #(
   // level's flip-flops alone; sum_kept_q is the OR of the eight parts (at most one non-zero),
   // added to total_kept_q in the next cycle, so that the OR and the 32-bit carry chain are
   // apart. The last level is in total_kept_q from StEmit's fourth cycle, before any record
-  // leaves (the first push comes four cycles after the first read, which is in StEmit's first
+  // leaves (the first push comes five cycles after the first read, which is in StEmit's first
   // cycle at the earliest; asserted: a_sum_done).
   logic [MaxLevels-1:0]  sum_on_q;
   logic [CountWidth-1:0] sum_part_q [MaxLevels];
@@ -752,18 +768,30 @@ module kpa_detect #(
   end
 
   always_ff @(posedge clk_i) begin
+    for (int k = 0; k < MaxLevels; k++) begin
+      rd2_on_q[k] <= (rd_lvl_q == 3'(k));
+      lv_rec_q[k] <= rd2_on_q[k] ? sel_rd_data[k] : '0;
+    end
+  end
+
+  always_comb begin
+    lv_or = '0;
+    for (int k = 0; k < MaxLevels; k++) lv_or |= lv_rec_q[k];
+  end
+
+  always_ff @(posedge clk_i) begin
     em_cnt_q     <= em_lvl_count;
-    rec_q        <= sel_rd_data[rd2_lvl_q];
-    rec_cutoff_q <= sel_cutoff[rd2_lvl_q];
-    rec_none_q   <= sel_keep_none[rd2_lvl_q];
+    rec_q        <= lv_or;
+    rec_cutoff_q <= sel_cutoff[rd3_lvl_q];
+    rec_none_q   <= sel_keep_none[rd3_lvl_q];
   end
 
   for (genvar j = 0; j < EmitLanes; j++) begin : g_pass
     assign pass[j] = rec_valid_q && rec_mask_q[j] && !rec_none_q &&
                      (rec_q[RecWidth*j + 2*CoordWidth +: 8] >= rec_cutoff_q);
   end
-  assign em_done = em_end_q && !rd_valid_q && !rd2_valid_q && !rec_valid_q && !push_q &&
-                   !drop_q && (fifo_usage == '0);
+  assign em_done = em_end_q && !rd_valid_q && !rd2_valid_q && !rd3_valid_q && !rec_valid_q &&
+                   !push_q && !drop_q && (fifo_usage == '0);
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -841,7 +869,7 @@ module kpa_detect #(
   a_no_push_full: assert property (@(posedge clk_i) disable iff (!rst_ni) push_q |-> push_ready);
   a_em_credit: assert property (@(posedge clk_i) disable iff (!rst_ni)
       32'(em_free_q) + 32'(fifo_usage) + 32'(rd_valid_q) + 32'(rd2_valid_q) +
-          32'(rec_valid_q) + 32'(push_q) + 32'(drop_q) == 32'(OutDepth));
+          32'(rd3_valid_q) + 32'(rec_valid_q) + 32'(push_q) + 32'(drop_q) == 32'(OutDepth));
   // The registered read decision equals the comparison it stands for, a read is only issued
   // to a reading memory, and only inside the stored candidates.
   a_em_more: assert property (@(posedge clk_i) disable iff (!rst_ni)

@@ -140,7 +140,10 @@ module kpa_select #(
   // address start at flip-flops. A candidate read in cycle c0 has inc1_q in c1, inc2_q in c2
   // (its read data out: forward or take it into hist_q, and the count + 1 into hist_p1_q) and
   // inc3_q in c3 (write hist_p1_q, so that the RAM's write data comes from a register through
-  // one LUT).
+  // one LUT). Whether its bin is being written in c0 (collide_q: the candidate in stage 3 has
+  // the same bin) and so whether its read is made (rd0_q) are compared a cycle ahead, from
+  // the arriving candidate and stage 2 (asserted: a_collide): the read enable is one gate from
+  // flip-flops.
   // The only write that its read can miss is the previous candidate's, two or three cycles
   // before it (candidates at least two cycles apart): written in c1 (wr_q in c2, two cycles
   // apart) or in c0 (three apart; a read of that bin is then not made, and col2_q in c2 says
@@ -149,7 +152,8 @@ module kpa_select #(
   logic                  inc0_q, inc1_q, inc2_q, inc3_q;  // a candidate's count in stage 0..3
   logic [7:0]            bin0_q, bin1_q, bin2_q, bin3_q;
   logic                  col1_q, col2_q;  // its read was not made: its bin was written in c0
-  logic                  collide;         // a candidate's bin is being written this cycle
+  logic                  collide_q;       // a candidate's bin is being written this cycle
+  logic                  rd0_q;           // inc0_q && !collide_q: its read is made
   logic                  scan_q;          // a scan read is issued this cycle
   logic [7:0]            scan_bin_q;      // bin read this cycle
   logic                  acc1_q, acc2_q;  // a scan read in its first and second read stage
@@ -169,8 +173,6 @@ module kpa_select #(
   logic                  hist_re;
   logic [7:0]            hist_raddr;
 
-  assign collide = inc3_q && (bin3_q == bin0_q);
-
   always_comb begin
     hist_re    = 1'b0;
     hist_raddr = bin0_q;
@@ -180,7 +182,7 @@ module kpa_select #(
     if (scan_q) begin
       hist_re    = 1'b1;
       hist_raddr = scan_bin_q;
-    end else if (inc0_q && !collide) begin
+    end else if (rd0_q) begin
       hist_re = 1'b1;
     end
     if (acc_q) begin
@@ -231,6 +233,8 @@ module kpa_select #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       inc0_q     <= 1'b0;
+      collide_q  <= 1'b0;
+      rd0_q      <= 1'b0;
       inc1_q     <= 1'b0;
       inc2_q     <= 1'b0;
       inc3_q     <= 1'b0;
@@ -247,7 +251,9 @@ module kpa_select #(
       cutoff_q   <= '0;
       kept_q     <= '0;
     end else begin
-      inc0_q <= store;
+      inc0_q    <= store;
+      collide_q <= inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]);
+      rd0_q     <= store && !(inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]));
       inc1_q <= inc0_q && !scan_q;
       inc2_q <= inc1_q;
       inc3_q <= inc2_q;
@@ -287,7 +293,7 @@ module kpa_select #(
     bin1_q     <= bin0_q;
     bin2_q     <= bin1_q;
     bin3_q     <= bin2_q;
-    col1_q     <= collide;
+    col1_q     <= collide_q;
     col2_q     <= col1_q;
     wr_bin_q   <= bin3_q;
     wr_val_q   <= hist_wdata;
@@ -335,6 +341,8 @@ module kpa_select #(
       cand_valid_q |-> room_q == (count_q < capacity_i));
   a_count_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       count_p1_q == {1'b0, count_q} + 1'b1);
+  a_collide: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      collide_q == (inc3_q && (bin3_q == bin0_q)) && rd0_q == (inc0_q && !collide_q));
   a_hist_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       hist_p1_q == hist_q + 1'b1);
   // The two forwarding cases never meet.
