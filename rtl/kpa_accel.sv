@@ -988,9 +988,11 @@ module kpa_accel #(
   // the cycles held over three pipelined 1920x1080 frames with 2,000 features (rtl_accel_bench
   // --frame aloeL --features 2000 --table pipelined; docs/rtl.md, "Memory traffic of a frame"):
   // words/bursts 32/8: 176,357; 64/8: 48,398; 128/8: 221,582 (the command FIFO is then the
-  // limit); 64/16: 42,947; 128/16: 1,314.
+  // limit); 64/16: 42,947; 128/16: 1,314. The word port (records and header) has
+  // back-pressure and at most 6 words a record every few hundred cycles: 32/8.
   kpa_mem_writer #(
-    .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .CmdDepth(16)
+    .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .CmdDepth(16),
+    .WordDataDepth(32), .WordCmdDepth(8)
   ) u_writer (
     .clk_i,
     .rst_ni,

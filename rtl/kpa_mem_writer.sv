@@ -24,14 +24,16 @@
 // FIFO never overflows (asserted; in hardware fault_o, sticky, sets STATUS.BUS_ERROR of every
 // later frame).
 module kpa_mem_writer #(
-  parameter int unsigned NumBytePorts = 16,
-  parameter int unsigned DataDepth    = 32,
-  parameter int unsigned CmdDepth     = 8,
-  parameter int unsigned MaxBeats     = 16,
-  parameter int unsigned Margin       = 9,   // see the header
-  parameter int unsigned CmdMargin    = 3,
-  localparam int unsigned NumPorts    = NumBytePorts + 1,
-  localparam int unsigned SelWidth    = $clog2(NumPorts)
+  parameter int unsigned NumBytePorts  = 16,
+  parameter int unsigned DataDepth     = 32,  // FIFO words of a byte port
+  parameter int unsigned CmdDepth      = 8,   // FIFO bursts of a byte port
+  parameter int unsigned WordDataDepth = 32,  // the same of the word port (back-pressure,
+  parameter int unsigned WordCmdDepth  = 8,   // no hold margin)
+  parameter int unsigned MaxBeats      = 16,
+  parameter int unsigned Margin        = 9,   // see the header
+  parameter int unsigned CmdMargin     = 3,
+  localparam int unsigned NumPorts     = NumBytePorts + 1,
+  localparam int unsigned SelWidth     = $clog2(NumPorts)
 ) (
   input  logic                      clk_i,
   input  logic                      rst_ni,
@@ -109,8 +111,9 @@ module kpa_mem_writer #(
 
   for (genvar i = 0; i < NumPorts; i++) begin : g_burst
     kpa_accel_burst #(
-      .DataDepth(DataDepth), .CmdDepth(CmdDepth), .MaxBeats(MaxBeats), .Margin(Margin),
-      .CmdMargin(CmdMargin)
+      .DataDepth((i == NumBytePorts) ? WordDataDepth : DataDepth),
+      .CmdDepth ((i == NumBytePorts) ? WordCmdDepth : CmdDepth),
+      .MaxBeats(MaxBeats), .Margin(Margin), .CmdMargin(CmdMargin)
     ) u_burst (
       .clk_i,
       .rst_ni,
