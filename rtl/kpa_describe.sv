@@ -1,6 +1,7 @@
 // kpa_describe: the describe engine of the accelerator (pass 2 of hls/kpa_describe.h). For one
 // kept keypoint a job, it reads the 31x31 orientation patch of the unblurred level image and
-// the 37x37 descriptor window of the blurred level image from memory, computes ORB's
+// the 37x37 descriptor window of the blurred level image from memory (of each window row the
+// span that holds a rotated pattern point of some bin, WindowHalfWidth), computes ORB's
 // intensity-centroid moments m10, m01 over the radius-15 circular patch, the angle bin by the
 // exact rule kpa::AngleBin with the Q1.14 boundary tables, the 256-bit rotated BRIEF
 // descriptor from the generated pattern table, and emits the 48-byte output record
@@ -18,12 +19,12 @@
 // which is free once job j's descriptor has moved to the record register.
 //
 // Cycles a keypoint: the fetch takes one clock a word read plus 4 of set-up. A job reads
-// 106..133 patch words and 185..222 window words, depending on the rows' alignments (324 on
-// average). With two banks, job j+2's window waits for job j's BRIEF, so with a memory that
+// 106..133 patch words and 155..186 window words, depending on the rows' alignments (289 on
+// average; the whole 37x37 square would be 185..222). With two banks, job j+2's window waits for job j's BRIEF, so with a memory that
 // answers every request after L cycles at one word a clock, a keypoint takes
 //   max(W + 1, (L + W + ~280) / 2) cycles, W = words a keypoint:
-// fetch-bound up to L of about 40 (measured: 325 cycles a keypoint at L = 0 and 30, 350 at
-// L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 265 cycles and the bin's 70 are
+// fetch-bound up to L of about 10 (measured: 290 cycles a keypoint at L = 0, 298 at 30, 332
+// at L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 265 cycles and the bin's 70 are
 // hidden behind the fetch. The engine never back-pressures read data (rd_data_ready_o is
 // always 1); at most MetaDepth (32) requests are outstanding. Back-pressure on the record
 // output stalls it only once both banks are full.
@@ -281,6 +282,22 @@ module kpa_describe #(
       rec_valid_o && !rec_ready_i |=> rec_valid_o && $stable(rec_data_o));
   a_job_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       job_valid_i && !job_ready_o |=> job_valid_i);
+  // The BRIEF unit reads only window words that the fetch wrote for the bank's job (the fetch
+  // reads each window row's span of the pattern, not the whole 37x37 square): win_seen_q
+  // marks the words written since the bank took its job.
+  logic [511:0] win_seen_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      win_seen_q <= '0;
+    end else begin
+      if (accept) win_seen_q[{fill_bank_q, 8'd0} +: 256] <= '0;
+      if (win_we) win_seen_q[win_waddr] <= 1'b1;
+    end
+  end
+  a_win_seen: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      win_re |-> win_seen_q[win_raddr0] && win_seen_q[win_raddr1]);
+  a_accept_write: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      accept && win_we |-> win_waddr[8] != fill_bank_q);
 `endif
 
 endmodule

@@ -3,10 +3,12 @@
 // window (blurred level image), sums ORB's intensity-centroid moments over the circular patch
 // as the words arrive, and writes the window words into the window memory.
 //
-// Requests: one a row, 1..8 aligned 64-bit words covering exactly the row's bytes: patch row v
+// Requests: one a row, 1..6 aligned 64-bit words covering exactly the row's bytes: patch row v
 // (v = -15..15) the bytes x-h..x+h, h = PatchHalfWidth[|v|] (up to 5 words), window row r
-// (r = 0..36) the bytes x-18..x+18 of line y-18+r (up to 6 words): 68 requests a job. The row
-// addresses walk by the stride from one product y * stride a job.
+// (r = 0..36) of line y-18+r the bytes x-g..x+g, g = WindowHalfWidth[r], the largest |x| of a
+// rotated pattern point of any bin on that row (up to 6 words; the corners of the 37x37 square
+// hold no point): 68 requests a job. The row addresses walk by the stride from one product
+// y * stride a job.
 //
 // The data are never back-pressured (rd_data_ready_o is always 1): every word is consumed the
 // cycle it arrives, so there is room for any number of outstanding words. A FIFO of MetaDepth
@@ -20,8 +22,11 @@
 // two small products a word, pipelined over 6 stages (mask, two adder levels, products, sum,
 // accumulate).
 //
-// Window: the words of row r go to window memory word bank * 256 + 6r + k as they are (the
-// BRIEF unit addresses the row's bytes from its alignment, see kpa_describe_brief).
+// Window: word k of row r, counted from the word that holds column x-18 (the row's first
+// pixel of the 37x37 square), goes to window memory word bank * 256 + 6r + k as it is (the
+// BRIEF unit addresses the row's bytes from its alignment, see kpa_describe_brief); a row's
+// request starts at its word k0 = (a + 18 - g) / 8, a = the alignment of column x-18, and the
+// words before k0 and after the row's last are not read, nor read by the BRIEF unit.
 module kpa_describe_fetch #(
   parameter int unsigned MetaDepth = 32
 ) (
@@ -60,6 +65,16 @@ module kpa_describe_fetch #(
   localparam int unsigned HalfPatch = 15;
   localparam int unsigned Radius = 18;
 
+  // g of window row r (0 past the last row, whose value is not used).
+  function automatic logic [4:0] WindowHalf(logic [5:0] r);
+    logic [4:0] g;
+    g = '0;
+    for (int i = 0; i <= 2 * Radius; i++) begin
+      if (r == 6'(i)) g = 5'(kpa_tables_pkg::WindowHalfWidth[i]);
+    end
+    return g;
+  endfunction
+
   // ------------------------------------------------------------------------------------------
   // Request side.
   // ------------------------------------------------------------------------------------------
@@ -71,11 +86,12 @@ module kpa_describe_fetch #(
     logic       last;   // last patch row / last window row of the job
     logic       bank;
     logic [2:0] beats;  // 1..6
+    logic [1:0] k0;     // window: the row's first word (patch: 0)
     logic [2:0] align;  // first byte's address mod 8
     logic [3:0] half;   // patch row half-width h
     logic [5:0] row;    // patch: v + 15, window: r
   } meta_t;
-  localparam int unsigned MetaWidth = 1 + 1 + 1 + 3 + 3 + 4 + 6;  // $bits(meta_t)
+  localparam int unsigned MetaWidth = 1 + 1 + 1 + 3 + 2 + 3 + 4 + 6;  // $bits(meta_t)
 
   rstate_e     rstate_q;
   logic [10:0] x_q, y_q, stride_q;
@@ -97,15 +113,20 @@ module kpa_describe_fetch #(
   meta_t       meta_in, meta;
   logic        load;
   logic [3:0]  half_q;     // h of patch row row_q
+  logic [4:0]  whalf_q;    // g of window row row_q
+  logic [2:0]  wk_lo, wk_hi;  // the window row's first and last word: (a + 18 -/+ g) / 8
   logic [5:0]  row_next;
   logic [3:0]  absv_next;  // |v| of patch row row_q + 1
   logic [63:0] pstart;
-  logic [5:0]  span;  // align + bytes - 1
+  logic [5:0]  pspan;  // a patch row's align + bytes - 1
 
   assign row_next  = row_q + 1'b1;
   assign absv_next = (row_next < 6'(HalfPatch)) ? 4'(6'(HalfPatch) - row_next) :
                                                   4'(row_next - 6'(HalfPatch));
   assign pstart    = cen_q - 64'(half_q);
+  assign pspan     = 6'(pstart[2:0]) + 6'({half_q, 1'b0});
+  assign wk_lo     = 3'((6'(wst_q[2:0]) + 6'(Radius) - 6'(whalf_q)) >> 3);
+  assign wk_hi     = 3'((6'(wst_q[2:0]) + 6'(Radius) + 6'(whalf_q)) >> 3);
   assign load   = (rstate_q == RReq) && (!req_valid_q || rd_req_ready_i) && meta_in_ready;
 
   always_comb begin
@@ -115,15 +136,15 @@ module kpa_describe_fetch #(
     meta_in.row  = row_q;
     if (win_q) begin
       meta_in.align = wst_q[2:0];
+      meta_in.k0    = wk_lo[1:0];  // (7 + 18) / 8 at most
       meta_in.last  = (row_q == 6'(2 * Radius));
-      span          = 6'(wst_q[2:0]) + 6'(2 * Radius);
+      meta_in.beats = wk_hi - wk_lo + 3'd1;
     end else begin
       meta_in.align = pstart[2:0];
       meta_in.half  = half_q;
       meta_in.last  = (row_q == 6'(2 * HalfPatch));
-      span          = 6'(pstart[2:0]) + 6'({half_q, 1'b0});
+      meta_in.beats = 3'(pspan >> 3) + 3'd1;
     end
-    meta_in.beats = 3'(span >> 3) + 3'd1;
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -177,16 +198,21 @@ module kpa_describe_fetch #(
     offp_q <= 24'(prod_q) + 24'(x_q) - 24'(s15_q);
     offw_q <= 24'(prod_q) + 24'(xw_q) - 24'(s18_q);
     if (rstate_q == RAddr) begin
-      cen_q  <= image_q + 64'(offp_q);
-      wst_q  <= blur_q + 64'(offw_q);
-      half_q <= 4'(kpa_tables_pkg::PatchHalfWidth[HalfPatch]);
+      cen_q   <= image_q + 64'(offp_q);
+      wst_q   <= blur_q + 64'(offw_q);
+      half_q  <= 4'(kpa_tables_pkg::PatchHalfWidth[HalfPatch]);
+      whalf_q <= 5'(kpa_tables_pkg::WindowHalfWidth[0]);
     end else if (load) begin
       half_q <= 4'(kpa_tables_pkg::PatchHalfWidth[absv_next]);
-      if (win_q) wst_q <= wst_q + 64'(stride_q);
-      else cen_q <= cen_q + 64'(stride_q);
+      if (win_q) begin
+        wst_q   <= wst_q + 64'(stride_q);
+        whalf_q <= WindowHalf(row_next);
+      end else begin
+        cen_q <= cen_q + 64'(stride_q);
+      end
     end
     if (load) begin
-      req_addr_q  <= win_q ? {wst_q[63:3], 3'b0} : {pstart[63:3], 3'b0};
+      req_addr_q  <= win_q ? {wst_q[63:3] + 61'(wk_lo), 3'b0} : {pstart[63:3], 3'b0};
       req_beats_q <= 4'(meta_in.beats);
     end
   end
@@ -233,6 +259,7 @@ module kpa_describe_fetch #(
   logic [2:0]  d1_beat_q;
   logic        d1_bank_q;
   logic [2:0]  d1_align_q;
+  logic [1:0]  d1_k0_q;
   logic [3:0]  d1_half_q;
   logic [5:0]  d1_row_q;
 
@@ -255,12 +282,14 @@ module kpa_describe_fetch #(
     d1_beat_q <= beat_q;
     d1_bank_q  <= meta.bank;
     d1_align_q <= meta.align;
+    d1_k0_q    <= meta.k0;
     d1_half_q  <= meta.half;
     d1_row_q   <= meta.row;
   end
 
   assign win_we_o       = d1_win_q;
-  assign win_waddr_o    = {d1_bank_q, {d1_row_q, 2'b0} + {1'b0, d1_row_q, 1'b0} + 8'(d1_beat_q)};
+  assign win_waddr_o    = {d1_bank_q, {d1_row_q, 2'b0} + {1'b0, d1_row_q, 1'b0} + 8'(d1_k0_q) +
+                                      8'(d1_beat_q)};
   assign win_wdata_o    = d1_data_q;
   assign window_valid_o = d1_wend_q;
   assign window_bank_o  = d1_bank_q;
@@ -438,6 +467,14 @@ module kpa_describe_fetch #(
   if ($bits(meta_t) != MetaWidth) begin : g_meta_width
     $error("MetaWidth must be $bits(meta_t)");
   end
+  // The window is 37x37 around the keypoint, its rows the table's.
+  if (kpa_tables_pkg::RotatedPatternRadius > Radius ||
+      $size(kpa_tables_pkg::WindowHalfWidth) != 2 * Radius + 1) begin : g_radius
+    $error("the rotated pattern must lie within the 37x37 window");
+  end
+  // A window row's words lie inside its 6 words of window memory.
+  a_win_words: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      load && win_q |-> whalf_q <= 5'(Radius) && wk_lo <= 3'd3 && wk_hi <= 3'd5);
   // Only words that were asked for arrive.
   a_data_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
       rd_data_valid_i |-> meta_valid);

@@ -14,7 +14,10 @@
 // float overloads; x' = cvRound(x*a - y*b), y' = cvRound(x*b + y*a); this file is compiled
 // with -ffp-contract=off so no product is fused); the float 7-tap Gaussian of sigma 2 that
 // ORB's blur uses (see hls/kpa_blur.h), as exact integers; the row half-widths of the
-// radius-15 orientation patch (kpa::PatchRowHalfWidths).
+// radius-15 orientation patch (kpa::PatchRowHalfWidths); and (SystemVerilog only, for the
+// describe engine's window reads) the half-width of each row of the 37x37 descriptor window
+// that holds a rotated pattern point of some bin.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,6 +44,9 @@ struct Tables {
   uint32_t blur27[kpa::kBlurSize], blur_bits[kpa::kBlurSize];
   int umax[kpa::kHalfPatch + 2];
   int max_radius = 0;
+  // Row r of the 37x37 descriptor window (y = r - 18): the largest |x| of a rotated point of
+  // any bin of either table on that row (-1: none). The RTL reads x - h .. x + h of the row.
+  int win_half[2 * kPatternRadiusLimit + 1];
 };
 
 void RotatePattern(int bins, std::vector<int>* out, int* max_radius) {
@@ -98,6 +104,18 @@ Tables Make() {
   RotatePattern(64, &t.pattern64, &t.max_radius);
   BlurKernel(t.blur27, t.blur_bits);
   kpa::PatchRowHalfWidths(t.umax);
+  if (t.max_radius > kPatternRadiusLimit) {
+    std::fprintf(stderr, "kpa_gen_tables: a rotated point lies %d from the centre, over %d\n",
+                 t.max_radius, kPatternRadiusLimit);
+    std::exit(1);
+  }
+  for (int& h : t.win_half) h = -1;
+  for (const std::vector<int>* p : {&t.pattern32, &t.pattern64}) {
+    for (size_t i = 0; i < p->size(); i += 2) {
+      int& h = t.win_half[(*p)[i + 1] + kPatternRadiusLimit];
+      h = std::max(h, std::abs((*p)[i]));
+    }
+  }
   return t;
 }
 
@@ -165,6 +183,13 @@ bool WriteSv(const Tables& t, const std::string& path) {
   f << "  localparam int unsigned PatchHalfWidth [" << kpa::kHalfPatch + 1 << "] = '{"
     << List(t.umax, kpa::kHalfPatch + 1) << "};\n";
   f << "  localparam int unsigned RotatedPatternRadius = " << t.max_radius << ";\n";
+  // A row without a point is read as its centre pixel alone (h = 0).
+  int win_half[2 * kPatternRadiusLimit + 1];
+  for (int r = 0; r < 2 * kPatternRadiusLimit + 1; ++r) win_half[r] = std::max(0, t.win_half[r]);
+  f << "  // Row r = 0..36 of the descriptor window (y - 18 + r): the largest |x| of a rotated\n"
+       "  // pattern point of any bin on it (0 for a row without one).\n";
+  f << "  localparam int unsigned WindowHalfWidth [" << 2 * kPatternRadiusLimit + 1 << "] = '{"
+    << List(win_half, 2 * kPatternRadiusLimit + 1) << "};\n";
   f << "endpackage\n";
   return bool(f);
 }

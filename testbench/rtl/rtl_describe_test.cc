@@ -576,7 +576,7 @@ TEST(RtlDescribe, RecordBackPressureLosesNothing) {
 // after a fixed latency L, and an always-ready sink (the figures of docs/rtl.md). With two
 // window banks, job j+2's window waits for job j's BRIEF, so a keypoint takes the larger of
 // the fetch time (one cycle a word, W words) and half of L + W + the BRIEF and hand-over time
-// (under 290 cycles): fetch-bound for L up to about 40 cycles.
+// (under 290 cycles): fetch-bound for L up to about 10 cycles.
 TEST(RtlDescribe, CyclesPerKeypoint) {
   const cv::Mat frame = SampleCrop();
   ASSERT_FALSE(frame.empty());
