@@ -20,8 +20,9 @@
 //
 // Cycles a keypoint: the fetch takes one clock a word read plus 4 of set-up. A job reads
 // 106..133 patch words and 155..186 window words, depending on the rows' alignments (289 on
-// average; the whole 37x37 square would be 185..222). With two banks, job j+2's window waits for job j's BRIEF, so with a memory that
-// answers every request after L cycles at one word a clock, a keypoint takes
+// average; the whole 37x37 square would be 185..222). With two banks, job j+2's window waits
+// for job j's BRIEF, so with a memory that answers every request after L cycles at one word a
+// clock, a keypoint takes
 //   max(W + 1, (L + W + ~280) / 2) cycles, W = words a keypoint:
 // fetch-bound up to L of about 10 (measured: 290 cycles a keypoint at L = 0, 298 at 30, 332
 // at L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 265 cycles and the bin's 70 are

@@ -608,9 +608,9 @@ module kpa_detect #(
   // one cycle. The cut-off test is registered (push_q, drop_q) before the FIFO's write and the
   // credit, which are far from it on the chip. A group none of whose records pass is not
   // pushed. With the sink always ready and at most one record of a group kept, the FIFO holds
-  // one group, so OutDepth 7 keeps a read every cycle. The credit is
-  // one counter, em_free_q = OutDepth - FIFO usage - groups in flight: a read takes a place, a
-  // group leaving the FIFO (after its last kept record) or dropped gives it back.
+  // one group, so OutDepth 7 keeps a read every cycle. The credit is one counter, em_free_q =
+  // OutDepth - FIFO usage - groups in flight: a read takes a place, a group leaving the FIFO
+  // (after its last kept record) or dropped gives it back.
   //
   // The read decision starts at flip-flops: em_more_q is em_cnt_ok_q && em_idx_q < em_cnt_q,
   // computed a cycle ahead (on a read from em_idx_next_q, em_idx_q + EmitLanes kept beside it;

@@ -254,13 +254,13 @@ module kpa_select #(
       inc0_q    <= store;
       collide_q <= inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]);
       rd0_q     <= store && !(inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]));
-      inc1_q <= inc0_q && !scan_q;
-      inc2_q <= inc1_q;
-      inc3_q <= inc2_q;
-      wr_q   <= inc3_q && !acc_q;
-      acc1_q <= scan_q;
-      acc2_q <= acc1_q;
-      acc_q  <= acc2_q;
+      inc1_q    <= inc0_q && !scan_q;
+      inc2_q    <= inc1_q;
+      inc3_q    <= inc2_q;
+      wr_q      <= inc3_q && !acc_q;
+      acc1_q    <= scan_q;
+      acc2_q    <= acc1_q;
+      acc_q     <= acc2_q;
       if (scan_i && !scan_busy_o) begin
         scan_q     <= 1'b1;
         scan_bin_q <= 8'd255;
