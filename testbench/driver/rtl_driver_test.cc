@@ -394,7 +394,7 @@ TEST(RtlBackend, ReprogrammingBetweenFrames) {
 
 // Frames in flight two at a time (BufferOptions::slots = 2, the video input): kpa_accel takes
 // the next frame while it still describes the last one. Small frames with many keypoints, so
-// that a frame's description (about 325 cycles a keypoint) is longer than the next one's
+// that a frame's description (about 290 cycles a keypoint) is longer than the next one's
 // detection (about a cycle a pixel). Each frame is exact, and the three together take less
 // than the same frames one at a time by more than 1.8 frames' worth of pixel clocks: the
 // second and third frames' detection ran during the first and second's description.
