@@ -50,7 +50,30 @@ module kpa_synth_top #(
   logic [MaxLevels*16-1:0]         features;
   logic [CountWidth-1:0]           capacity;
 
-  assign {levels, threshold, level_width, level_height, features, capacity} = cfg_q[CfgBits-1:0];
+  // The configuration and the stream each come through one more register, as in the whole
+  // top they come from the register file and a stream source, not from pins: no pin's first
+  // flip-flop is then in series with logic of kpa_detect (the pins sit wherever the placer
+  // puts them).
+  logic [CfgBits-1:0] cfg2_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) cfg2_q <= '0;
+    else cfg2_q <= cfg_q[CfgBits-1:0];
+  end
+
+  assign {levels, threshold, level_width, level_height, features, capacity} = cfg2_q;
+
+  logic       in_valid, in_ready, in_user, in_last;
+  logic [7:0] in_data;
+  kpa_spill #(.Width(10)) u_in_slice (
+    .clk_i,
+    .rst_ni,
+    .in_valid_i (s_axis_tvalid_i),
+    .in_ready_o (s_axis_tready_o),
+    .in_data_i  ({s_axis_tuser_i, s_axis_tlast_i, s_axis_tdata_i}),
+    .out_valid_o(in_valid),
+    .out_ready_i(in_ready),
+    .out_data_o ({in_user, in_last, in_data})
+  );
 
   logic [MaxLevels-1:0]            overflow;
   logic [31:0]                     drop_count, cand_dropped, kept_count;
@@ -70,11 +93,11 @@ module kpa_synth_top #(
   ) u_detect (
     .clk_i,
     .rst_ni,
-    .s_axis_tvalid_i,
-    .s_axis_tready_o,
-    .s_axis_tdata_i,
-    .s_axis_tuser_i,
-    .s_axis_tlast_i,
+    .s_axis_tvalid_i(in_valid),
+    .s_axis_tready_o(in_ready),
+    .s_axis_tdata_i (in_data),
+    .s_axis_tuser_i (in_user),
+    .s_axis_tlast_i (in_last),
     .m_axis_tvalid_o,
     .m_axis_tready_i,
     .m_axis_tdata_o,
