@@ -26,9 +26,9 @@
 //   max(W + 1, (L + W + ~280) / 2) cycles, W = words a keypoint:
 // fetch-bound up to L of about 10 (measured: 290 cycles a keypoint at L = 0, 298 at 30, 332
 // at L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 265 cycles and the bin's 70 are
-// hidden behind the fetch at low latency. The engine never back-pressures read data (rd_data_ready_o is
-// always 1); at most MetaDepth (32) requests are outstanding. Back-pressure on the record
-// output stalls it only once both banks are full.
+// hidden behind the fetch at low latency. The engine never back-pressures read data
+// (rd_data_ready_o is always 1); at most MetaDepth (32) requests are outstanding.
+// Back-pressure on the record output stalls it only once both banks are full.
 module kpa_describe #(
   parameter PatternFile64 = "kpa_pattern64.memh",  // untyped: Yosys reads no string type
   parameter PatternFile32 = "kpa_pattern32.memh"

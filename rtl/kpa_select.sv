@@ -154,6 +154,7 @@ module kpa_select #(
   logic                  col1_q, col2_q;  // its read was not made: its bin was written in c0
   logic                  collide_q;       // a candidate's bin is being written this cycle
   logic                  rd0_q;           // inc0_q && !collide_q: its read is made
+  logic                  collide_d;       // collide_q of the next cycle
   logic                  scan_q;          // a scan read is issued this cycle
   logic [7:0]            scan_bin_q;      // bin read this cycle
   logic                  acc1_q, acc2_q;  // a scan read in its first and second read stage
@@ -172,6 +173,8 @@ module kpa_select #(
   logic [CountWidth-1:0] hist_wdata;
   logic                  hist_re;
   logic [7:0]            hist_raddr;
+
+  assign collide_d = inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]);
 
   always_comb begin
     hist_re    = 1'b0;
@@ -252,8 +255,8 @@ module kpa_select #(
       kept_q     <= '0;
     end else begin
       inc0_q    <= store;
-      collide_q <= inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]);
-      rd0_q     <= store && !(inc2_q && (bin2_q == cand_rec_q[2*CoordWidth +: 8]));
+      collide_q <= collide_d;
+      rd0_q     <= store && !collide_d;
       inc1_q    <= inc0_q && !scan_q;
       inc2_q    <= inc1_q;
       inc3_q    <= inc2_q;

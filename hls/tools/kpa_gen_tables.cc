@@ -45,7 +45,8 @@ struct Tables {
   int umax[kpa::kHalfPatch + 2];
   int max_radius = 0;
   // Row r of the 37x37 descriptor window (y = r - 18): the largest |x| of a rotated point of
-  // any bin of either table on that row (-1: none). The RTL reads x - h .. x + h of the row.
+  // any bin of either table on that row (0 for a row without one: its centre pixel alone is
+  // read). The RTL reads x - h .. x + h of the row.
   int win_half[2 * kPatternRadiusLimit + 1];
 };
 
@@ -109,7 +110,7 @@ Tables Make() {
                  t.max_radius, kPatternRadiusLimit);
     std::exit(1);
   }
-  for (int& h : t.win_half) h = -1;
+  for (int& h : t.win_half) h = 0;
   for (const std::vector<int>* p : {&t.pattern32, &t.pattern64}) {
     for (size_t i = 0; i < p->size(); i += 2) {
       int& h = t.win_half[(*p)[i + 1] + kPatternRadiusLimit];
@@ -183,13 +184,10 @@ bool WriteSv(const Tables& t, const std::string& path) {
   f << "  localparam int unsigned PatchHalfWidth [" << kpa::kHalfPatch + 1 << "] = '{"
     << List(t.umax, kpa::kHalfPatch + 1) << "};\n";
   f << "  localparam int unsigned RotatedPatternRadius = " << t.max_radius << ";\n";
-  // A row without a point is read as its centre pixel alone (h = 0).
-  int win_half[2 * kPatternRadiusLimit + 1];
-  for (int r = 0; r < 2 * kPatternRadiusLimit + 1; ++r) win_half[r] = std::max(0, t.win_half[r]);
   f << "  // Row r = 0..36 of the descriptor window (y - 18 + r): the largest |x| of a rotated\n"
        "  // pattern point of any bin on it (0 for a row without one).\n";
   f << "  localparam int unsigned WindowHalfWidth [" << 2 * kPatternRadiusLimit + 1 << "] = '{"
-    << List(win_half, 2 * kPatternRadiusLimit + 1) << "};\n";
+    << List(t.win_half, 2 * kPatternRadiusLimit + 1) << "};\n";
   f << "endpackage\n";
   return bool(f);
 }
