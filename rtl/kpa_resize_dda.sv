@@ -24,8 +24,9 @@
 // itself for two cycles.
 //
 // Timing: the tap pipeline runs three indices ahead: the DDA state of index d+3 (next_q), the
-// rounding bit of index d+2 (part_q), the taps of index d+1 (tap1_q) and d (tap_q); each
-// register is one short carry chain from the one before, and all four move together.
+// rounding, clamp tests and sums of index d+2 (part_q), the taps of index d+1 (tap1_q) and d
+// (tap_q); all four move together. next_q and part_q are each carry chains side by side from
+// the register before, then a few LUTs; tap1_q is choices among part_q's fields only.
 module kpa_resize_dda #(
   localparam int unsigned CoordWidth = 11
 ) (
@@ -55,12 +56,17 @@ module kpa_resize_dda #(
     logic [8:0]            weight;
   } tap_t;
 
-  // A DDA state with its rounding decided: s0 = floor(f) before the rounding carry.
+  // A DDA state with its rounding and its clamp tests decided (s0 = floor(f) before the
+  // rounding carry, q0 = 256 frac(f) truncated): everything derive2 needs but its choices.
   typedef struct packed {
-    logic [PosWidth-9:0]   s0;
-    logic [7:0]            q0;    // 256 frac(f), truncated
-    logic                  up;    // round up (q0 + 1)
-    logic                  wrap;  // q0 + up = 256: the rounding carries into s
+    logic [CoordWidth-1:0] trig1;  // s0 + 1
+    logic [CoordWidth-1:0] trig2;  // s0 + 2
+    logic [7:0]            q0;
+    logic [8:0]            q0p1;   // q0 + 1
+    logic                  up;     // round up (q0 + 1)
+    logic                  wrap;   // q0 + up = 256: the rounding carries into s
+    logic                  ge1;    // s0 >= S-1
+    logic                  ge2;    // s0 >= S-2
   } part_t;
 
   // ------------------------------------------------------------------------------------------
@@ -94,54 +100,61 @@ module kpa_resize_dda #(
   // DDA functions.
   // ------------------------------------------------------------------------------------------
   // The state of the next index: P + 256 S / D, as (pos, rho) with rho kept below D. Both
-  // outcomes of the one possible wrap of rho are formed at once (srd = sr - D, sp1 = sp + 1)
-  // and the sign of rho + srd picks one.
+  // outcomes of the one possible wrap of rho are formed at once (srd = sr - D, sp1 = sp + 1;
+  // pos + sp and pos + sp1 side by side, so that the wrap decides after the additions, not
+  // between two carry chains) and the sign of rho + srd picks one.
   function automatic dda_t step(dda_t v, logic [9:0] sp, logic [9:0] sp1,
                                 logic [CoordWidth:0] sr, logic [CoordWidth+1:0] srd);
     dda_t                  r;
     logic [CoordWidth:0]   ra;
     logic [CoordWidth+1:0] rb;
+    logic [PosWidth-1:0]   pa, pb;
     ra = v.rho + sr;
     rb = {1'b0, v.rho} + srd;
+    pa = v.pos + PosWidth'(sp);
+    pb = v.pos + PosWidth'(sp1);
     if (!rb[CoordWidth+1]) begin  // rho + sr >= D
-      r.pos = v.pos + PosWidth'(sp1);
+      r.pos = pb;
       r.rho = rb[CoordWidth:0];
     end else begin
-      r.pos = v.pos + PosWidth'(sp);
+      r.pos = pa;
       r.rho = ra;
     end
     step = r;
   endfunction
 
-  // Rounding of 256 frac(f) to nearest, ties to even: up when 2 rho > D, or = D and odd.
-  function automatic part_t derive1(dda_t v, logic [CoordWidth-1:0] d);
+  // Rounding of 256 frac(f) to nearest, ties to even: up when 2 rho > D, or = D and odd. The
+  // clamp tests ge1 = s0 >= S-1 and ge2 = s0 >= S-2 and the sums s0 + 1, s0 + 2, q0 + 1 are
+  // formed here too, beside the rounding's comparison, so that derive2 is choices only.
+  function automatic part_t derive1(dda_t v, logic [CoordWidth-1:0] d,
+                                    logic [CoordWidth:0] s_m1_w, logic [CoordWidth:0] s_m2_w,
+                                    logic s_lt2);
     part_t                 p;
     logic [CoordWidth+1:0] rho2;
-    rho2   = {v.rho, 1'b0};
-    p.up   = (rho2 > {2'b00, d}) || ((rho2 == {2'b00, d}) && v.pos[0]);
-    p.q0   = v.pos[7:0];
-    p.s0   = v.pos[PosWidth-1:8];
-    p.wrap = p.up && (v.pos[7:0] == 8'hff);
+    logic [PosWidth-8:0]   s0w;
+    rho2    = {v.rho, 1'b0};
+    s0w     = {1'b0, v.pos[PosWidth-1:8]};
+    p.up    = (rho2 > {2'b00, d}) || ((rho2 == {2'b00, d}) && v.pos[0]);
+    p.q0    = v.pos[7:0];
+    p.q0p1  = {1'b0, v.pos[7:0]} + 9'd1;
+    p.trig1 = CoordWidth'(s0w + (PosWidth-7)'(1));
+    p.trig2 = CoordWidth'(s0w + (PosWidth-7)'(2));
+    p.wrap  = p.up && (v.pos[7:0] == 8'hff);
+    p.ge1   = (s0w >= (PosWidth-7)'(s_m1_w));
+    p.ge2   = s_lt2 || (s0w >= (PosWidth-7)'(s_m2_w));
     derive1 = p;
   endfunction
 
   // The tap: s = s0 + wrap, q = q0 + up (0 on a wrap); s >= S-1 clamps to (S-1, 256), else
-  // (s+1, q). ge1 = s0 >= S-1 and ge2 = s0 >= S-2 decide the clamp without forming s first.
-  function automatic tap_t derive2(part_t p, logic [CoordWidth-1:0] s_m1,
-                                   logic [CoordWidth:0] s_m1_w, logic [CoordWidth:0] s_m2_w,
-                                   logic s_lt2);
-    tap_t                t;
-    logic                ge1, ge2;
-    logic [PosWidth-8:0] s0w;
-    s0w = {1'b0, p.s0};
-    ge1 = (s0w >= (PosWidth-7)'(s_m1_w));
-    ge2 = s_lt2 || (s0w >= (PosWidth-7)'(s_m2_w));
-    if (p.wrap ? ge2 : ge1) begin
+  // (s+1, q). ge1 and ge2 decide the clamp without forming s first.
+  function automatic tap_t derive2(part_t p, logic [CoordWidth-1:0] s_m1);
+    tap_t t;
+    if (p.wrap ? p.ge2 : p.ge1) begin
       t.trigger = s_m1;
       t.weight  = 9'd256;
     end else begin
-      t.trigger = CoordWidth'(p.s0 + (p.wrap ? (PosWidth-8)'(2) : (PosWidth-8)'(1)));
-      t.weight  = p.wrap ? 9'd0 : {1'b0, p.q0} + 9'(p.up);
+      t.trigger = p.wrap ? p.trig2 : p.trig1;
+      t.weight  = p.wrap ? 9'd0 : (p.up ? p.q0p1 : {1'b0, p.q0});
     end
     derive2 = t;
   endfunction
@@ -249,13 +262,13 @@ module kpa_resize_dda #(
       init_next_q <= step(init_next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
     end
     if (const_ok_q && init_ph_q != 2'd3) begin
-      init_part_q <= derive1(init_next_q, dst_q);
+      init_part_q <= derive1(init_next_q, dst_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
     end
     if (const_ok_q && init_ph_q == 2'd1) begin
-      init_tap_q <= derive2(init_part_q, s_m1_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
+      init_tap_q <= derive2(init_part_q, s_m1_q);
     end
     if (const_ok_q && init_ph_q == 2'd2) begin
-      init_tap1_q <= derive2(init_part_q, s_m1_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
+      init_tap1_q <= derive2(init_part_q, s_m1_q);
     end
   end
 
@@ -286,8 +299,8 @@ module kpa_resize_dda #(
       next_q <= init_next_q;
     end else if (advance_i) begin
       tap_q  <= tap1_q;
-      tap1_q <= derive2(part_q, s_m1_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
-      part_q <= derive1(next_q, dst_q);
+      tap1_q <= derive2(part_q, s_m1_q);
+      part_q <= derive1(next_q, dst_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
       next_q <= step(next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
     end
   end
