@@ -13,7 +13,8 @@ add_executable(rtl_detect_bench rtl_detect_bench.cc)
 target_link_libraries(rtl_detect_bench PRIVATE kpa_rtl_harness kpa_testutil kpa_warnings)
 add_dependencies(benchmarks rtl_detect_bench)
 
-# Unit co-simulations of the description half (blur, describe) and of the kpa_accel top.
-foreach(_kpa_part blur describe accel ecp5)
+# Unit co-simulations of the description half (blur, describe), of the kpa_accel top, of the
+# ECP5 forms and of the tap DDA.
+foreach(_kpa_part blur describe accel ecp5 dda)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${_kpa_part}.cmake)
 endforeach()
