@@ -36,6 +36,7 @@ set(KPA_RTL_ACCEL_SOURCES
   ${_kpa_accel_units}
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_packer.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_burst.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_rd_split.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mem_writer.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_frame_reader.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_ram_fifo.sv

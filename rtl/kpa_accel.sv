@@ -1,8 +1,9 @@
 // kpa_accel: the top of the keypoint accelerator, the RTL twin of hls/kpa_top.cc.
 //
 // AXI4-Lite registers (kpa_regs, docs/register-map.md), AXI4-Stream video in, one AXI4 memory
-// master (64-bit, INCR bursts, no IDs) shared by the frame reader, the image writers, the
-// describe engine's reads and the record writer, and an interrupt line.
+// master m_axi (64-bit, INCR bursts, no IDs) shared by the frame reader, the image writers,
+// describe engine 0's reads and the record writer, a read-only AXI4 master m_axi1 of the same
+// form for describe engine 1's reads, and an interrupt line.
 //
 // A frame, from the accepted AP_START (the configuration registers are taken then):
 //   Check   RegsValid of hls/kpa_top.cc (each LEVEL_WIDTH[k] at most level_max(MaxWidth, k),
@@ -19,11 +20,12 @@
 //           used. The pass ends when every enabled stream is complete and every image write
 //           has its B response. kpa_detect's kept records go into the kept queue (a block-RAM
 //           FIFO) as its emitter produces them, and an end mark closes the frame's.
-//   Pass 2  from the hand-over (below): the kept records become jobs of kpa_describe (image
-//           and blur base of the level, stride w_k, bins); its reads go out on AR/R (split at
-//           4 KiB pages); record i goes to OUT_ADDR + 16 + 48 i (6-beat bursts, split at a
-//           4 KiB page) while i < OUT_CAPACITY, else OUT_DROPPED counts it and
-//           STATUS.OUT_OVERFLOW is set.
+//   Pass 2  from the hand-over (below): the kept records become jobs of two kpa_describe
+//           engines, in turn (image and blur base of the level, stride w_k, bins); engine 0's
+//           reads go out on m_axi's AR/R, engine 1's on m_axi1's (split at 4 KiB pages);
+//           their records are taken in turn, so record i is the kept queue's i-th; it goes to
+//           OUT_ADDR + 16 + 48 i (6-beat bursts, split at a 4 KiB page) while
+//           i < OUT_CAPACITY, else OUT_DROPPED counts it and STATUS.OUT_OVERFLOW is set.
 //   Header  after the end mark and the last record's B response, the 16-byte header at
 //           OUT_ADDR (hls::PackHeader: OUT_COUNT, OUT_DROPPED, the STATUS flags, the magic
 //           "KPA1"); done after its B response. A refused frame has none.
@@ -31,7 +33,7 @@
 // goes from the first to the second when the second is free, with its configuration and, once
 // kpa_detect has emitted it, its pass-1 status; the first then takes the next start. So the
 // next frame's detection runs during this frame's description, unless it must wait for this
-// frame's done: a frame from memory (the frame reader and the describe engine share AR/R), or
+// frame's done: a frame from memory (the frame reader and describe engine 0 share AR/R), or
 // one whose level_mem or blur_mem meets this frame's level_mem, blur_mem or out_mem (always so
 // with AUTO_RESTART, which keeps the buffers). Frames finish in the order of their starts.
 // A malformed input frame is aborted by kpa_detect (err_o): the top waits for it to recover,
@@ -84,6 +86,11 @@ module kpa_accel #(
   output logic [7:0]  m_axi_arlen_o,   output logic [2:0] m_axi_arsize_o, output logic [1:0] m_axi_arburst_o,
   input  logic        m_axi_rvalid_i,  output logic m_axi_rready_o, input logic [63:0] m_axi_rdata_i,
   input  logic [1:0]  m_axi_rresp_i,   input logic m_axi_rlast_i,
+  // AXI4 read-only master of describe engine 1: as m_axi's AR and R.
+  output logic        m_axi1_arvalid_o, input logic m_axi1_arready_i, output logic [63:0] m_axi1_araddr_o,
+  output logic [7:0]  m_axi1_arlen_o,   output logic [2:0] m_axi1_arsize_o, output logic [1:0] m_axi1_arburst_o,
+  input  logic        m_axi1_rvalid_i,  output logic m_axi1_rready_o, input logic [63:0] m_axi1_rdata_i,
+  input  logic [1:0]  m_axi1_rresp_i,   input logic m_axi1_rlast_i,
   output logic        interrupt_o
 );
 
@@ -838,89 +845,108 @@ module kpa_accel #(
     end
   end
 
-  // The describe engine.
-  logic         dr_req_valid, dr_req_ready, dr_data_valid, dr_data_ready;
-  logic [63:0]  dr_req_addr;
-  logic [3:0]   dr_req_beats;
-  logic         rec_valid, rec_ready;
-  logic [383:0] rec_data;
+  // The describe engines: two, each with its own read port (engine 0 on m_axi, engine 1 on
+  // m_axi1, a read-only master), so that the description reads twice the words a cycle. Jobs
+  // go to engine 0, 1, 0, 1, ... (job_eng_q) and records are taken from them in the same order
+  // (rec_eng_q), so they leave in the order of the kept queue, as from one engine. Both start
+  // at engine 0 at the hand-over (the frame before has taken all its records then).
+  localparam int unsigned Engines = 2;
+  logic [Engines-1:0] eng_job_valid, eng_job_ready, eng_rec_valid, eng_rec_ready;
+  logic [Engines-1:0] dr_req_valid, dr_req_ready, dr_data_valid, dr_data_ready, dr_arvalid;
+  logic [63:0]        dr_req_addr [Engines];
+  logic [3:0]         dr_req_beats [Engines];
+  logic [63:0]        dr_rdata [Engines];
+  logic [63:0]        dr_araddr [Engines];
+  logic [7:0]         dr_arlen [Engines];
+  logic [Engines-1:0] dr_arready;
+  logic [383:0]       eng_rec_data [Engines];
+  logic               job_eng_q, rec_eng_q;
+  logic               rec_valid, rec_ready;
+  logic [383:0]       rec_data;
 
-  kpa_describe #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_describe (
-    .clk_i,
-    .rst_ni,
-    .job_valid_i      (job_valid_q),
-    .job_ready_o      (job_ready),
-    .job_x_i          (job_x_q),
-    .job_y_i          (job_y_q),
-    .job_level_i      (job_level_q),
-    .job_score_i      (job_score_q),
-    .job_bins64_i     (p_bins64_q),
-    .job_stride_i     (job_stride_q),
-    .job_image_addr_i (job_image_q),
-    .job_blur_addr_i  (job_blur_q),
-    .rd_req_valid_o   (dr_req_valid),
-    .rd_req_ready_i   (dr_req_ready),
-    .rd_req_addr_o    (dr_req_addr),
-    .rd_req_beats_o   (dr_req_beats),
-    .rd_data_valid_i  (dr_data_valid),
-    .rd_data_ready_o  (dr_data_ready),
-    .rd_data_i        (m_axi_rdata_i),
-    .rec_valid_o      (rec_valid),
-    .rec_ready_i      (rec_ready),
-    .rec_data_o       (rec_data)
-  );
-
-  // Describe reads -> AR, split where a request crosses a 4 KiB page (data returns in order,
-  // so the two bursts' beats follow each other).
-  logic        dr_pend_q, dr_second_q;
-  logic [63:0] dr_addr_q, dr_addr2_q;
-  logic [7:0]  dr_len_q, dr_len2_q;
-  logic [9:0]  dr_to_page;
-
-  assign dr_to_page   = 10'd512 - 10'(dr_req_addr[11:3]);
-  assign dr_req_ready = (p2_state_q == P2Run) && !dr_pend_q && !dr_second_q;
+  assign job_ready = eng_job_ready[job_eng_q];
+  assign rec_valid = eng_rec_valid[rec_eng_q];
+  assign rec_data  = eng_rec_data[rec_eng_q];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      dr_pend_q   <= 1'b0;
-      dr_second_q <= 1'b0;
-      dr_addr_q   <= '0;
-      dr_addr2_q  <= '0;
-      dr_len_q    <= '0;
-      dr_len2_q   <= '0;
+      job_eng_q <= 1'b0;
+      rec_eng_q <= 1'b0;
+    end else if (hand) begin
+      job_eng_q <= 1'b0;
+      rec_eng_q <= 1'b0;
     end else begin
-      if (dr_req_valid && dr_req_ready) begin
-        dr_pend_q <= 1'b1;
-        dr_addr_q <= dr_req_addr;
-        if (10'(dr_req_beats) > dr_to_page) begin
-          dr_len_q    <= 8'(dr_to_page - 1'b1);
-          dr_second_q <= 1'b1;
-          dr_addr2_q  <= {dr_req_addr[63:12] + 1'b1, 12'd0};
-          dr_len2_q   <= 8'(10'(dr_req_beats) - dr_to_page - 1'b1);
-        end else begin
-          dr_len_q <= 8'(dr_req_beats) - 8'd1;
-        end
-      end else if (dr_pend_q && m_axi_arready_i) begin
-        if (dr_second_q) begin
-          dr_addr_q   <= dr_addr2_q;
-          dr_len_q    <= dr_len2_q;
-          dr_second_q <= 1'b0;
-        end else begin
-          dr_pend_q <= 1'b0;
-        end
-      end
+      if (job_fire) job_eng_q <= !job_eng_q;
+      if (rec_valid && rec_ready) rec_eng_q <= !rec_eng_q;
     end
   end
 
-  assign dr_data_valid = m_axi_rvalid_i && !ar_reader;
+  assign dr_rdata[0]      = m_axi_rdata_i;
+  assign dr_rdata[1]      = m_axi1_rdata_i;
+  assign dr_data_valid[0] = m_axi_rvalid_i && !ar_reader;
+  assign dr_data_valid[1] = m_axi1_rvalid_i;
+  assign dr_arready[0]    = m_axi_arready_i && !ar_reader;
+  assign dr_arready[1]    = m_axi1_arready_i;
 
-  // AR and R: the frame reader in its pass 1, else the describe engine.
-  assign m_axi_arvalid_o = ar_reader ? rd_arvalid : dr_pend_q;
-  assign m_axi_araddr_o  = ar_reader ? rd_araddr : dr_addr_q;
-  assign m_axi_arlen_o   = ar_reader ? rd_arlen : dr_len_q;
+  for (genvar e = 0; e < Engines; e++) begin : g_engine
+    assign eng_job_valid[e] = job_valid_q && (job_eng_q == 1'(e));
+    assign eng_rec_ready[e] = rec_ready && (rec_eng_q == 1'(e));
+
+    kpa_describe #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_describe (
+      .clk_i,
+      .rst_ni,
+      .job_valid_i      (eng_job_valid[e]),
+      .job_ready_o      (eng_job_ready[e]),
+      .job_x_i          (job_x_q),
+      .job_y_i          (job_y_q),
+      .job_level_i      (job_level_q),
+      .job_score_i      (job_score_q),
+      .job_bins64_i     (p_bins64_q),
+      .job_stride_i     (job_stride_q),
+      .job_image_addr_i (job_image_q),
+      .job_blur_addr_i  (job_blur_q),
+      .rd_req_valid_o   (dr_req_valid[e]),
+      .rd_req_ready_i   (dr_req_ready[e]),
+      .rd_req_addr_o    (dr_req_addr[e]),
+      .rd_req_beats_o   (dr_req_beats[e]),
+      .rd_data_valid_i  (dr_data_valid[e]),
+      .rd_data_ready_o  (dr_data_ready[e]),
+      .rd_data_i        (dr_rdata[e]),
+      .rec_valid_o      (eng_rec_valid[e]),
+      .rec_ready_i      (eng_rec_ready[e]),
+      .rec_data_o       (eng_rec_data[e])
+    );
+
+    // Its reads -> AR, split where a request crosses a 4 KiB page.
+    kpa_accel_rd_split u_rd_split (
+      .clk_i,
+      .rst_ni,
+      .en_i        (p2_state_q == P2Run),
+      .req_valid_i (dr_req_valid[e]),
+      .req_ready_o (dr_req_ready[e]),
+      .req_addr_i  (dr_req_addr[e]),
+      .req_beats_i (dr_req_beats[e]),
+      .arvalid_o   (dr_arvalid[e]),
+      .arready_i   (dr_arready[e]),
+      .araddr_o    (dr_araddr[e]),
+      .arlen_o     (dr_arlen[e])
+    );
+  end
+
+  // AR and R of m_axi: the frame reader in its pass 1, else describe engine 0.
+  assign m_axi_arvalid_o = ar_reader ? rd_arvalid : dr_arvalid[0];
+  assign m_axi_araddr_o  = ar_reader ? rd_araddr : dr_araddr[0];
+  assign m_axi_arlen_o   = ar_reader ? rd_arlen : dr_arlen[0];
   assign m_axi_arsize_o  = 3'd3;
   assign m_axi_arburst_o = 2'b01;
-  assign m_axi_rready_o  = ar_reader ? rd_rready : dr_data_ready;
+  assign m_axi_rready_o  = ar_reader ? rd_rready : dr_data_ready[0];
+  // m_axi1: describe engine 1.
+  assign m_axi1_arvalid_o = dr_arvalid[1];
+  assign m_axi1_araddr_o  = dr_araddr[1];
+  assign m_axi1_arlen_o   = dr_arlen[1];
+  assign m_axi1_arsize_o  = 3'd3;
+  assign m_axi1_arburst_o = 2'b01;
+  assign m_axi1_rready_o  = dr_data_ready[1];
 
   // Records -> words: record i at OUT_ADDR + 16 + 48 i, one burst of 6 words (split at a
   // page); after the last record (or the flush of an aborted frame) the header, 2 words at
@@ -1082,7 +1108,8 @@ module kpa_accel #(
   logic        p1_bus_err_q, p2_bus_err_q;
   logic        bus_err;
   assign bus_err = writer_bresp_err || writer_fault ||
-                   (m_axi_rvalid_i && m_axi_rready_o && m_axi_rresp_i != 2'b00);
+                   (m_axi_rvalid_i && m_axi_rready_o && m_axi_rresp_i != 2'b00) ||
+                   (m_axi1_rvalid_i && m_axi1_rready_o && m_axi1_rresp_i != 2'b00);
 
   // The flags pass 1 found, taken into p_flags_q at the end of StTail.
   logic [31:0] p1_flags;
@@ -1220,15 +1247,32 @@ module kpa_accel #(
   logic unused;
   assign unused = &{1'b0, det_m_last, det_m_data[63:48], det_m_data[39:35], det_m_data[31:27],
                     det_m_data[15:11], det_cand_dropped, det_kept_count, det_fifo_max,
-                    det_cand_data, m_axi_rlast_i, r_input, kq_usage,
+                    det_cand_data, m_axi_rlast_i, m_axi1_rlast_i, r_input, kq_usage,
                     r_threshold[31:8], r_bins[31:8], r_cand_addr[63:2], r_lw, r_lh,
                     r_lf};
 
 `ifndef SYNTHESIS
-  // The frame reader and the describe engine never use the read channels together: pass 2 is
+  // The engines' turns start at engine 0 at each hand-over (job_eng_q, rec_eng_q), which is
+  // right only if both engines are empty then: every job given has returned its record, and
+  // none is offered.
+  for (genvar e = 0; e < Engines; e++) begin : g_engine_check
+    logic [3:0] held_q;  // jobs given and not yet returned
+    logic       give, take, offer;
+    assign give  = eng_job_valid[e] && eng_job_ready[e];
+    assign take  = eng_rec_valid[e] && eng_rec_ready[e];
+    assign offer = eng_rec_valid[e];
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) held_q <= '0;
+      else held_q <= held_q + 4'(give) - 4'(take);
+    end
+    a_eng_idle_at_hand: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        hand |-> held_q == '0 && !offer);
+  end
+
+  // The frame reader and describe engine 0 never use the read channels together: pass 2 is
   // idle while the reader has them, and the reader is quiet otherwise.
   a_ar_exclusive: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      ar_reader ? (p2_state_q == P2Idle && !dr_pend_q) : !rd_arvalid);
+      ar_reader ? (p2_state_q == P2Idle && !dr_arvalid[0]) : !rd_arvalid);
   a_ar_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_arvalid_o && !m_axi_arready_i |=> m_axi_arvalid_o &&
       $stable({m_axi_araddr_o, m_axi_arlen_o}));

@@ -42,6 +42,13 @@ uint32_t Threshold(double p) {
   return uint32_t(p * 4294967296.0);
 }
 
+// The options of m_axi1's memory port: those of the bus with a seed of its own.
+RtlBusOptions SecondPortOptions(const RtlBusOptions& options) {
+  RtlBusOptions o = options;
+  o.seed = SplitMix(&o.seed);
+  return o;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -50,7 +57,7 @@ uint32_t Threshold(double p) {
 AxiMemory::AxiMemory(uint64_t base, size_t bytes, const RtlBusOptions& options)
     : base_(base),
       bytes_(bytes),
-      mem_(static_cast<uint8_t*>(std::calloc(bytes, 1))),
+      mem_(static_cast<uint8_t*>(std::calloc(bytes, 1)), std::free),
       options_(options),
       rng_(options.seed * 0x2545f4914f6cdd1dull + 1),
       stall_threshold_(Threshold(options.stall_probability)) {
@@ -63,8 +70,15 @@ AxiMemory::AxiMemory(uint64_t base, size_t bytes, const RtlBusOptions& options)
     throw std::invalid_argument("the device memory base must be 4 KiB aligned, got " + Hex(base));
 }
 
-void AxiMemory::Free::operator()(uint8_t* p) const {
-  std::free(p);
+AxiMemory::AxiMemory(const AxiMemory& shared, const RtlBusOptions& options)
+    : base_(shared.base_),
+      bytes_(shared.bytes_),
+      mem_(shared.mem_),
+      options_(options),
+      rng_(options.seed * 0x2545f4914f6cdd1dull + 1),
+      stall_threshold_(Threshold(options.stall_probability)) {
+  if (options.max_latency < 0)
+    throw std::invalid_argument("RtlBusOptions::max_latency must be >= 0");
 }
 
 uint64_t AxiMemory::Random() {
@@ -174,7 +188,7 @@ void AxiMemory::WriteBeat(Burst& b, uint64_t data, uint32_t strb, bool last) {
       outside = true;
       continue;
     }
-    mem_[size_t(byte - base_)] = uint8_t(data >> (8 * i));
+    mem_.get()[size_t(byte - base_)] = uint8_t(data >> (8 * i));
     ++bytes_written_;
   }
   ++b.done;
@@ -247,6 +261,7 @@ RtlBus::RtlBus(const RtlBusOptions& options)
     : options_(options),
       context_(std::make_unique<VerilatedContext>()),
       memory_(options.memory_base, options.memory_bytes, options),
+      memory1_(memory_, SecondPortOptions(options)),
       rng_(options.seed * 0x9e3779b97f4a7c15ull + 7),
       stall_threshold_(Threshold(options.stall_probability)),
       shadow_(regmap::kAddressBytes / 4, 0) {
@@ -288,6 +303,12 @@ void RtlBus::Cycle() {
   top_->m_axi_rdata_i = m.rdata;
   top_->m_axi_rresp_i = m.rresp;
   top_->m_axi_rlast_i = m.rlast;
+  const AxiSlavePins m1 = memory1_.Drive();
+  top_->m_axi1_arready_i = m1.arready;
+  top_->m_axi1_rvalid_i = m1.rvalid;
+  top_->m_axi1_rdata_i = m1.rdata;
+  top_->m_axi1_rresp_i = m1.rresp;
+  top_->m_axi1_rlast_i = m1.rlast;
 
   if (!tvalid_ && !stream_.empty() &&
       !(stall_threshold_ != 0 && uint32_t(SplitMix(&rng_) >> 32) < stall_threshold_))
@@ -329,6 +350,13 @@ void RtlBus::Cycle() {
   p.arsize = top_->m_axi_arsize_o;
   p.arburst = top_->m_axi_arburst_o;
   p.rready = top_->m_axi_rready_o;
+  AxiMasterPins p1;  // m_axi1 has no write channels: they stay idle
+  p1.arvalid = top_->m_axi1_arvalid_o;
+  p1.araddr = top_->m_axi1_araddr_o;
+  p1.arlen = top_->m_axi1_arlen_o;
+  p1.arsize = top_->m_axi1_arsize_o;
+  p1.arburst = top_->m_axi1_arburst_o;
+  p1.rready = top_->m_axi1_rready_o;
   const bool beat_taken = tvalid_ && top_->s_axis_tready_o;
   if (tvalid_ && !beat_taken && in_frame_ && !stream_.front().user) ++input_stalls_;
   if (beat_taken && stream_.front().user) in_frame_ = true;
@@ -350,6 +378,7 @@ void RtlBus::Cycle() {
   if (trace_) trace_->dump(2 * cycle_ + 1);
 
   memory_.Edge(p);
+  memory1_.Edge(p1);
   if (beat_taken) {
     stream_.pop_front();
     tvalid_ = false;
@@ -367,11 +396,14 @@ void RtlBus::Run(uint64_t cycles) {
 }
 
 void RtlBus::CheckViolations() {
-  uint64_t count = 0;
+  uint64_t count = 0, count1 = 0;
   const std::vector<std::string> v = memory_.TakeViolations(&count);
-  if (count == 0) return;
-  throw std::runtime_error("kpa_accel broke the memory protocol (" + std::to_string(count) +
-                           " violation" + (count == 1 ? "" : "s") + "), first: " + v.front());
+  const std::vector<std::string> v1 = memory1_.TakeViolations(&count1);
+  if (count + count1 == 0) return;
+  throw std::runtime_error("kpa_accel broke the memory protocol (" +
+                           std::to_string(count + count1) + " violation" +
+                           (count + count1 == 1 ? "" : "s") + "), first: " +
+                           (count != 0 ? "m_axi, " + v.front() : "m_axi1, " + v1.front()));
 }
 
 void RtlBus::CheckOffset(uint32_t offset) const {
@@ -442,8 +474,10 @@ void RtlBus::OnStart() {
     windows.push_back(w);
   }
   last_windows_.assign(windows.begin(), windows.begin() + 3);
+  memory1_.SetWriteWindows(windows);
   memory_.SetWriteWindows(std::move(windows));
   memory_.ResetCounters();
+  memory1_.ResetCounters();
   start_cycle_ = cycle_;
   started_ = true;
 }
@@ -483,11 +517,13 @@ void RtlBus::QueueStream(const std::vector<hls::AxisPixel>& beats) {
 RtlFrameStats RtlBus::FrameStats() const {
   RtlFrameStats s;
   s.start_cycle = start_cycle_;
-  s.first_describe_read = memory_.FirstDescribeReadCycle();
-  s.bytes_read = memory_.BytesRead();
-  s.bytes_written = memory_.BytesWritten();
-  s.read_bursts = memory_.ReadBursts();
-  s.write_bursts = memory_.WriteBursts();
+  const uint64_t first = memory_.FirstDescribeReadCycle();
+  const uint64_t first1 = memory1_.FirstDescribeReadCycle();
+  s.first_describe_read = first == 0 ? first1 : first1 == 0 ? first : std::min(first, first1);
+  s.bytes_read = memory_.BytesRead() + memory1_.BytesRead();
+  s.bytes_written = memory_.BytesWritten() + memory1_.BytesWritten();
+  s.read_bursts = memory_.ReadBursts() + memory1_.ReadBursts();
+  s.write_bursts = memory_.WriteBursts() + memory1_.WriteBursts();
   return s;
 }
 

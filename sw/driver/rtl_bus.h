@@ -1,9 +1,10 @@
 // The Bus of the rtl backend: the Verilator model of the RTL top kpa_accel (rtl/kpa_accel.sv)
 // clocked on the caller's thread. Register accesses are AXI4-Lite transactions on the model's
-// s_axil port; the device memory is a byte array served to the model's AXI4 master by
-// AxiMemory (random ready stalls, random in-order response latency, RVALID gaps, all from a
-// seeded generator), which checks every burst the model issues; the video input is fed from a
-// queue of beats with random tvalid gaps.
+// s_axil port; the device memory is a byte array served to the model's AXI4 master m_axi and
+// to its read-only master m_axi1 by two AxiMemory ports on the same bytes (each with random
+// ready stalls, random in-order response latency, RVALID gaps, all from a seeded generator of
+// its own), which check every burst the model issues; the video input is fed from a queue of
+// beats with random tvalid gaps.
 //
 // A protocol violation of the model (a write outside the frame's level, blur or output
 // buffer, a burst across 4 KiB, a wrong WLAST, a size other than 8 bytes, a VALID dropped
@@ -87,6 +88,9 @@ struct WriteWindow {
 class AxiMemory {
  public:
   AxiMemory(uint64_t base, size_t bytes, const RtlBusOptions& options);
+  // A second port onto the memory of `shared` (its bytes, base and size), with the timing of
+  // `options` and state, windows, counters and violations of its own.
+  AxiMemory(const AxiMemory& shared, const RtlBusOptions& options);
 
   AxiSlavePins Drive();
   void Edge(const AxiMasterPins& in);
@@ -134,12 +138,9 @@ class AxiMemory {
   const WriteWindow* WindowOf(uint64_t address) const;
   void WriteBeat(Burst& b, uint64_t data, uint32_t strb, bool last);
 
-  struct Free {
-    void operator()(uint8_t* p) const;
-  };
   uint64_t base_;
   size_t bytes_;
-  std::unique_ptr<uint8_t[], Free> mem_;  // calloc: pages are zero until first touched
+  std::shared_ptr<uint8_t> mem_;  // calloc: pages are zero until first touched; shared by ports
   RtlBusOptions options_;
   uint64_t rng_;
   uint32_t stall_threshold_;
@@ -176,7 +177,8 @@ class AxiMemory {
 struct RtlFrameStats {
   uint64_t start_cycle = 0;          // cycle of the accepted write of CTRL.AP_START
   uint64_t first_describe_read = 0;  // cycle of the first read of level/blur images; 0: none
-  uint64_t bytes_read = 0, bytes_written = 0;  // memory traffic of the model since the start
+  // Memory traffic of the model since the start, both masters (m_axi1 only reads).
+  uint64_t bytes_read = 0, bytes_written = 0;
   uint64_t read_bursts = 0, write_bursts = 0;
 };
 
@@ -206,9 +208,11 @@ class RtlBus : public Bus {
   uint64_t InputStalls() const { return input_stalls_; }
 
   void SetFrameTimeoutCycles(uint64_t cycles) { options_.frame_timeout_cycles = cycles; }
-  // AxiMemory::SetErrorInjection, counted from each accepted start.
-  void SetErrorInjection(uint64_t write_burst, uint64_t read_burst) {
+  // AxiMemory::SetErrorInjection of m_axi (write_burst, read_burst) and of m_axi1
+  // (read_burst1), counted from each accepted start.
+  void SetErrorInjection(uint64_t write_burst, uint64_t read_burst, uint64_t read_burst1 = 0) {
     memory_.SetErrorInjection(write_burst, read_burst);
+    memory1_.SetErrorInjection(0, read_burst1);
   }
   void Run(uint64_t cycles);  // advances the model
   uint64_t Cycles() const { return cycle_; }
@@ -225,7 +229,8 @@ class RtlBus : public Bus {
   std::unique_ptr<VerilatedContext> context_;
   std::unique_ptr<Vkpa_accel> top_;
   std::unique_ptr<VerilatedVcdC> trace_;
-  AxiMemory memory_;
+  AxiMemory memory_;   // m_axi
+  AxiMemory memory1_;  // m_axi1 (reads only), on memory_'s bytes
   uint64_t cycle_ = 0;
 
   // AXI4-Lite master state: what is driven, and the handshakes of the last cycle.
