@@ -521,6 +521,7 @@ RtlFrameStats RtlBus::FrameStats() const {
   const uint64_t first1 = memory1_.FirstDescribeReadCycle();
   s.first_describe_read = first == 0 ? first1 : first1 == 0 ? first : std::min(first, first1);
   s.bytes_read = memory_.BytesRead() + memory1_.BytesRead();
+  s.bytes_read1 = memory1_.BytesRead();
   s.bytes_written = memory_.BytesWritten() + memory1_.BytesWritten();
   s.read_bursts = memory_.ReadBursts() + memory1_.ReadBursts();
   s.write_bursts = memory_.WriteBursts() + memory1_.WriteBursts();

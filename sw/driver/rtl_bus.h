@@ -177,8 +177,9 @@ class AxiMemory {
 struct RtlFrameStats {
   uint64_t start_cycle = 0;          // cycle of the accepted write of CTRL.AP_START
   uint64_t first_describe_read = 0;  // cycle of the first read of level/blur images; 0: none
-  // Memory traffic of the model since the start, both masters (m_axi1 only reads).
-  uint64_t bytes_read = 0, bytes_written = 0;
+  // Memory traffic of the model since the start, both masters (m_axi1 only reads), and of it
+  // the bytes m_axi1 read.
+  uint64_t bytes_read = 0, bytes_written = 0, bytes_read1 = 0;
   uint64_t read_bursts = 0, write_bursts = 0;
 };
 

@@ -159,6 +159,11 @@ void RunAndCompare(const cv::Mat& grey, const Params& params, uint64_t seed, boo
   ExpectMemory(bus, dev.Plan(), c, std::min(st.out_count, c.status.out_count), what);
   EXPECT_GT(c.status.out_count, 0u) << what << ": a frame without keypoints tests little";
   testdriver::ExpectExact(dev.ReadResults(st), golden::Run(grey, params), what);
+  // Describe engine 1 (m_axi1) takes every second record's job: 261 to 319 words each (106..133
+  // of the patch and 155..186 of the window a keypoint, docs/rtl.md, "Memory traffic").
+  const uint64_t engine1 = st.out_count / 2;
+  EXPECT_GE(bus.FrameStats().bytes_read1, engine1 * 261 * 8) << what;
+  EXPECT_LE(bus.FrameStats().bytes_read1, engine1 * 319 * 8) << what;
 }
 
 TEST(RtlAccel, RandomScene97x131FromMemory) {
@@ -287,21 +292,24 @@ TEST(RtlAccel, OversizeFrameInTheRegistersIsRefused) {
   EXPECT_GT(st.out_count, 0u);
 }
 
-// A write response SLVERR (the 5th write burst: a level image's) or a read response SLVERR
-// (the 1st read burst: the frame reader's): the frame ends with STATUS.BUS_ERROR as its only
-// flag, the rest of the status as C-sim's, and ReadResults refuses it; the next frame, without
-// injection, is clean.
+// A write response SLVERR (the 5th write burst: a level image's), a read response SLVERR on
+// m_axi (the 1st read burst: the frame reader's) or on m_axi1 (its 1st: describe engine 1's
+// first request): the frame ends with STATUS.BUS_ERROR as its only flag, the rest of the status
+// as C-sim's, and ReadResults refuses it; the next frame, without injection, is clean.
 TEST(RtlAccel, ErrorResponsesSetBusError) {
   const cv::Mat grey = testutil::RandomScene(97, 131, 7);
   Params p;
   p.features = 200;
-  for (const bool write : {true, false}) {
-    SCOPED_TRACE(write ? "BRESP SLVERR" : "RRESP SLVERR");
+  for (const int port : {-1, 0, 1}) {
+    SCOPED_TRACE(port < 0    ? "BRESP SLVERR"
+                 : port == 0 ? "RRESP SLVERR, m_axi"
+                             : "RRESP SLVERR, m_axi1");
     RtlBus bus(Timing(9));
     Device dev(bus);
     dev.Configure(grey.cols, grey.rows, p);
     const Csim c = RunCsim(grey, p, dev.Plan());
-    bus.SetErrorInjection(write ? 5 : 0, write ? 0 : 1);
+    ASSERT_GE(c.status.out_count, 2u) << "engine 1 needs a job";
+    bus.SetErrorInjection(port < 0 ? 5 : 0, port == 0 ? 1 : 0, port == 1 ? 1 : 0);
     dev.Submit(grey);
     FrameStatus st = dev.Wait(kTimeout);
     EXPECT_EQ(st.flags, regmap::kStatusBusError);
