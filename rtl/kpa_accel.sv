@@ -1,6 +1,6 @@
 // kpa_accel: the top of the keypoint accelerator, the RTL twin of hls/kpa_top.cc.
 //
-// AXI4-Lite registers (kpa_regs, docs/register-map.md), AXI4-Stream video in, one AXI4 memory
+// AXI4-Lite registers (kpa_regs, docs/register-map.md), AXI4-Stream video in, an AXI4 memory
 // master m_axi (64-bit, INCR bursts, no IDs) shared by the frame reader, the image writers,
 // describe engine 0's reads and the record writer, a read-only AXI4 master m_axi1 of the same
 // form for describe engine 1's reads, and an interrupt line.

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -167,6 +168,31 @@ TEST(RtlMemoryModel, BurstsUnderStallsAndLatencyLandAndReadBack) {
     EXPECT_FALSE(m.Busy());
     EXPECT_GT(m.FirstDescribeReadCycle(), 0u) << "a read inside a write window is not marked";
   }
+}
+
+// The second port (RtlBus's m_axi1) reads the bytes the first one wrote and the host put there,
+// under timing of its own, and counts its own traffic.
+TEST(RtlMemoryModel, SecondPortSharesTheBytes) {
+  AxiMemory m(kBase, 1 << 20, Timing(4));
+  AxiMemory m1(m, Timing(5));
+  m.SetWriteWindows({{"out", kBase, kBase + 0x8000}});
+  m1.SetWriteWindows({{"out", kBase, kBase + 0x8000}});
+  TestMaster master(m), master1(m1);
+  std::vector<uint64_t> data(64);
+  for (size_t i = 0; i < data.size(); ++i) data[i] = 0x0123456789abcdefull ^ (i * 0x1111);
+  master.Write(kBase + 0x2000, data);
+  EXPECT_EQ(master1.Read(kBase + 0x2000, 2, 32), data);
+  std::memset(m.Host(kBase + 0x5000, 16), 0x5a, 16);
+  EXPECT_EQ(master1.Read(kBase + 0x5000, 1, 2),
+            std::vector<uint64_t>(2, 0x5a5a5a5a5a5a5a5aull));
+  EXPECT_EQ(m1.Host(kBase + 0x2000, 8), m.Host(kBase + 0x2000, 8));
+  EXPECT_EQ(m.BytesRead(), 0u);
+  EXPECT_EQ(m1.BytesRead(), (64u + 2u) * 8);
+  EXPECT_EQ(m1.BytesWritten(), 0u);
+  uint64_t count = 0, count1 = 0;
+  EXPECT_TRUE(Violations(m, &count).empty());
+  EXPECT_TRUE(Violations(m1, &count1).empty());
+  EXPECT_EQ(count + count1, 0u);
 }
 
 TEST(RtlMemoryModel, EveryBadWriteIsRecordedWithItsAddress) {
