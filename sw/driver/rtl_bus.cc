@@ -400,10 +400,10 @@ void RtlBus::CheckViolations() {
   const std::vector<std::string> v = memory_.TakeViolations(&count);
   const std::vector<std::string> v1 = memory1_.TakeViolations(&count1);
   if (count + count1 == 0) return;
-  throw std::runtime_error("kpa_accel broke the memory protocol (" +
-                           std::to_string(count + count1) + " violation" +
-                           (count + count1 == 1 ? "" : "s") + "), first: " +
-                           (count != 0 ? "m_axi, " + v.front() : "m_axi1, " + v1.front()));
+  throw std::runtime_error(
+      "kpa_accel broke the memory protocol (" + std::to_string(count + count1) + " violation" +
+      (count + count1 == 1 ? "" : "s") +
+      "), first: " + (count != 0 ? "m_axi, " + v.front() : "m_axi1, " + v1.front()));
 }
 
 void RtlBus::CheckOffset(uint32_t offset) const {

@@ -183,8 +183,7 @@ TEST(RtlMemoryModel, SecondPortSharesTheBytes) {
   master.Write(kBase + 0x2000, data);
   EXPECT_EQ(master1.Read(kBase + 0x2000, 2, 32), data);
   std::memset(m.Host(kBase + 0x5000, 16), 0x5a, 16);
-  EXPECT_EQ(master1.Read(kBase + 0x5000, 1, 2),
-            std::vector<uint64_t>(2, 0x5a5a5a5a5a5a5a5aull));
+  EXPECT_EQ(master1.Read(kBase + 0x5000, 1, 2), std::vector<uint64_t>(2, 0x5a5a5a5a5a5a5a5aull));
   EXPECT_EQ(m1.Host(kBase + 0x2000, 8), m.Host(kBase + 0x2000, 8));
   EXPECT_EQ(m.BytesRead(), 0u);
   EXPECT_EQ(m1.BytesRead(), (64u + 2u) * 8);

@@ -101,14 +101,13 @@ class Dda {
       const Tap got{int(top.trigger_o), int(top.weight_o)};
       const Tap want = Expected(src, dst, d);
       if (ClampsByRounding(src, dst, d)) ++*rounding_clamps;
-      const bool next_ok = d + 1 == dst || int(top.trigger_next_o) ==
-                                               Expected(src, dst, d + 1).trigger;
+      const bool next_ok =
+          d + 1 == dst || int(top.trigger_next_o) == Expected(src, dst, d + 1).trigger;
       if ((!(got == want) || !next_ok || !top.ready_o) && error->empty()) {
         std::ostringstream os;
-        os << "S " << src << " D " << dst << " d " << d << ": trigger " << got.trigger
-           << " weight " << got.weight << " next " << int(top.trigger_next_o) << " ready "
-           << int(top.ready_o) << ", want trigger " << want.trigger << " weight "
-           << want.weight;
+        os << "S " << src << " D " << dst << " d " << d << ": trigger " << got.trigger << " weight "
+           << got.weight << " next " << int(top.trigger_next_o) << " ready " << int(top.ready_o)
+           << ", want trigger " << want.trigger << " weight " << want.weight;
         if (d + 1 < dst) os << " next " << Expected(src, dst, d + 1).trigger;
         *error = os.str();
       }
