@@ -4,16 +4,16 @@
 // package. Here the wide data buses go through registers instead: the read data of both AXI4
 // masters and the AXI4-Lite write data are shifted in a byte a cycle from pins, and the AXI4
 // write data and strobes, the three addresses with their lengths and the AXI4-Lite read data
-// are each folded (XOR of their bytes) into a registered byte on pins. The handshakes, responses, register
-// addresses, the video stream and the interrupt stay pins, each through a flip-flop on the
-// way in and on the way out, so every path that starts or ends at a port of kpa_accel is
-// register to register here as in any system that would host it, and is in nextpnr's clock
-// figure (only rst_ni goes straight from its pin). Every input of kpa_accel still varies and
-// every output still reaches a pin, so synthesis keeps the design (the upper 32 bits of both
-// addresses fold in too). The flip-flops change the handshakes' timing, which is why this is
-// not simulated (linted: rtl_lint_accel_synth_top). The defaults are kpa_accel's; the whole
-// top does not fit the ECP5-85F at them (docs/results/fpga-accel.md), so `--accel --quick`
-// sets smaller ones.
+// are each folded (XOR of their bytes) into a registered byte on pins (141 pins in all). The
+// handshakes, responses, register addresses, the video stream and the interrupt stay pins,
+// each through a flip-flop on the way in and on the way out, so every path that starts or ends
+// at a port of kpa_accel is register to register here as in any system that would host it, and
+// is in nextpnr's clock figure (only rst_ni goes straight from its pin). Every input of
+// kpa_accel still varies and every output still reaches a pin, so synthesis keeps the design
+// (the upper 32 bits of the addresses fold in too). The flip-flops change the handshakes'
+// timing, which is why this is not simulated (linted: rtl_lint_accel_synth_top). The defaults
+// are kpa_accel's; the whole top does not fit the ECP5-85F at them
+// (docs/results/fpga-accel.md), so `--accel --quick` sets smaller ones.
 module kpa_accel_synth_top #(
   parameter int unsigned MaxWidth  = 1920,
   parameter int unsigned MaxHeight = 1080,
