@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "Vkpa_accel.h"
 #include "generated/kpa_regmap.h"
@@ -55,30 +56,31 @@ RtlBusOptions SecondPortOptions(const RtlBusOptions& options) {
 // AxiMemory
 
 AxiMemory::AxiMemory(uint64_t base, size_t bytes, const RtlBusOptions& options)
+    : AxiMemory(base, bytes, Allocate(bytes), options) {}
+
+AxiMemory::AxiMemory(const AxiMemory& shared, const RtlBusOptions& options)
+    : AxiMemory(shared.base_, shared.bytes_, shared.mem_, options) {}
+
+AxiMemory::AxiMemory(uint64_t base, size_t bytes, std::shared_ptr<uint8_t> mem,
+                     const RtlBusOptions& options)
     : base_(base),
       bytes_(bytes),
-      mem_(static_cast<uint8_t*>(std::calloc(bytes, 1)), std::free),
+      mem_(std::move(mem)),
       options_(options),
       rng_(options.seed * 0x2545f4914f6cdd1dull + 1),
       stall_threshold_(Threshold(options.stall_probability)) {
-  if (mem_ == nullptr)
-    throw std::runtime_error("cannot allocate " + std::to_string(bytes) +
-                             " bytes of device memory");
   if (options.max_latency < 0)
     throw std::invalid_argument("RtlBusOptions::max_latency must be >= 0");
   if (base % 4096 != 0)
     throw std::invalid_argument("the device memory base must be 4 KiB aligned, got " + Hex(base));
 }
 
-AxiMemory::AxiMemory(const AxiMemory& shared, const RtlBusOptions& options)
-    : base_(shared.base_),
-      bytes_(shared.bytes_),
-      mem_(shared.mem_),
-      options_(options),
-      rng_(options.seed * 0x2545f4914f6cdd1dull + 1),
-      stall_threshold_(Threshold(options.stall_probability)) {
-  if (options.max_latency < 0)
-    throw std::invalid_argument("RtlBusOptions::max_latency must be >= 0");
+std::shared_ptr<uint8_t> AxiMemory::Allocate(size_t bytes) {
+  std::shared_ptr<uint8_t> mem(static_cast<uint8_t*>(std::calloc(bytes, 1)), std::free);
+  if (mem == nullptr)
+    throw std::runtime_error("cannot allocate " + std::to_string(bytes) +
+                             " bytes of device memory");
+  return mem;
 }
 
 uint64_t AxiMemory::Random() {

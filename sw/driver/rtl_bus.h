@@ -131,6 +131,10 @@ class AxiMemory {
     uint64_t ready_at = 0;  // cycle from which the response may be given
     bool slverr = false;    // answered SLVERR (error injection)
   };
+  // Both public constructors: the checks of the options and base, on the storage given.
+  AxiMemory(uint64_t base, size_t bytes, std::shared_ptr<uint8_t> mem,
+            const RtlBusOptions& options);
+  static std::shared_ptr<uint8_t> Allocate(size_t bytes);  // zeroed; throws if it cannot
   void Violation(const std::string& what, uint64_t address);
   bool Chance();  // true with stall_probability
   uint64_t Random();
