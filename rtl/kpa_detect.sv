@@ -210,6 +210,9 @@ module kpa_detect #(
   // Pyramid, FAST and selection, one slice a level.
   // ------------------------------------------------------------------------------------------
   logic [MaxLevels-1:0]          lvl_start;        // the frame start as level k takes it
+  /* verilator lint_off UNUSEDSIGNAL */  // the last level's bit: no level below it
+  logic [MaxLevels-1:0]          lvl_start0;       // its first stage (a chain down the levels)
+  /* verilator lint_on UNUSEDSIGNAL */
   logic [MaxLevels-1:0]          lvl_valid;
   logic [7:0]                    lvl_pix [MaxLevels];
   logic [MaxLevels-1:0]          lvl_on, lvl_on_q; // level k is enabled (k < c_levels)
@@ -246,18 +249,29 @@ module kpa_detect #(
     // window enables, set the clock when they have logic on them, and one stage still left a
     // 5.6 ns route from the start flip-flop to the logic of a far level's pixel counter. The
     // first stage (start0_q, in_valid0_q, in_pix0_q) may sit by the source, the second by the
-    // loads. The frame start reaches the level two cycles late, from flip-flops of its own
-    // (v_start has some 500 loads over all levels); the level's first pixel comes later still.
-    // The enabled-level flag (lvl_on_q, beside the sequencer) reaches a level only through
-    // these flip-flops' inputs.
+    // loads. The enabled-level flag (lvl_on_q, beside the sequencer) reaches a level only
+    // through these flip-flops' inputs.
+    //
+    // The frame start (v_start, some 500 loads over all levels) goes down the levels as a
+    // shift chain: level 0's start0_q takes v_start, level k's takes level k-1's start0_q, and
+    // start_q is start0_q a cycle later. So level k starts k + 2 cycles after v_start, before
+    // its first pixel (a_lvl_wait; a downscaler gives none before its second input row). The
+    // flip-flops must differ in their inputs: Yosys merges flip-flops of one input (opt_merge,
+    // whatever attribute they carry), so a copy of v_start a level would be one flip-flop
+    // driving every level's loads, which placement puts in the middle of the chip. start_q of
+    // level k and start0_q of level k+1 are one flip-flop: the chain has a flip-flop a level,
+    // and a pure route between neighbours.
     logic       start0_q, start_q;
+    logic       in_start;
     logic       in_valid, in_valid0_q, in_valid_q;
     logic [7:0] in_pix, in_pix0_q, in_pix_q;
 
     if (k == 0) begin : g_in_frame
+      assign in_start = v_start;
       assign in_valid = v_pix_valid;
       assign in_pix   = v_pix;
     end else begin : g_in_level
+      assign in_start = lvl_start0[k-1];
       assign in_valid = lvl_valid[k-1] && lvl_on_q[k];
       assign in_pix   = lvl_pix[k-1];
     end
@@ -269,7 +283,7 @@ module kpa_detect #(
         in_valid0_q <= 1'b0;
         in_valid_q  <= 1'b0;
       end else begin
-        start0_q    <= v_start;
+        start0_q    <= in_start;
         start_q     <= start0_q;
         in_valid0_q <= in_valid;
         in_valid_q  <= in_valid0_q;
@@ -281,12 +295,22 @@ module kpa_detect #(
       in_pix_q  <= in_pix0_q;
     end
 
-    assign lvl_start[k] = start_q;
+    assign lvl_start0[k] = start0_q;
+    assign lvl_start[k]  = start_q;
 
 `ifndef SYNTHESIS
     // No pixel comes with the level's start (the downscaler and FAST would drop it).
     a_lvl_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
         start_q |-> !in_valid_q);
+    // Nor between the frame start and the level's (the chain's k + 2 cycles).
+    logic lvl_wait_q;
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) lvl_wait_q <= 1'b0;
+      else if (v_start) lvl_wait_q <= 1'b1;
+      else if (start_q) lvl_wait_q <= 1'b0;
+    end
+    a_lvl_wait: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        lvl_wait_q |-> !in_valid_q);
 `endif
 
     if (k > 0) begin : g_down
