@@ -60,7 +60,7 @@ module kpa_accel #(
   parameter int unsigned MaxLevels = 8,
   parameter int unsigned CandDepth = 4096,
   parameter int unsigned KeptDepth = 4096,  // the kept queue: records between the two passes
-  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped, as kpa_describe's
+  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped, as kpa_describe_pattern's
   parameter PatternFile32 = "kpa_pattern32.memh"
 ) (
   input  logic        clk_i,
@@ -888,11 +888,24 @@ module kpa_accel #(
   assign dr_arready[0]    = m_axi_arready_i && !ar_reader;
   assign dr_arready[1]    = m_axi1_arready_i;
 
+  // The pattern table, one for both engines: a read port each (the two ports of its block
+  // RAMs).
+  logic [13:0] pat_addr [Engines];
+  logic [31:0] pat_data [Engines];
+
+  kpa_describe_pattern #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_pattern (
+    .clk_i,
+    .addr_a_i(pat_addr[0]),
+    .data_a_o(pat_data[0]),
+    .addr_b_i(pat_addr[1]),
+    .data_b_o(pat_data[1])
+  );
+
   for (genvar e = 0; e < Engines; e++) begin : g_engine
     assign eng_job_valid[e] = job_valid_q && (job_eng_q == 1'(e));
     assign eng_rec_ready[e] = rec_ready && (rec_eng_q == 1'(e));
 
-    kpa_describe #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_describe (
+    kpa_describe u_describe (
       .clk_i,
       .rst_ni,
       .job_valid_i      (eng_job_valid[e]),
@@ -914,7 +927,9 @@ module kpa_accel #(
       .rd_data_i        (dr_rdata[e]),
       .rec_valid_o      (eng_rec_valid[e]),
       .rec_ready_i      (eng_rec_ready[e]),
-      .rec_data_o       (eng_rec_data[e])
+      .rec_data_o       (eng_rec_data[e]),
+      .pat_addr_o       (pat_addr[e]),
+      .pat_data_i       (pat_data[e])
     );
 
     // Its reads -> AR, split where a request crosses a 4 KiB page.

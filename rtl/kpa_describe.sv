@@ -4,7 +4,8 @@
 // span that holds a rotated pattern point of some bin, WindowHalfWidth), computes ORB's
 // intensity-centroid moments m10, m01 over the radius-15 circular patch, the angle bin by the
 // exact rule kpa::AngleBin with the Q1.14 boundary tables, the 256-bit rotated BRIEF
-// descriptor from the generated pattern table, and emits the 48-byte output record
+// descriptor from the generated pattern table (kpa_describe_pattern, outside the engine: the
+// two engines share it, a read port each), and emits the 48-byte output record
 // (hls::PackRecord): word 0 x[15:0] y[31:16] level[39:32] score[47:40] bin[55:48]; word 1 m10
 // (s32) [31:0], m01 (s32) [63:32]; words 2..5 the descriptor, test t at bit t of bits 383:128.
 // Records leave in job order.
@@ -29,10 +30,7 @@
 // hidden behind the fetch at low latency. The engine never back-pressures read data
 // (rd_data_ready_o is always 1); at most MetaDepth (32) requests are outstanding.
 // Back-pressure on the record output stalls it only once both banks are full.
-module kpa_describe #(
-  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped: Yosys reads no string type
-  parameter PatternFile32 = "kpa_pattern32.memh"
-) (
+module kpa_describe (
   input  logic         clk_i,
   input  logic         rst_ni,
   // One job a keypoint.
@@ -57,7 +55,10 @@ module kpa_describe #(
   // The record, hls::PackRecord layout: word j at bits [64j+63:64j], j = 0..5.
   output logic         rec_valid_o,
   input  logic         rec_ready_i,
-  output logic [383:0] rec_data_o
+  output logic [383:0] rec_data_o,
+  // A read port of the pattern table (kpa_describe_pattern, shared with the other engine).
+  output logic [13:0]  pat_addr_o,
+  input  logic [31:0]  pat_data_i
 );
 
   // ------------------------------------------------------------------------------------------
@@ -228,7 +229,7 @@ module kpa_describe #(
     .bin_o    (bin)
   );
 
-  kpa_describe_brief #(.PatternFile64(PatternFile64), .PatternFile32(PatternFile32)) u_brief (
+  kpa_describe_brief u_brief (
     .clk_i,
     .rst_ni,
     .start_i      (brief_start),
@@ -240,6 +241,8 @@ module kpa_describe #(
     .busy_o       (brief_busy),
     .done_o       (brief_done),
     .desc_o       (desc),
+    .pat_addr_o,
+    .pat_data_i,
     .win_re_o     (win_re),
     .win_raddr0_o (win_raddr0),
     .win_raddr1_o (win_raddr1),

@@ -1,31 +1,25 @@
 // kpa_describe_brief: the 256 rotated-BRIEF tests of one keypoint on its 37x37 blurred window.
 //
 // Test t compares the window pixels at the rotated pattern points 2t and 2t+1 of the angle
-// bin (the generated table, point i of bin b at line b*512+i, XXYY = signed int8 x, y):
+// bin (the generated table, points 2t and 2t+1 of bin b at line b*256+t, XXYY each):
 // bit t of the descriptor (bit t % 8 of byte t / 8) is 1 iff I(p_2t) < I(p_2t+1), as
-// hls::BriefDescriptor. One test a clock: the table is read at two points a clock (a ROM with
-// two read ports) and the window has one read port per point (two copies of the window
-// memory, outside this module).
+// hls::BriefDescriptor. One test a clock: the table is read one test (two points) a clock,
+// from a read port of the shared table kpa_describe_pattern (outside this module), and the
+// window has one read port per point (two copies of the window memory, outside too).
 //
 // The window memory holds the 64-bit words of each window row as they came from memory:
 // row r (0..36) at words 6r .. 6r+5 of its bank (bank * 256 + 6r + k), its first pixel
 // (column 0) at byte a_r of word 0, a_r = (align_i + r * stride_i) mod 8 (the row's start
 // address mod 8; stride_i = the row stride mod 8).
 //
-// 32 bins use the even bins of the 64-bin table: bin b of 32 stands for the same angle
-// (b * 11.25 degrees) as bin 2b of 64, and the generated tables agree (hls_stage_test
-// Tables.ThirtyTwoBinPatternIsTheEvenBinsOfTheSixtyFourBinPattern); the simulation reads
-// PatternFile32 and stops if it differs from the even bins of PatternFile64. This saves the
-// 16 block RAMs of a second table.
+// 32 bins use the even bins of the 64-bin table (bin b of 32 is bin 2b of 64; see
+// kpa_describe_pattern), so one table serves both.
 //
 // Pipeline (9 stages; every block RAM output is registered once more before logic uses it):
 // table read, its register, pattern point -> window row and column, byte position in the row,
 // word address, window read, its register, byte select, compare and shift. start_i to done_o:
 // 256 + 9 cycles.
-module kpa_describe_brief #(
-  parameter PatternFile64 = "kpa_pattern64.memh",  // untyped: Yosys reads no string type
-  parameter PatternFile32 = "kpa_pattern32.memh"
-) (
+module kpa_describe_brief (
   input  logic         clk_i,
   input  logic         rst_ni,
   input  logic         start_i,    // accepted when !busy_o
@@ -37,6 +31,9 @@ module kpa_describe_brief #(
   output logic         busy_o,
   output logic         done_o,     // one pulse; desc_o valid from then until the next start
   output logic [255:0] desc_o,     // bit t = test t
+  // Pattern table read (kpa_describe_pattern, read latency 1): {bin of 64, test}.
+  output logic [13:0]  pat_addr_o,
+  input  logic [31:0]  pat_data_i,   // point 2t in bits 15:0, point 2t+1 in bits 31:16
   // Window memory reads (two copies, read latency 1).
   output logic         win_re_o,
   output logic [8:0]   win_raddr0_o,
@@ -46,40 +43,6 @@ module kpa_describe_brief #(
 );
 
   localparam int unsigned Radius = 18;  // kPatternRadius: window row/column of the keypoint
-
-  // ------------------------------------------------------------------------------------------
-  // The pattern table (ROM, two read ports).
-  // ------------------------------------------------------------------------------------------
-  logic [15:0] pattern_q [64 * 512];
-
-  initial begin
-`ifndef SYNTHESIS
-    // $readmemh only warns about a missing file; a missing table is an error.
-    begin : check_files
-      int fd64, fd32;
-      fd64 = $fopen(PatternFile64, "r");
-      fd32 = $fopen(PatternFile32, "r");
-      if (fd64 == 0 || fd32 == 0)
-        $fatal(1, "pattern table %s or %s not found", PatternFile64, PatternFile32);
-      $fclose(fd64);
-      $fclose(fd32);
-    end
-`endif
-    $readmemh(PatternFile64, pattern_q);
-`ifndef SYNTHESIS
-    begin : check32
-      logic [15:0] pattern32 [32 * 512];
-      $readmemh(PatternFile32, pattern32);
-      for (int b = 0; b < 32; b++) begin
-        for (int i = 0; i < 512; i++) begin
-          if (pattern32[b * 512 + i] != pattern_q[2 * b * 512 + i])
-            $fatal(1, "%s bin %0d point %0d is not bin %0d of %s", PatternFile32, b, i, 2 * b,
-                   PatternFile64);
-        end
-      end
-    end
-`endif
-  end
 
   // ------------------------------------------------------------------------------------------
   // Issue: test t = 0..255, one a clock.
@@ -125,13 +88,14 @@ module kpa_describe_brief #(
     end
   end
 
-  // Stage 1: the two points of test t (block RAM output); stage 2: registered again, after the
-  // multiplexer over the table's block RAMs.
-  logic [15:0] pt1_q [2], pt2_q [2];
+  // Stage 1: the two points of test t (the table's block RAM output, pat_data_i); stage 2:
+  // registered again, after the multiplexer over the table's block RAMs and the route from the
+  // table, which lies between the engines.
+  logic [15:0] pt2_q [2];
+  assign pat_addr_o = {pbin_q, t_q};
   always_ff @(posedge clk_i) begin
-    pt1_q[0] <= pattern_q[{pbin_q, t_q, 1'b0}];
-    pt1_q[1] <= pattern_q[{pbin_q, t_q, 1'b1}];
-    pt2_q    <= pt1_q;
+    pt2_q[0] <= pat_data_i[15:0];
+    pt2_q[1] <= pat_data_i[31:16];
   end
 
   // Per point p: stage 3 window row and column and the row's alignment a_r, stage 4 byte

@@ -6,7 +6,8 @@
 // --header: the C++ header the HLS kernels include (generated/kpa_tables.h in the build).
 // --sv:     the same tables as a SystemVerilog package kpa_tables_pkg (for rtl/).
 // --memh:   the rotated patterns as $readmemh files DIR/kpa_pattern{64,32}.memh, one line a
-//           point, "XXYY" = two's-complement 8-bit x then y; line bin*512 + i is point i of bin.
+//           test (two points), "XXYYXXYY": point 2t+1, then point 2t, each two's-complement
+//           8-bit x then y; line bin*256 + t holds test t of bin (point 2t in bits 15:0).
 //
 // Tables: the Q1.14 angle-bin boundaries for 32 and 64 bins (kpa::BinBoundary); ORB's pattern
 // rotated to every bin centre with ORB's own float code (angle in degrees bin*360/B as float,
@@ -196,10 +197,12 @@ bool WriteMemh(const Tables& t, const std::string& dir) {
   for (int bins : {64, 32}) {
     const std::vector<int>& p = bins == 64 ? t.pattern64 : t.pattern32;
     std::ofstream f(dir + "/kpa_pattern" + std::to_string(bins) + ".memh");
-    f << "// " << kOrigin << " Bin-major, point i of bin b at line b*512+i: XXYY.\n";
-    char buf[8];
-    for (size_t i = 0; i + 1 < p.size(); i += 2) {
-      std::snprintf(buf, sizeof buf, "%02x%02x", unsigned(p[i] & 0xff), unsigned(p[i + 1] & 0xff));
+    f << "// " << kOrigin
+      << " Bin-major, test t of bin b at line b*256+t: XXYYXXYY, point 2t+1 then point 2t.\n";
+    char buf[12];
+    for (size_t i = 0; i + 3 < p.size(); i += 4) {  // p: x, y of point 2t, then of 2t+1
+      std::snprintf(buf, sizeof buf, "%02x%02x%02x%02x", unsigned(p[i + 2] & 0xff),
+                    unsigned(p[i + 3] & 0xff), unsigned(p[i] & 0xff), unsigned(p[i + 1] & 0xff));
       f << buf << "\n";
     }
     if (!f) return false;

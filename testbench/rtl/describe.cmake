@@ -1,6 +1,7 @@
 # The describe engine rtl/kpa_describe.sv (moments, angle bin, rotated BRIEF, output record) on
-# its own: its lint test and a Verilator model co-simulated against hls::DescribeKeypoint +
-# PackRecord and the golden model (docs/rtl.md, "Describe engine").
+# its own: its lint test and a Verilator model (kpa_describe_tb: the engine and the pattern
+# table it reads) co-simulated against hls::DescribeKeypoint + PackRecord and the golden model
+# (docs/rtl.md, "Describe engine").
 
 # Waivers first, then the generated package, then the modules, leaves first.
 set(KPA_RTL_DESCRIBE_SOURCES
@@ -12,6 +13,7 @@ set(KPA_RTL_DESCRIBE_SOURCES
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_fetch.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_bin.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_brief.sv
+  ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_pattern.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe.sv)
 
 # The pattern tables next to the package (rtl/CMakeLists.txt writes them at configure time).
@@ -19,8 +21,8 @@ get_filename_component(_kpa_rtl_gen_dir ${KPA_RTL_TABLES_PKG} DIRECTORY)
 
 add_library(kpa_rtl_describe STATIC)
 verilate(kpa_rtl_describe
-  SOURCES ${KPA_RTL_DESCRIBE_SOURCES}
-  TOP_MODULE kpa_describe
+  SOURCES ${KPA_RTL_DESCRIBE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_tb.sv
+  TOP_MODULE kpa_describe_tb
   PREFIX Vkpa_describe
   TRACE
   VERILATOR_ARGS --assert -Wall --x-assign unique --x-initial unique
@@ -38,7 +40,8 @@ gtest_discover_tests(rtl_describe_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rt
 
 # Lint: every module of the engine as its own top under -Wall, with all the sources
 # (rtl/lint.cmake cannot take the package: it lints every .sv file as a top).
-foreach(_top kpa_describe kpa_describe_fetch kpa_describe_bin kpa_describe_brief)
+foreach(_top kpa_describe kpa_describe_fetch kpa_describe_bin kpa_describe_brief
+             kpa_describe_pattern)
   string(REPLACE "kpa_describe" "rtl_lint_describe" _name ${_top})
   add_test(NAME ${_name}
     COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module ${_top} ${KPA_RTL_DESCRIBE_SOURCES})
