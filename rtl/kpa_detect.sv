@@ -256,11 +256,11 @@ module kpa_detect #(
     // shift chain: level 0's start0_q takes v_start, level k's takes level k-1's start0_q, and
     // start_q is start0_q a cycle later. So level k starts k + 2 cycles after v_start, before
     // its first pixel (a_lvl_wait; a downscaler gives none before its second input row). The
-    // flip-flops must differ in their inputs: Yosys merges flip-flops of one input (opt_merge,
-    // whatever attribute they carry), so a copy of v_start a level would be one flip-flop
-    // driving every level's loads, which placement puts in the middle of the chip. start_q of
-    // level k and start0_q of level k+1 are one flip-flop: the chain has a flip-flop a level,
-    // and a pure route between neighbours.
+    // flip-flops must differ in their inputs: Yosys merges flip-flops of one input, clock and
+    // reset (opt_merge; (* keep *) on the signals did not stop it in a trial with Yosys 0.70),
+    // so a copy of v_start a level is one flip-flop driving every level's loads, which no
+    // placement puts near all of them. start_q of level k and start0_q of level k+1 are one
+    // flip-flop: the chain has a flip-flop a level, and a pure route between neighbours.
     logic       start0_q, start_q;
     logic       in_start;
     logic       in_valid, in_valid0_q, in_valid_q;
