@@ -90,7 +90,7 @@ module kpa_describe_brief (
 
   // Stage 1: the two points of test t (the table's block RAM output, pat_data_i); stage 2:
   // registered again, after the multiplexer over the table's block RAMs and the route from the
-  // table, which lies between the engines.
+  // table, which the other engine shares.
   logic [15:0] pt2_q [2];
   assign pat_addr_o = {pbin_q, t_q};
   always_ff @(posedge clk_i) begin

@@ -7,8 +7,9 @@
 // (read latency 1: the block RAM's output, which kpa_describe_brief registers once more).
 //
 // One table for the two engines: a block RAM has two ports, and each engine reads one test (two
-// points) a clock, so the two ports of one 16,384 x 32 ROM serve both. Two tables, one an
-// engine, took 16 RAMB36 more on the Zynq-7020 (32 DP16KD on the ECP5).
+// points) a clock, so the two ports of one 16,384 x 32 ROM serve both. With a table an engine
+// the whole top took 155 RAMB36 on the Zynq-7020 (140 with this one) and 312 DP16KD on the
+// ECP5 (283); docs/results/fpga-accel.md, docs/rtl.md.
 //
 // 32 bins use the even bins of the 64-bin table: bin b of 32 stands for the same angle
 // (b * 11.25 degrees) as bin 2b of 64, and the generated tables agree (hls_stage_test
