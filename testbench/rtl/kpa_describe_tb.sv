@@ -41,29 +41,9 @@ module kpa_describe_tb #(
     .data_b_o(pat_data_b_unused)
   );
 
+  // Every port of kpa_describe but the table's is a port of this module, by the same name.
   kpa_describe u_describe (
-    .clk_i,
-    .rst_ni,
-    .job_valid_i,
-    .job_ready_o,
-    .job_x_i,
-    .job_y_i,
-    .job_level_i,
-    .job_score_i,
-    .job_bins64_i,
-    .job_stride_i,
-    .job_image_addr_i,
-    .job_blur_addr_i,
-    .rd_req_valid_o,
-    .rd_req_ready_i,
-    .rd_req_addr_o,
-    .rd_req_beats_o,
-    .rd_data_valid_i,
-    .rd_data_ready_o,
-    .rd_data_i,
-    .rec_valid_o,
-    .rec_ready_i,
-    .rec_data_o,
+    .*,
     .pat_addr_o(pat_addr),
     .pat_data_i(pat_data)
   );
