@@ -18,10 +18,11 @@
 // size change the next frame waits ~25 cycles.
 //
 // Throughput: one pixel a clock; the input is never stalled inside a frame. After the last
-// pixel: a flush of FlushCycles, the 259-cycle histogram scan, MaxLevels cycles to sum the
-// record count, then one cycle per EmitLanes (4) stored candidates of the enabled levels plus
-// two per level while the records leave, and at least a cycle a record (longer when the output
-// is back-pressured). The next start of frame waits (tready low) until then.
+// pixel: the sequencer's lag (a cycle), a flush of FlushCycles, the 259-cycle histogram scan,
+// MaxLevels cycles to sum the record count, then one cycle per EmitLanes (4) stored candidates
+// of the enabled levels plus two per level while the records leave, and at least a cycle a
+// record (longer when the output is back-pressured). The next start of frame waits (tready
+// low) until then.
 // A malformed frame (short or long line, early start of frame) sets a sticky error bit, is
 // aborted and cleared (flush and scan, no output), and the block takes the next frame.
 module kpa_detect #(
@@ -496,11 +497,32 @@ module kpa_detect #(
     else scan_req_q <= {MaxLevels{flush_pre_q}} & ~scan_busy;
   end
 
+  // The sequencer's frame events, kpa_video_in's a cycle later. kpa_video_in lies by the input
+  // and its output flip-flops drive the levels too; with the state logic on the route from
+  // them, that route and three or four LUTs into state_q and good_q set the clock (ECP5,
+  // 9267c67: 8.7 to 9.2 ns). From these flip-flops, beside the sequencer, the route has no
+  // logic on it. The sequencer lags the stream by a cycle: it leaves StIdle the cycle after
+  // v_start (idle_o covers that cycle with seq_start_q) and enters StFlush the cycle after
+  // v_last, which lengthens the flush by a cycle after the last pixel.
+  logic seq_start_q, seq_last_q, seq_abort_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      seq_start_q <= 1'b0;
+      seq_last_q  <= 1'b0;
+      seq_abort_q <= 1'b0;
+    end else begin
+      seq_start_q <= v_start;
+      seq_last_q  <= v_last;
+      seq_abort_q <= v_abort;
+    end
+  end
+
   always_comb begin
     state_d    = state_q;
     unique case (state_q)
-      StIdle:  if (v_start) state_d = StRun;
-      StRun:   if (v_last || v_abort) state_d = StFlush;
+      StIdle:  if (seq_start_q) state_d = StRun;
+      StRun:   if (seq_last_q || seq_abort_q) state_d = StFlush;
       StFlush: if (flush_end_q) state_d = StScan;
       StScan:  if (!scan_wait_q && scan_idle_q) state_d = good_q ? StSum : StIdle;
       StSum:   if (sum_idx_q == 3'(MaxLevels - 1)) state_d = StEmit;
@@ -525,8 +547,8 @@ module kpa_detect #(
       else flush_q <= flush_q + 1'b1;
       flush_end_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 1));
       flush_pre_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 2));
-      if (v_start) good_q <= 1'b1;
-      if (v_abort) good_q <= 1'b0;
+      if (seq_start_q) good_q <= 1'b1;
+      if (seq_abort_q) good_q <= 1'b0;
       if (state_q == StFlush && state_d == StScan && !levels_ok_q) good_q <= 1'b0;
     end
   end
@@ -545,7 +567,7 @@ module kpa_detect #(
       start_en_q <= 1'b0;
       idle_q     <= 1'b0;
     end else begin
-      start_en_q <= (state_q == StIdle) && idle_q && !v_start && !cfg_stale &&
+      start_en_q <= (state_q == StIdle) && idle_q && !v_start && !seq_start_q && !cfg_stale &&
                     (stale_hist_q == '0) && taps_ok_q;
       idle_q     <= (state_q == StIdle);
     end
@@ -574,7 +596,7 @@ module kpa_detect #(
 
   assign err_o        = err_q;
   assign drop_count_o = drop_count_q;
-  assign idle_o       = (state_q == StIdle);
+  assign idle_o       = (state_q == StIdle) && !seq_start_q;
   assign done_o       = (state_q == StDone);
 
   // ------------------------------------------------------------------------------------------
@@ -945,9 +967,10 @@ module kpa_detect #(
       state_q == StDone |-> pushed_q == total_kept_q);
   // One start of frame per frame: no start while a frame is being processed.
   a_one_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_start |-> state_q == StIdle);
+      v_start || seq_start_q |-> state_q == StIdle);
+  // The sequencer's lag: the first pixel comes with seq_start_q, in its last idle cycle.
   a_pix_in_run: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_pix_valid |-> state_q == StRun || state_q == StFlush);
+      v_pix_valid |-> state_q == StRun || state_q == StFlush || seq_start_q);
   a_frame_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
       v_start |-> 32'(c_width[0 +: CoordWidth]) <= 32'(MaxWidth) &&
                   32'(c_height[0 +: CoordWidth]) <= 32'(MaxHeight));

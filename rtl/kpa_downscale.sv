@@ -148,10 +148,22 @@ module kpa_downscale #(
   logic unused_vtrig_next;  // the vertical taps step a cycle after a row's end, from vemit_row_q
   assign unused_vtrig_next = ^vtrig_next;
 
+  // hidx_q steps with hemit to hidx_p1_q, which holds hidx_q + 1 (asserted: a_hidx_p1): the
+  // adder's carry chain is between flip-flops, and hemit (with its route from hmatch_q, 4.8 ns
+  // on the ECP5 at 9267c67, seed 2) meets only a multiplexer before the flip-flops.
+  logic [DstColWidth-1:0] hidx_p1_q;
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) hidx_q <= '0;
-    else if (start_i) hidx_q <= '0;
-    else if (in_valid_i) hidx_q <= last_col ? '0 : hidx_q + DstColWidth'(hemit);
+    if (!rst_ni) begin
+      hidx_q    <= '0;
+      hidx_p1_q <= DstColWidth'(1);
+    end else if (start_i || (in_valid_i && last_col)) begin
+      hidx_q    <= '0;
+      hidx_p1_q <= DstColWidth'(1);
+    end else if (hemit) begin
+      hidx_q    <= hidx_p1_q;
+      hidx_p1_q <= hidx_p1_q + 1'b1;
+    end
   end
 
   always_ff @(posedge clk_i) begin
@@ -264,6 +276,8 @@ module kpa_downscale #(
   assign out_pix_o   = out_pix_q;
 
 `ifndef SYNTHESIS
+  a_hidx_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      hidx_p1_q == hidx_q + 1'b1);
   // Pixels only once the taps are set up for the programmed sizes.
   a_ready: assert property (@(posedge clk_i) disable iff (!rst_ni) in_valid_i |-> ready_o);
   // The rounded vertical value never exceeds 255 (weights sum to 256).
