@@ -81,8 +81,9 @@ module kpa_detect #(
 );
 
   // Longer than the pixel path: video_in (2) + level 0's input registers (2) + 7 times (input
-  // registers (2) + downscaler (10)) + kpa_fast (19) + kpa_select's input register (1) = 108.
-  localparam int unsigned FlushCycles = 109;
+  // registers (2) + downscaler (10)) + FAST's input register (1, levels 1 to 7) + kpa_fast (19)
+  // + kpa_select's input register (1) = 109.
+  localparam int unsigned FlushCycles = 110;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).
@@ -264,6 +265,8 @@ module kpa_detect #(
     // flip-flop: the chain has a flip-flop a level, and a pure route between neighbours.
     logic       start0_q, start_q;
     logic       in_start;
+    logic       fast_valid;  // FAST's pixels (below: a register after a downscaler)
+    logic [7:0] fast_pix;
     logic       in_valid, in_valid0_q, in_valid_q;
     logic [7:0] in_pix, in_pix0_q, in_pix_q;
 
@@ -344,11 +347,37 @@ module kpa_detect #(
       a_dn_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
           dn_start_q == (start_q && lvl_on_q[k]));
 `endif
+
+      // FAST's pixels, a register after the downscaler's output register. The downscaler lies
+      // by its line RAM and multipliers, the FAST unit by its own line RAMs, and the output
+      // valid also feeds the next level and the blur: from it, FAST's first LUTs (raster
+      // counter enables) lay by the source and a 5.0 ns route after them set the clock (ECP5,
+      // 169f063, seed 1: level 7, 9.5 ns). FAST takes the pixels a cycle later than the next
+      // level and the blur do. (* keep *) on the always_ff: the blur's input register of a
+      // whole top takes the same input, and Yosys merges flip-flops of one input (see start0_q).
+      logic       fast_valid_q;
+      logic [7:0] fast_pix_q;
+
+      (* keep *)
+      always_ff @(posedge clk_i or negedge rst_ni) begin
+        if (!rst_ni) fast_valid_q <= 1'b0;
+        else fast_valid_q <= lvl_valid[k];
+      end
+
+      (* keep *)
+      always_ff @(posedge clk_i) begin
+        fast_pix_q <= lvl_pix[k];
+      end
+
+      assign fast_valid = fast_valid_q;
+      assign fast_pix   = fast_pix_q;
     end else begin : g_frame
       assign lvl_valid[k]       = in_valid_q;
       assign lvl_pix[k]         = in_pix_q;
       assign lvl_ready[k]       = 1'b1;
       assign lvl_ready_ahead[k] = 1'b1;
+      assign fast_valid         = in_valid_q;
+      assign fast_pix           = in_pix_q;
     end
 
     kpa_fast #(.MaxWidth(LvlWidth)) u_fast (
@@ -358,8 +387,8 @@ module kpa_detect #(
       .height_i    (c_height[CoordWidth*k +: CoordWidth]),
       .threshold_i (c_threshold),
       .start_i     (lvl_start[k]),
-      .in_valid_i  (lvl_valid[k]),
-      .in_pix_i    (lvl_pix[k]),
+      .in_valid_i  (fast_valid),
+      .in_pix_i    (fast_pix),
       .cand_valid_o(cand_valid[k]),
       .cand_x_o    (cand_x[k]),
       .cand_y_o    (cand_y[k]),
