@@ -350,11 +350,12 @@ module kpa_detect #(
 
       // FAST's pixels, a register after the downscaler's output register. The downscaler lies
       // by its line RAM and multipliers, the FAST unit by its own line RAMs, and the output
-      // valid also feeds the next level and the blur: from it, FAST's first LUTs (raster
-      // counter enables) lay by the source and a 5.0 ns route after them set the clock (ECP5,
-      // 169f063, seed 1: level 7, 9.5 ns). FAST takes the pixels a cycle later than the next
-      // level and the blur do. (* keep *) on the always_ff: the blur's input register of a
-      // whole top takes the same input, and Yosys merges flip-flops of one input (see start0_q).
+      // valid also feeds the next level and the blur: a flip-flop of the downscaler, two LUTs
+      // beside it and a 5.0 ns route into the enable of FAST's row counter set the clock
+      // (ECP5, 169f063, seed 1: level 7, 9.5 ns). FAST takes the pixels a cycle later than the
+      // next level and the blur do. (* keep *) on the always_ff: the blur's input register of
+      // a whole top takes the same input, and Yosys merges flip-flops of one input (see
+      // start0_q).
       logic       fast_valid_q;
       logic [7:0] fast_pix_q;
 
