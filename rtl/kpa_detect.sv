@@ -254,15 +254,15 @@ module kpa_detect #(
     // loads. The enabled-level flag (lvl_on_q, beside the sequencer) reaches a level only
     // through these flip-flops' inputs.
     //
-    // The frame start (v_start, some 500 loads over all levels) goes down the levels as a
-    // shift chain: level 0's start0_q takes v_start, level k's takes level k-1's start0_q, and
-    // start_q is start0_q a cycle later. So level k starts k + 2 cycles after v_start, before
-    // its first pixel (a_lvl_wait; a downscaler gives none before its second input row). The
-    // flip-flops must differ in their inputs: Yosys merges flip-flops of one input, clock and
-    // reset (opt_merge; (* keep *) on the signals did not stop it in a trial with Yosys 0.70),
-    // so a copy of v_start a level is one flip-flop driving every level's loads, which no
-    // placement puts near all of them. start_q of level k and start0_q of level k+1 are one
-    // flip-flop: the chain has a flip-flop a level, and a pure route between neighbours.
+    // The frame start (v_start, some 500 loads over all levels) goes down the levels as a shift
+    // chain: level 0's start0_q takes v_start (and is the sequencer's start, seq_start), level k's
+    // takes level k-1's start0_q, and start_q is start0_q a cycle later. So level k starts k + 2
+    // cycles after v_start, before its first pixel (a_lvl_wait; a downscaler gives none before its
+    // second input row). The flip-flops must differ in their inputs: Yosys merges flip-flops of
+    // one input, clock and reset (opt_merge; (* keep *) on the signals did not stop it in a trial
+    // with Yosys 0.70), so a copy of v_start a level is one flip-flop driving every level's loads,
+    // which no placement puts near all of them. start_q of level k and start0_q of level k+1 are
+    // one flip-flop: the chain has a flip-flop a level, and a pure route between neighbours.
     logic       start0_q, start_q;
     logic       in_start;
     logic       fast_valid;  // FAST's pixels (below: a register after a downscaler)
@@ -530,19 +530,21 @@ module kpa_detect #(
   // The sequencer's frame events, kpa_video_in's a cycle later. kpa_video_in lies by the input
   // and its output flip-flops drive the levels too; with the state logic on the route from
   // them, that route and three or four LUTs into state_q and good_q set the clock (ECP5,
-  // 9267c67: 8.7 to 9.2 ns). From these flip-flops, beside the sequencer, the route has no
-  // logic on it. The sequencer lags the stream by a cycle: it leaves StIdle the cycle after
-  // v_start (idle_o covers that cycle with seq_start_q) and enters StFlush the cycle after
+  // 9267c67: 8.7 to 9.2 ns). From flip-flops a cycle later the route has no logic on it. The
+  // start a cycle later is level 0's start0_q (lvl_start0[0]), the first link of the levels'
+  // start chain: a copy of it would take the same input and Yosys would merge the two (see
+  // start0_q). The sequencer lags the stream by a cycle: it leaves StIdle the cycle after
+  // v_start (idle_o covers that cycle with seq_start) and enters StFlush the cycle after
   // v_last, which lengthens the flush by a cycle after the last pixel.
-  logic seq_start_q, seq_last_q, seq_abort_q;
+  logic seq_start, seq_last_q, seq_abort_q;
+
+  assign seq_start = lvl_start0[0];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      seq_start_q <= 1'b0;
       seq_last_q  <= 1'b0;
       seq_abort_q <= 1'b0;
     end else begin
-      seq_start_q <= v_start;
       seq_last_q  <= v_last;
       seq_abort_q <= v_abort;
     end
@@ -551,7 +553,7 @@ module kpa_detect #(
   always_comb begin
     state_d    = state_q;
     unique case (state_q)
-      StIdle:  if (seq_start_q) state_d = StRun;
+      StIdle:  if (seq_start) state_d = StRun;
       StRun:   if (seq_last_q || seq_abort_q) state_d = StFlush;
       StFlush: if (flush_end_q) state_d = StScan;
       StScan:  if (!scan_wait_q && scan_idle_q) state_d = good_q ? StSum : StIdle;
@@ -577,7 +579,7 @@ module kpa_detect #(
       else flush_q <= flush_q + 1'b1;
       flush_end_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 1));
       flush_pre_q <= (state_q == StFlush) && (flush_q == FlushWidth'(FlushCycles - 2));
-      if (seq_start_q) good_q <= 1'b1;
+      if (seq_start) good_q <= 1'b1;
       if (seq_abort_q) good_q <= 1'b0;
       if (state_q == StFlush && state_d == StScan && !levels_ok_q) good_q <= 1'b0;
     end
@@ -597,7 +599,7 @@ module kpa_detect #(
       start_en_q <= 1'b0;
       idle_q     <= 1'b0;
     end else begin
-      start_en_q <= (state_q == StIdle) && idle_q && !v_start && !seq_start_q && !cfg_stale &&
+      start_en_q <= (state_q == StIdle) && idle_q && !v_start && !seq_start && !cfg_stale &&
                     (stale_hist_q == '0) && taps_ok_q;
       idle_q     <= (state_q == StIdle);
     end
@@ -626,7 +628,7 @@ module kpa_detect #(
 
   assign err_o        = err_q;
   assign drop_count_o = drop_count_q;
-  assign idle_o       = (state_q == StIdle) && !seq_start_q;
+  assign idle_o       = (state_q == StIdle) && !seq_start;
   assign done_o       = (state_q == StDone);
 
   // ------------------------------------------------------------------------------------------
@@ -997,10 +999,10 @@ module kpa_detect #(
       state_q == StDone |-> pushed_q == total_kept_q);
   // One start of frame per frame: no start while a frame is being processed.
   a_one_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_start || seq_start_q |-> state_q == StIdle);
-  // The sequencer's lag: the first pixel comes with seq_start_q, in its last idle cycle.
+      v_start || seq_start |-> state_q == StIdle);
+  // The sequencer's lag: the first pixel comes with seq_start, in its last idle cycle.
   a_pix_in_run: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      v_pix_valid |-> state_q == StRun || state_q == StFlush || seq_start_q);
+      v_pix_valid |-> state_q == StRun || state_q == StFlush || seq_start);
   a_frame_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
       v_start |-> 32'(c_width[0 +: CoordWidth]) <= 32'(MaxWidth) &&
                   32'(c_height[0 +: CoordWidth]) <= 32'(MaxHeight));
