@@ -353,19 +353,18 @@ module kpa_detect #(
       // valid also feeds the next level and the blur: a flip-flop of the downscaler, two LUTs
       // beside it and a 5.0 ns route into the enable of FAST's row counter set the clock
       // (ECP5, 169f063, seed 1: level 7, 9.5 ns). FAST takes the pixels a cycle later than the
-      // next level and the blur do. (* keep *) on the always_ff: the blur's input register of
-      // a whole top takes the same input, and Yosys merges flip-flops of one input (see
-      // start0_q).
+      // next level and the blur do. No other flip-flop takes lvl_valid / lvl_pix alone (the
+      // blur's window and the memory writer's packer take them with enables of their own), so
+      // Yosys has nothing to merge these with (see start0_q; (* keep *) on an always_ff does
+      // not stop that merge either: a trial with Yosys 0.70 on two such registers gave one).
       logic       fast_valid_q;
       logic [7:0] fast_pix_q;
 
-      (* keep *)
       always_ff @(posedge clk_i or negedge rst_ni) begin
         if (!rst_ni) fast_valid_q <= 1'b0;
         else fast_valid_q <= lvl_valid[k];
       end
 
-      (* keep *)
       always_ff @(posedge clk_i) begin
         fast_pix_q <= lvl_pix[k];
       end

@@ -41,7 +41,7 @@ module kpa_downscale #(
   // ------------------------------------------------------------------------------------------
   // Source position and taps.
   // ------------------------------------------------------------------------------------------
-  logic [CoordWidth-1:0]  col, row;
+  logic [CoordWidth-1:0]  col, col_p1, row;  // col_p1: col + 1, from a flip-flop
   logic [DstColWidth-1:0] hidx_q;       // index of the next horizontal output in the row
   logic [7:0]             prev_q;
   logic                   last_col, last_row;
@@ -87,6 +87,7 @@ module kpa_downscale #(
     .start_i,
     .advance_i (in_valid_i && !start_i),
     .x_o       (col),
+    .x_p1_o    (col_p1),
     .y_o       (row),
     .last_col_o(last_col),
     .last_row_o(last_row)
@@ -97,12 +98,12 @@ module kpa_downscale #(
   // start or a row's last column (col becomes 0 and every trigger is at least 1); after a
   // pixel that completes a column, col + 1 against the next tap's trigger (trigger_next_o);
   // after another pixel, col + 1 against the same trigger. hemit, with its many loads (the tap
-  // step, hidx_q, the pipeline), is then one gate from flip-flops.
-  logic                  hmatch_q;
-  logic [CoordWidth-1:0] col_p1;
-  logic                  hmatch_next, hmatch_same;
+  // step, hidx_q, the pipeline), is then one gate from flip-flops. col + 1 is kpa_raster_pos's
+  // flip-flop x_p1_o, so the two comparisons start at flip-flops too (at 392a6bf, seed 2, the
+  // carry chain of col + 1, which Yosys shared with the counter's own, was on the worst path).
+  logic hmatch_q;
+  logic hmatch_next, hmatch_same;
 
-  assign col_p1      = col + 1'b1;
   assign hmatch_next = (col_p1 == htrig_next);
   assign hmatch_same = (col_p1 == htrig);
 
@@ -186,8 +187,8 @@ module kpa_downscale #(
   logic [Stages:1]        vemit_q;         // the row completes a destination row
   logic [8:0]             vw_q [1:6];
   logic [15:0]            h_q;
-  logic [15:0]            lb_rdata;        // stage 2: the line buffer's output register
-  logic [15:0]            lb_q [3:5];
+  logic [15:0]            lb_rdata;        // stage 3: the line buffer's output register
+  logic [15:0]            lb_q [4:5];
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) sv_q <= '0;
@@ -207,8 +208,8 @@ module kpa_downscale #(
     vemit_q  <= {vemit_q[Stages-1:1], vemit_row};
     vw_q[1]  <= vw;
     for (int n = 2; n <= 6; n++) vw_q[n] <= vw_q[n-1];
-    lb_q[3]  <= lb_rdata;  // read with hemit: the previous source row's value of this column
-    for (int n = 4; n <= 5; n++) lb_q[n] <= lb_q[n-1];
+    lb_q[4]  <= lb_rdata;  // read at stage 1: the previous source row's value of this column
+    lb_q[5]  <= lb_q[4];
   end
 
   kpa_mul #(.AWidth(9), .BWidth(9), .PWidth(19)) u_hmul (
@@ -220,12 +221,14 @@ module kpa_downscale #(
   // v = lb * 256 + (h - lb) * w + 2^15, out = v >> 16. Stage 6 difference; stage 7 the
   // operands again, stage 8 the product (kpa_mul), stage 9 the product again; then the sum and
   // output.
-  // A column is written back 5 cycles after its read and read again a source row later, so
-  // source rows of 6 columns or more are exact. The line buffer reads hidx_q on every cycle,
-  // and lb_rdata is used only two cycles after a read with hemit (lb_q[3], beside stage 2 of
-  // that pixel): hemit does not reach the block RAM's enable. That read never meets the
+  // A column is written back 4 cycles after its read and read again a source row later, so
+  // source rows of 6 columns or more are exact. The line buffer reads on every cycle, at
+  // idx_q[1], which is hidx_q a cycle later: neither hemit nor hidx_q's step reaches the
+  // block RAM (at 392a6bf, seed 1, hemit's route into hidx_q, whose flip-flops sat by the RAM
+  // they addressed, was the worst path). lb_rdata is used only three cycles after a pixel with
+  // hemit (lb_q[4] takes it beside stage 3 of that pixel). That read never meets the
   // write-back of its own address for sources of 7 columns or more (the write of destination
-  // column 0, at source column 1, is 5 cycles after its read; an earlier end of the row resets
+  // column 0, at source column 1, is 4 cycles after its read; an earlier end of the row resets
   // hidx_q to 0): every level's source for frames of kpa::kMinWidth (32) or more, the
   // narrowest of them 11 columns. Narrower levels keep no candidate.
   // ------------------------------------------------------------------------------------------
@@ -235,7 +238,7 @@ module kpa_downscale #(
     .waddr_i(idx_q[5]),
     .wdata_i(h_q),
     .re_i   (1'b1),
-    .raddr_i(hidx_q),
+    .raddr_i(idx_q[1]),
     .rdata_o(lb_rdata)
   );
 

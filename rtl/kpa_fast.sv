@@ -65,6 +65,9 @@ module kpa_fast #(
     .start_i,
     .advance_i (take),
     .x_o       (x_pos),
+    /* verilator lint_off PINCONNECTEMPTY */
+    .x_p1_o    (),  // x + 1 is not used here
+    /* verilator lint_on PINCONNECTEMPTY */
     .y_o       (y_pos),
     .last_col_o(last_col),
     .last_row_o(last_row)

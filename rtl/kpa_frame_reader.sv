@@ -135,6 +135,7 @@ module kpa_frame_reader #(
     // Only the flags are used here.
     /* verilator lint_off PINCONNECTEMPTY */
     .x_o       (),
+    .x_p1_o    (),
     .y_o       (),
     /* verilator lint_on PINCONNECTEMPTY */
     .last_col_o(last_col),

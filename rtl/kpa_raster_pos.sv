@@ -9,6 +9,10 @@
 // the counters, from a comparison with the sizes minus 2 made a cycle ahead, so what a user
 // decides from them starts at flip-flops: no comparator and no size register lies between the
 // counters and the user's logic.
+//
+// x_p1_o is x_o + 1 from a flip-flop of its own (x_q steps to it), so that a user comparing the
+// next column with something starts at flip-flops, and the adder's carry chain lies between
+// this module's flip-flops only.
 module kpa_raster_pos #(
   parameter int unsigned CoordWidth = 11
 ) (
@@ -19,12 +23,14 @@ module kpa_raster_pos #(
   input  logic                  start_i,
   input  logic                  advance_i,
   output logic [CoordWidth-1:0] x_o,
+  output logic [CoordWidth-1:0] x_p1_o,
   output logic [CoordWidth-1:0] y_o,
   output logic                  last_col_o,
   output logic                  last_row_o
 );
 
   logic [CoordWidth-1:0] x_q, y_q;
+  logic [CoordWidth-1:0] x_p1_q;  // x_q + 1
   logic [CoordWidth-1:0] w_m2_q, h_m2_q;  // W - 2, H - 2, taken at start_i
   logic                  last_col_q, last_row_q;
 
@@ -38,30 +44,35 @@ module kpa_raster_pos #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       x_q        <= '0;
+      x_p1_q     <= CoordWidth'(1);
       y_q        <= '0;
       last_col_q <= 1'b0;
       last_row_q <= 1'b0;
     end else if (start_i) begin
       // W >= 2: column 0 is never the last, column 1 is when W is 2.
       x_q        <= advance_i ? CoordWidth'(1) : '0;
+      x_p1_q     <= advance_i ? CoordWidth'(2) : CoordWidth'(1);
       y_q        <= '0;
       last_col_q <= advance_i && (width_i == CoordWidth'(2));
       last_row_q <= (height_i == CoordWidth'(1));
     end else if (advance_i) begin
       if (last_col_q) begin
         x_q        <= '0;
+        x_p1_q     <= CoordWidth'(1);
         y_q        <= last_row_q ? '0 : y_q + 1'b1;
         last_col_q <= 1'b0;
         // From the last row back to row 0, which is the last when H is 1 (H - 2 is all ones).
         last_row_q <= last_row_q ? (h_m2_q == '1) : (y_q == h_m2_q);
       end else begin
-        x_q        <= x_q + 1'b1;
+        x_q        <= x_p1_q;
+        x_p1_q     <= x_p1_q + 1'b1;
         last_col_q <= (x_q == w_m2_q);
       end
     end
   end
 
   assign x_o        = x_q;
+  assign x_p1_o     = x_p1_q;
   assign y_o        = y_q;
   assign last_col_o = last_col_q;
   assign last_row_o = last_row_q;
@@ -82,6 +93,7 @@ module kpa_raster_pos #(
   a_sizes: assert property (@(posedge clk_i) disable iff (!rst_ni)
       advance_i |-> (start_i ? width_i >= CoordWidth'(2) && height_i >= CoordWidth'(1)
                              : started_q && sizes_ok_q));
+  a_x_p1: assert property (@(posedge clk_i) disable iff (!rst_ni) x_p1_q == x_q + 1'b1);
   // The flags are the plain comparisons with the sizes, and the position is inside them.
   a_flags: assert property (@(posedge clk_i) disable iff (!rst_ni)
       started_q && sizes_ok_q |->

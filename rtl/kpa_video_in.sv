@@ -94,6 +94,9 @@ module kpa_video_in #(
     .start_i   (ev_start),
     .advance_i (ev_pix),
     .x_o       (pos_x),
+    /* verilator lint_off PINCONNECTEMPTY */
+    .x_p1_o    (),  // x + 1 is not used here
+    /* verilator lint_on PINCONNECTEMPTY */
     .y_o       (pos_y),
     .last_col_o(last_col),
     .last_row_o(last_row)
