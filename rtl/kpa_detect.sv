@@ -214,6 +214,7 @@ module kpa_detect #(
   logic [MaxLevels-1:0]          lvl_start;        // the frame start as level k takes it
   /* verilator lint_off UNUSEDSIGNAL */  // the last level's bit: no level below it
   logic [MaxLevels-1:0]          lvl_start0;       // its first stage (a chain down the levels)
+  logic [7:0]                    lvl_threshold [MaxLevels];  // FAST's threshold copy (a chain)
   /* verilator lint_on UNUSEDSIGNAL */
   logic [MaxLevels-1:0]          lvl_valid;
   logic [7:0]                    lvl_pix [MaxLevels];
@@ -270,14 +271,23 @@ module kpa_detect #(
     logic       in_valid, in_valid0_q, in_valid_q;
     logic [7:0] in_pix, in_pix0_q, in_pix_q;
 
+    // FAST's threshold goes down the levels as a chain too: level k's score unit registers
+    // level k-1's copy (kpa_fast's threshold_o), so that the copies differ in their inputs and
+    // stay apart (copies of c_threshold were one flip-flop after Yosys's merge, see below);
+    // level k's copy is c_threshold k + 1 cycles later, long before a frame's first score
+    // (a_threshold in kpa_fast_score: the threshold changes only between frames).
+    logic [7:0] lvl_threshold_in;
+
     if (k == 0) begin : g_in_frame
-      assign in_start = v_start;
-      assign in_valid = v_pix_valid;
-      assign in_pix   = v_pix;
+      assign in_start         = v_start;
+      assign in_valid         = v_pix_valid;
+      assign in_pix           = v_pix;
+      assign lvl_threshold_in = c_threshold;
     end else begin : g_in_level
-      assign in_start = lvl_start0[k-1];
-      assign in_valid = lvl_valid[k-1] && lvl_on_q[k];
-      assign in_pix   = lvl_pix[k-1];
+      assign in_start         = lvl_start0[k-1];
+      assign in_valid         = lvl_valid[k-1] && lvl_on_q[k];
+      assign in_pix           = lvl_pix[k-1];
+      assign lvl_threshold_in = lvl_threshold[k-1];
     end
 
     always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -385,7 +395,8 @@ module kpa_detect #(
       .rst_ni,
       .width_i     (c_width[CoordWidth*k +: CoordWidth]),
       .height_i    (c_height[CoordWidth*k +: CoordWidth]),
-      .threshold_i (c_threshold),
+      .threshold_i (lvl_threshold_in),
+      .threshold_o (lvl_threshold[k]),
       .start_i     (lvl_start[k]),
       .in_valid_i  (fast_valid),
       .in_pix_i    (fast_pix),

@@ -28,6 +28,7 @@ module kpa_fast #(
   input  logic [CoordWidth-1:0] width_i,
   input  logic [CoordWidth-1:0] height_i,
   input  logic [7:0]            threshold_i,
+  output logic [7:0]            threshold_o,  // the score unit's copy: threshold_i a cycle later
   input  logic                  start_i,
   input  logic                  in_valid_i,
   input  logic [7:0]            in_pix_i,
@@ -177,6 +178,7 @@ module kpa_fast #(
     .in_mask_i  (b_mask),
     .in_tag_i   ({b_y_q, b_x_q}),
     .threshold_i,
+    .threshold_o,
     .out_valid_o(t_valid),
     .out_score_o(t_score),
     .out_tag_o  ({t_y, t_x})

@@ -24,6 +24,7 @@ module kpa_fast_score #(
   input  logic                in_mask_i,
   input  logic [TagWidth-1:0] in_tag_i,
   input  logic [7:0]          threshold_i,
+  output logic [7:0]          threshold_o,  // threshold_i a cycle later (the unit's copy)
   output logic                out_valid_o,
   output logic [7:0]          out_score_o,
   output logic [TagWidth-1:0] out_tag_o
@@ -106,12 +107,15 @@ module kpa_fast_score #(
   // ------------------------------------------------------------------------------------------
   // Stage 11: corner test (m - 1 >= threshold, i.e. m > threshold) and margin mask.
   // ------------------------------------------------------------------------------------------
-  // The threshold, registered in the unit: threshold_i is one register for all levels, so the
-  // comparison with it ends a route from across the chip (in one placement the comparison sat
-  // 3 ns of route away from m10_q); the copy ends that route at a flip-flop. Asserted equal
-  // wherever read: the threshold changes only between frames.
+  // The threshold, registered in the unit, so that the comparison starts at a flip-flop beside
+  // it (in one placement the comparison sat 3 ns of route away from m10_q). threshold_o gives
+  // the copy out: kpa_detect chains the units' thresholds down the levels (level k's unit takes
+  // level k-1's threshold_o), because copies of one input are one flip-flop after Yosys's merge
+  // (at c3125f8, ECP5 seed 1, level 2's copy fed level 1's comparison over 3.3 ns of route).
+  // Asserted equal wherever read: the threshold changes only between frames.
   logic [7:0] threshold_q;
   always_ff @(posedge clk_i) threshold_q <= threshold_i;
+  assign threshold_o = threshold_q;
 
   logic [7:0] score11;
   logic       corner11;
