@@ -212,7 +212,7 @@ module kpa_detect #(
   // Pyramid, FAST and selection, one slice a level.
   // ------------------------------------------------------------------------------------------
   logic [MaxLevels-1:0]          lvl_start;        // the frame start as level k takes it
-  /* verilator lint_off UNUSEDSIGNAL */  // the last level's bit: no level below it
+  /* verilator lint_off UNUSEDSIGNAL */  // the last level's bits: no level below it
   logic [MaxLevels-1:0]          lvl_start0;       // its first stage (a chain down the levels)
   logic [7:0]                    lvl_threshold [MaxLevels];  // FAST's threshold copy (a chain)
   /* verilator lint_on UNUSEDSIGNAL */
@@ -273,7 +273,7 @@ module kpa_detect #(
 
     // FAST's threshold goes down the levels as a chain too: level k's score unit registers
     // level k-1's copy (kpa_fast's threshold_o), so that the copies differ in their inputs and
-    // stay apart (copies of c_threshold were one flip-flop after Yosys's merge, see below);
+    // stay apart (copies of c_threshold were one flip-flop after Yosys's merge, see above);
     // level k's copy is c_threshold k + 1 cycles later, long before a frame's first score
     // (a_threshold in kpa_fast_score: the threshold changes only between frames).
     logic [7:0] lvl_threshold_in;
