@@ -18,7 +18,7 @@
 // The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
 // flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
 // width_i and height_i are held from start_i to the end of the level (kpa_raster_pos takes
-// them at start_i; the border drop reads them directly).
+// them at start_i; the border drop's limits are registered from them on every cycle).
 module kpa_fast #(
   parameter int unsigned MaxWidth = 1920,
   localparam int unsigned CoordWidth = 11
@@ -110,6 +110,19 @@ module kpa_fast #(
     end
   end
 
+  // The border drop of the NMS centre: 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32 for the T
+  // position (x, y) of the newest score, which is the position of the pixel that completed it.
+  // The two bounds of each axis are compared on a_x_q and a_y_q, whose only other load is the
+  // next pipeline register (c_x_q, c_y_q feed the pixel line buffer's write address, which the
+  // placer keeps by that RAM), into c_bx_q and c_by_q; their AND (b_border_q) travels with the
+  // score as a bit of its tag, and out of the score unit down the NMS stages (n_border_q). The
+  // limits W-28 and H-28 are held in registers (negative, bit CoordWidth set, for sizes below
+  // 28), so that one comparison a bound lies between flip-flops. Levels of 62 pixels or less
+  // keep nothing.
+  localparam int unsigned HiMargin = EdgeThreshold + 1 - NmsDelay;
+  logic [CoordWidth:0] x_lim_q, y_lim_q;
+  logic                c_bx_q, c_by_q;
+
   always_ff @(posedge clk_i) begin
     a_pix_q <= in_pix_i;
     a_x_q   <= x_pos;
@@ -117,6 +130,12 @@ module kpa_fast #(
     c_pix_q <= a_pix_q;
     c_x_q   <= a_x_q;
     c_y_q   <= a_y_q;
+    x_lim_q <= {1'b0, width_i} - (CoordWidth + 1)'(HiMargin);
+    y_lim_q <= {1'b0, height_i} - (CoordWidth + 1)'(HiMargin);
+    c_bx_q  <= (a_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !x_lim_q[CoordWidth] &&
+               ({1'b0, a_x_q} <= x_lim_q);
+    c_by_q  <= (a_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !y_lim_q[CoordWidth] &&
+               ({1'b0, a_y_q} <= y_lim_q);
   end
 
   kpa_ram #(.Width(48), .Depth(MaxWidth), .OutReg(1'b1)) u_pix_lines (
@@ -135,6 +154,7 @@ module kpa_fast #(
   logic [7:0]            win_q [7][7];
   logic                  b_valid_q;
   logic [CoordWidth-1:0] b_x_q, b_y_q;
+  logic                  b_border_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) b_valid_q <= 1'b0;
@@ -149,8 +169,9 @@ module kpa_fast #(
       for (int r = 0; r < 6; r++) win_q[6][r] <= col_q[8*r +: 8];
       win_q[6][6] <= c_pix_q;
     end
-    b_x_q <= c_x_q;
-    b_y_q <= c_y_q;
+    b_x_q      <= c_x_q;
+    b_y_q      <= c_y_q;
+    b_border_q <= c_bx_q && c_by_q;
   end
 
   // Bresenham circle of radius 3 in cv::FAST's order, as (dx, dy) from the centre (3, 3).
@@ -168,20 +189,21 @@ module kpa_fast #(
   logic                  t_valid;
   logic [7:0]            t_score;
   logic [CoordWidth-1:0] t_x, t_y;
+  logic                  t_border;
 
-  kpa_fast_score #(.TagWidth(2 * CoordWidth)) u_score (
+  kpa_fast_score #(.TagWidth(2 * CoordWidth + 1)) u_score (
     .clk_i,
     .rst_ni,
     .in_valid_i (b_valid_q),
     .in_centre_i(win_q[3][3]),
     .in_circle_i(circle),
     .in_mask_i  (b_mask),
-    .in_tag_i   ({b_y_q, b_x_q}),
+    .in_tag_i   ({b_border_q, b_y_q, b_x_q}),
     .threshold_i,
     .threshold_o,
     .out_valid_o(t_valid),
     .out_score_o(t_score),
-    .out_tag_o  ({t_y, t_x})
+    .out_tag_o  ({t_border, t_y, t_x})
   );
 
   // ------------------------------------------------------------------------------------------
@@ -191,6 +213,7 @@ module kpa_fast #(
   logic                  u_valid_q, v_valid_q;
   logic [7:0]            u_score_q, v_score_q;
   logic [CoordWidth-1:0] u_x_q, u_y_q, v_x_q, v_y_q;
+  logic                  u_border_q, v_border_q;
   logic [15:0]           tcol_q;  // T rows y-2 (bits 7:0) and y-1 (bits 15:8) of column v_x_q
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -206,10 +229,12 @@ module kpa_fast #(
   always_ff @(posedge clk_i) begin
     u_score_q <= t_score;
     u_x_q     <= t_x;
-    u_y_q     <= t_y;
-    v_score_q <= u_score_q;
-    v_x_q     <= u_x_q;
-    v_y_q     <= u_y_q;
+    u_y_q      <= t_y;
+    u_border_q <= t_border;
+    v_score_q  <= u_score_q;
+    v_x_q      <= u_x_q;
+    v_y_q      <= u_y_q;
+    v_border_q <= u_border_q;
   end
 
   kpa_ram #(.Width(16), .Depth(MaxWidth), .OutReg(1'b1)) u_score_lines (
@@ -226,6 +251,7 @@ module kpa_fast #(
   logic [7:0]            nw_q [3][3];
   logic                  n_valid_q;
   logic [CoordWidth-1:0] n_x_q, n_y_q;
+  logic                  n_border_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) n_valid_q <= 1'b0;
@@ -241,8 +267,9 @@ module kpa_fast #(
       nw_q[2][1] <= tcol_q[15:8];
       nw_q[2][2] <= v_score_q;
     end
-    n_x_q <= v_x_q;
-    n_y_q <= v_y_q;
+    n_x_q      <= v_x_q;
+    n_y_q      <= v_y_q;
+    n_border_q <= v_border_q;
   end
 
   // ------------------------------------------------------------------------------------------
@@ -257,7 +284,6 @@ module kpa_fast #(
   logic [7:0]            nms_centre_q;
   logic [CoordWidth-1:0] nms_x_q, nms_y_q;
   logic                  nms_border_q;
-  logic                  in_border;
   assign centre = nw_q[1][1];
 
   always_ff @(posedge clk_i) begin
@@ -268,36 +294,13 @@ module kpa_fast #(
     nms_centre_q <= centre;
     nms_x_q      <= n_x_q - CoordWidth'(NmsDelay);
     nms_y_q      <= n_y_q - CoordWidth'(NmsDelay);
-    nms_border_q <= in_border;
+    nms_border_q <= n_border_q;  // the border test of the centre, carried from stage C
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) nms_valid_q <= 1'b0;
     else nms_valid_q <= n_valid_q;
   end
-
-  // 31 <= x-4 <= W-32 and 31 <= y-4 <= H-32. Levels of 62 pixels or less keep nothing.
-  // in_border is a flip-flop set with n_x_q and n_y_q. The two bounds of each axis are tested
-  // a stage before, on u_x_q and u_y_q (border_x_q, border_y_q, set with v_x_q and v_y_q), so
-  // that v_x_q, the score line buffer's write address (which the placer keeps by that RAM),
-  // drives no comparison. The limits W-28 and H-28 are held in registers (negative, bit
-  // CoordWidth set, for sizes below 28), so that one comparison a bound lies between
-  // flip-flops.
-  localparam int unsigned HiMargin = EdgeThreshold + 1 - NmsDelay;
-  logic [CoordWidth:0] x_lim_q, y_lim_q;
-  logic                border_x_q, border_y_q;
-  logic                border_q;
-
-  always_ff @(posedge clk_i) begin
-    x_lim_q    <= {1'b0, width_i} - (CoordWidth + 1)'(HiMargin);
-    y_lim_q    <= {1'b0, height_i} - (CoordWidth + 1)'(HiMargin);
-    border_x_q <= (u_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !x_lim_q[CoordWidth] &&
-                  ({1'b0, u_x_q} <= x_lim_q);
-    border_y_q <= (u_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) && !y_lim_q[CoordWidth] &&
-                  ({1'b0, u_y_q} <= y_lim_q);
-    border_q   <= border_x_q && border_y_q;
-  end
-  assign in_border = border_q;
 
   logic                  cand_valid_q;
   logic [CoordWidth-1:0] cand_x_q, cand_y_q;
@@ -322,7 +325,7 @@ module kpa_fast #(
 `ifndef SYNTHESIS
   // The border flip-flop is the border test of the window centre.
   a_border: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      n_valid_q |-> in_border ==
+      n_valid_q |-> n_border_q ==
           ((n_x_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
            ({1'b0, n_x_q} + (CoordWidth + 1)'(HiMargin) <= {1'b0, width_i}) &&
            (n_y_q >= CoordWidth'(EdgeThreshold + NmsDelay)) &&
