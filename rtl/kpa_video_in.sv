@@ -86,12 +86,19 @@ module kpa_video_in #(
 
   // Position of the next beat, with the last column and row as flip-flops (the input-side
   // events start from them). The start beat is pixel (0, 0); the sizes are taken with it.
+  // Outside a frame the position is of no use until a start, so the counter is started on
+  // every cycle that a start-of-frame beat waits (sof_wait), accepted or not, and advanced
+  // only when it is accepted (ev_pix): the enable reaches the counter through ev_pix alone,
+  // not through the start's load of the sizes and the position.
+  logic sof_wait;
+  assign sof_wait = !in_frame_q && in_valid_i && in_sof_i && !in_eol_i;
+
   kpa_raster_pos #(.CoordWidth(CoordWidth)) u_pos (
     .clk_i,
     .rst_ni,
     .width_i,
     .height_i,
-    .start_i   (ev_start),
+    .start_i   (sof_wait),
     .advance_i (ev_pix),
     .x_o       (pos_x),
     /* verilator lint_off PINCONNECTEMPTY */
