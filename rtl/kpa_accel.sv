@@ -543,7 +543,7 @@ module kpa_accel #(
   logic [63:0]                     det_m_data;
   logic [31:0]                     det_drop_count, det_cand_dropped, det_kept_count;
   logic [MaxLevels-1:0]            det_overflow;
-  logic [MaxLevels*CountWidth-1:0] det_cand_count;
+  logic [MaxLevels*32-1:0]         det_cand_count;
   logic [MaxLevels*9-1:0]          det_cutoff;
   logic                            det_frame_start;
   logic [MaxLevels-1:0]            det_lvl_valid, det_cand_valid;
@@ -582,6 +582,9 @@ module kpa_accel #(
     .overflow_o     (det_overflow),
     .cand_dropped_o (det_cand_dropped),
     .cand_count_o   (det_cand_count),
+    /* verilator lint_off PINCONNECTEMPTY */
+    .cand_stored_o  (),  // the memory's fill, for the harness; CAND_COUNT and CAND_DROPPED suffice
+    /* verilator lint_on PINCONNECTEMPTY */
     .kept_count_o   (det_kept_count),
     .cutoff_o       (det_cutoff),
     .out_fifo_max_o (det_fifo_max),
@@ -782,7 +785,7 @@ module kpa_accel #(
   logic [15:0] p_lw_q [MaxLevels];
   logic [31:0] p_off_q [MaxLevels];
   logic [31:0] p_cand_q [MaxLevels];
-  logic [CountWidth-1:0] p_stored_q [MaxLevels];
+  logic [31:0] p_counted_q [MaxLevels];  // kpa_detect's count: the candidates but the dropped
   logic [8:0]  p_cutoff_q [MaxLevels];
   logic [MaxLevels-1:0] p_lvl_on_q;
   logic [31:0] p_flags_q, p_stream_err_q;
@@ -1187,7 +1190,7 @@ module kpa_accel #(
         p_lw_q[k]     <= '0;
         p_off_q[k]    <= '0;
         p_cand_q[k]   <= '0;
-        p_stored_q[k] <= '0;
+        p_counted_q[k] <= '0;
         p_cutoff_q[k] <= '0;
       end
     end else begin
@@ -1215,7 +1218,7 @@ module kpa_accel #(
                             32'(det_err[2]);
         for (int k = 0; k < MaxLevels; k++) begin
           p_cand_q[k]   <= cand_q[k];
-          p_stored_q[k] <= det_cand_count[CountWidth*k +: CountWidth];
+          p_counted_q[k] <= det_cand_count[32*k +: 32];
           p_cutoff_q[k] <= det_cutoff[9*k +: 9];
         end
       end
@@ -1246,7 +1249,7 @@ module kpa_accel #(
       st_flags_q       <= frame_flags;
       for (int k = 0; k < MaxLevels; k++) begin
         st_cand_count_q[k]   <= p_cand_q[k];
-        st_cand_dropped_q[k] <= p_status_valid_q ? p_cand_q[k] - 32'(p_stored_q[k]) : '0;
+        st_cand_dropped_q[k] <= p_status_valid_q ? p_cand_q[k] - p_counted_q[k] : '0;
         st_cutoff_q[k]       <= (p_status_valid_q && p_lvl_on_q[k]) ? p_cutoff_q[k] : '0;
         st_kept_q[k]         <= kept_q[k];
       end

@@ -67,7 +67,8 @@ module kpa_detect #(
   output logic [31:0]                      drop_count_o,    // beats outside any frame
   output logic [MaxLevels-1:0]             overflow_o,      // candidate memory was full
   output logic [31:0]                      cand_dropped_o,  // candidates lost to a full memory
-  output logic [MaxLevels*CountWidth-1:0]  cand_count_o,
+  output logic [MaxLevels*32-1:0]          cand_count_o,    // candidates but the dropped
+  output logic [MaxLevels*CountWidth-1:0]  cand_stored_o,   // of them in the memory
   output logic [31:0]                      kept_count_o,    // records of the last frame
   output logic [MaxLevels*9-1:0]           cutoff_o,        // per level; 256: keep none
   output logic [UsageWidth-1:0]            out_fifo_max_o,  // largest output FIFO use (groups)
@@ -230,7 +231,8 @@ module kpa_detect #(
   logic                          scan_pulse;
   logic [MaxLevels-1:0]          scan_req_q;     // scan_pulse, a flip-flop a level
   logic [MaxLevels-1:0]          scan_busy;
-  logic [CountWidth-1:0]         sel_count [MaxLevels];
+  logic [CountWidth-1:0]         sel_count [MaxLevels];    // stored
+  logic [31:0]                   sel_counted [MaxLevels];  // stored or below the floor
   logic [31:0]                   sel_dropped [MaxLevels];
   logic [7:0]                    sel_cutoff [MaxLevels];
   logic [MaxLevels-1:0]          sel_keep_none;
@@ -421,6 +423,7 @@ module kpa_detect #(
       .scan_i      (scan_req_q[k]),
       .scan_busy_o (scan_busy[k]),
       .count_o     (sel_count[k]),
+      .counted_o   (sel_counted[k]),
       .overflow_o  (overflow_o[k]),
       .dropped_o   (sel_dropped[k]),
       .cutoff_o    (sel_cutoff[k]),
@@ -442,7 +445,8 @@ module kpa_detect #(
     assign lvl_pix_o[8*k +: 8]                 = lvl_pix[k];
     assign cand_valid_o[k]                     = cand_valid[k];
     assign cand_data_o[RecWidth*k +: RecWidth] = {cand_score[k], cand_y[k], cand_x[k]};
-    assign cand_count_o[CountWidth*k +: CountWidth] = sel_count[k];
+    assign cand_count_o[32*k +: 32] = sel_counted[k];
+    assign cand_stored_o[CountWidth*k +: CountWidth] = sel_count[k];
     assign cutoff_o[9*k +: 9] = sel_keep_none[k] ? 9'd256 : {1'b0, sel_cutoff[k]};
   end
 

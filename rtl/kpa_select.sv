@@ -12,6 +12,20 @@
 // overflow_o; it does not enter the histogram, so the kept set is the tie-inclusive best of
 // what was stored.
 //
+// The floor: a candidate is stored (and counted in the histogram) only when its score is at
+// least floor_q, a lower bound of the cut-off that rises during the frame. floor_q steps to
+// floor_q + 1 when the histogram's counts above floor_q, as written so far, are features_i or
+// more: count(score >= floor_q + 1) >= features_i then holds for the frame's candidates, so
+// the cut-off is at least floor_q + 1. Every candidate whose score reaches the cut-off was at
+// or above the floor when it came, so it is stored and counted, and for every s at or above
+// the last floor count(score >= s) is the same as without the floor: the cut-off, the kept
+// count and the kept set are those of storing every candidate. What the floor saves is memory
+// and the emitter's reads: the memory holds the candidates that were at the floor when they
+// came, not all of them. counted_o counts every candidate but the dropped ones, stored or
+// below the floor. The counts above the floor are taken from a copy of the histogram in distributed
+// RAM (written with the block RAM, read asynchronously at floor_q + 1), one step every two
+// cycles at most; a step waits while its data may be stale, so the floor may lag, never lead.
+//
 // scan_i starts a 260-cycle pass over the histogram from bin 255 down, which clears every bin
 // and finds cutoff_o = the largest s with count(score >= s) >= features_i (0 = keep all when
 // fewer candidates were stored), and kept_o = count(score >= cutoff_o). features_i = 0 keeps
@@ -45,6 +59,7 @@ module kpa_select #(
   input  logic                  scan_i,
   output logic                  scan_busy_o,
   output logic [CountWidth-1:0] count_o,     // candidates stored this frame
+  output logic [31:0]           counted_o,   // candidates this frame but the dropped ones
   output logic                  overflow_o,
   output logic [31:0]           dropped_o,
   output logic [7:0]            cutoff_o,
@@ -63,13 +78,19 @@ module kpa_select #(
   // ------------------------------------------------------------------------------------------
   logic                  cand_valid_q;
   logic [RecWidth-1:0]   cand_rec_q;   // {score, y, x}
+  logic                  pass_q;       // its score is at least the floor as it arrived
+  logic [7:0]            floor_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) cand_valid_q <= 1'b0;
     else cand_valid_q <= cand_valid_i;
   end
-  always_ff @(posedge clk_i) cand_rec_q <= {cand_score_i, cand_y_i, cand_x_i};
+  always_ff @(posedge clk_i) begin
+    cand_rec_q <= {cand_score_i, cand_y_i, cand_x_i};
+    pass_q     <= (cand_score_i >= floor_q);
+  end
 
   logic [CountWidth-1:0] count_q;
+  logic [31:0]           counted_q;
   logic                  overflow_q;
   logic [31:0]           dropped_q;
   logic                  store;
@@ -82,7 +103,7 @@ module kpa_select #(
   // each from registers (count_p1_q is count_q + 1, kept beside it), and the store only
   // selects one of them, so that no carry chain lies between a candidate and room_q or the
   // memories' enables.
-  assign store     = cand_valid_q && room_q;
+  assign store     = cand_valid_q && pass_q && room_q;
   assign room_same = count_q < capacity_i;
   assign room_next = count_p1_q < {1'b0, capacity_i};
 
@@ -96,25 +117,31 @@ module kpa_select #(
     if (!rst_ni) begin
       count_q    <= '0;
       count_p1_q <= (CountWidth + 1)'(1);
+      counted_q  <= '0;
       overflow_q <= 1'b0;
       dropped_q  <= '0;
     end else if (start_i) begin
       count_q    <= '0;
       count_p1_q <= (CountWidth + 1)'(1);
+      counted_q  <= '0;
       overflow_q <= 1'b0;
       dropped_q  <= '0;
     end else if (cand_valid_q) begin
       if (store) begin
         count_q    <= count_q + 1'b1;
         count_p1_q <= count_p1_q + 1'b1;
-      end else begin
+      end
+      if (pass_q && !room_q) begin
         overflow_q <= 1'b1;
         dropped_q  <= dropped_q + 1'b1;
+      end else begin
+        counted_q <= counted_q + 1'b1;
       end
     end
   end
 
   assign count_o    = count_q;
+  assign counted_o  = counted_q;
   assign overflow_o = overflow_q;
   assign dropped_o  = dropped_q;
 
@@ -206,6 +233,68 @@ module kpa_select #(
     .raddr_i(hist_raddr),
     .rdata_o(hist_rdata)
   );
+
+  // The floor (see the header). hist_copy is the histogram as written (increments and the
+  // scan's clearing writes). above_q is the sum of the copy's bins above floor_q (asserted:
+  // a_above). th_q is bin floor_q + 1 of the copy as of the cycle before, th_ok_q that it still
+  // is (no step and no write of that bin in that cycle), ge_q that above_q was at least
+  // features_i in the cycle before: above_q only grows between steps, and a step clears th_ok_q
+  // for the next cycle, so a step from these flip-flops is always on counts that hold.
+  logic [CountWidth-1:0] hist_copy [256];
+  logic [CountWidth-1:0] above_q;
+  logic [7:0]            floor_p1_q;  // floor_q + 1
+  logic                  floor_max_q; // floor_q == 255
+  logic [CountWidth-1:0] th_q;
+  logic                  th_ok_q, ge_q;
+  logic                  step;
+  logic                  inc_w;       // an increment is written this cycle (to bin3_q)
+
+  always_ff @(posedge clk_i) begin
+    if (hist_we) hist_copy[hist_waddr] <= hist_wdata;
+  end
+
+  // live_q: from the level's start to its scan; the floor holds outside (the scan clears the
+  // copy's bins, not above_q, which the next start clears).
+  logic live_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) live_q <= 1'b0;
+    else if (start_i) live_q <= 1'b1;
+    else if (scan_i) live_q <= 1'b0;
+  end
+
+  assign inc_w = inc3_q && !acc_q;
+  assign step  = th_ok_q && ge_q && !floor_max_q && live_q;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      floor_q     <= '0;
+      floor_p1_q  <= 8'd1;
+      floor_max_q <= 1'b0;
+      above_q     <= '0;
+      th_ok_q     <= 1'b0;
+      ge_q        <= 1'b0;
+    end else if (start_i) begin
+      floor_q     <= '0;
+      floor_p1_q  <= 8'd1;
+      floor_max_q <= 1'b0;
+      above_q     <= '0;
+      th_ok_q     <= 1'b0;
+      ge_q        <= 1'b0;
+    end else begin
+      if (step) begin
+        floor_q     <= floor_p1_q;
+        floor_p1_q  <= floor_p1_q + 1'b1;
+        floor_max_q <= (floor_p1_q == 8'd255);
+        above_q     <= above_q - th_q + CountWidth'(inc_w && bin3_q > floor_p1_q);
+      end else begin
+        above_q     <= above_q + CountWidth'(inc_w && bin3_q > floor_q);
+      end
+      th_ok_q <= !step && !(hist_we && hist_waddr == floor_p1_q);
+      ge_q    <= ({16'd0, above_q} >= (CountWidth + 16)'(features_i));
+    end
+  end
+
+  always_ff @(posedge clk_i) th_q <= hist_copy[floor_p1_q];
 
   always_comb begin
     if (inc2_q && col2_q) hist_fwd = wr2_val_q;
@@ -361,8 +450,25 @@ module kpa_select #(
           32'(need_m1_q) + 32'(sum_q) + 1 == 32'(features_i) && !need_m1_q[16]);
   a_want: assert property (@(posedge clk_i) disable iff (!rst_ni)
       acc1_q || acc2_q || acc_q |-> want_q == (features_i != 16'd0));
+  // A candidate is stored only below the capacity (checked where the count steps: between
+  // frames count_q keeps the last frame's count, which a capacity programmed since may be
+  // below).
+  // The floor's count: the copy's bins above the floor, and the copy is the histogram.
+  logic [31:0] above_sum;
+  always_comb begin
+    above_sum = '0;
+    for (int b = 0; b < 256; b++) if (8'(b) > floor_q) above_sum = above_sum + 32'(hist_copy[b]);
+  end
+  a_above: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      live_q |-> 32'(above_q) == above_sum);
+  a_floor_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      floor_p1_q == floor_q + 1'b1 && floor_max_q == (floor_q == 8'd255));
+  // The floor never passes the cut-off: every candidate that is kept was stored. After a scan
+  // that wants features: the cut-off was found at or above the floor, or the floor is 0.
+  a_floor_below_cutoff: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      $fell(busy_q) && want_q |-> (found_q && floor_q <= cutoff_q) || floor_q == '0);
   a_count_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      count_q <= capacity_i && int'(capacity_i) <= int'(CandDepth));
+      store |-> count_q < capacity_i && int'(capacity_i) <= int'(CandDepth));
 `endif
 
 endmodule

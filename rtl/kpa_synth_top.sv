@@ -77,7 +77,8 @@ module kpa_synth_top #(
 
   logic [MaxLevels-1:0]            overflow;
   logic [31:0]                     drop_count, cand_dropped, kept_count;
-  logic [MaxLevels*CountWidth-1:0] cand_count;
+  logic [MaxLevels*32-1:0]         cand_count;
+  logic [MaxLevels*CountWidth-1:0] cand_stored;
   logic [MaxLevels*9-1:0]          cutoff;
   logic [2:0]                      out_fifo_max;
   logic                            frame_start;
@@ -116,6 +117,7 @@ module kpa_synth_top #(
     .overflow_o    (overflow),
     .cand_dropped_o(cand_dropped),
     .cand_count_o  (cand_count),
+    .cand_stored_o (cand_stored),
     .kept_count_o  (kept_count),
     .cutoff_o      (cutoff),
     .out_fifo_max_o(out_fifo_max),
@@ -130,8 +132,8 @@ module kpa_synth_top #(
 
   // Status and observation outputs that the register file would read; unused here.
   logic unused_status;
-  assign unused_status = ^{drop_count, cand_dropped, kept_count, cand_count, cutoff,
-                           out_fifo_max, frame_start, lvl_valid, lvl_pix, cand_valid, cand_data,
-                           cfg_q[8*CfgBytes-1:CfgBits]};
+  assign unused_status = ^{drop_count, cand_dropped, kept_count, cand_count, cand_stored,
+                           cutoff, out_fifo_max, frame_start, lvl_valid, lvl_pix, cand_valid,
+                           cand_data, cfg_q[8*CfgBytes-1:CfgBits]};
 
 endmodule

@@ -149,7 +149,7 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
                                         const Traffic& traffic,
                                         const std::vector<Config>& next_configs,
                                         uint64_t max_cycles) {
-  const int count_bits = BitsFor(CandDepth());
+  const int stored_bits = BitsFor(CandDepth());
   std::mt19937_64 rng(traffic.seed);
   std::bernoulli_distribution offer(traffic.valid_prob);
   std::bernoulli_distribution take(traffic.ready_prob);
@@ -197,7 +197,11 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
         run.cutoff.push_back(int(GetField(top_->cutoff_o, 9 * k, 9)));
       for (int k = 0; k < kMaxLevels; ++k)
         run.cand_count.push_back(
-            uint32_t(GetField(top_->cand_count_o, count_bits * k, count_bits)));
+            uint32_t(GetField(top_->cand_count_o, 32 * k, 32)));
+      run.cand_stored.clear();
+      for (int k = 0; k < kMaxLevels; ++k)
+        run.cand_stored.push_back(
+            uint32_t(GetField(top_->cand_stored_o, stored_bits * k, stored_bits)));
       runs.push_back(std::move(run));
       run = fresh_run();
       finalize = false;

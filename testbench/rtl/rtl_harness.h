@@ -61,7 +61,8 @@ struct FrameRun {
   uint32_t overflow = 0;  // per-level bits
   uint32_t cand_dropped = 0;
   uint32_t drop_count = 0;
-  std::vector<uint32_t> cand_count;
+  std::vector<uint32_t> cand_count;   // per level: candidates but the dropped ones
+  std::vector<uint32_t> cand_stored;  // per level: of them in the candidate memory
   std::vector<int> cutoff;  // per level, 256 = keep none
   int out_fifo_max = 0;
   bool done = false;  // done_o was seen
