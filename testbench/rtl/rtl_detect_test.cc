@@ -6,7 +6,8 @@
 // Matrix (docs/rtl.md, "Verification"): every sample image at one setting and one traffic
 // seed; thresholds 5, 20, 60 x levels 1, 4, 8 x three seeds on small frames; odd sizes,
 // uniform and checkerboard frames; 1920x1080 once; frames of different sizes back to back;
-// a frame after each kind of malformed frame; candidate memory overflow.
+// a frame after each kind of malformed frame; a dense level within its memory by the floor;
+// candidate memory overflow.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -292,8 +293,38 @@ TEST(RtlDetect, RecoversAfterEarlyStartOfFrame) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The floor: a level with more candidates than its memory holds, of which fewer than that are
+// at or above the rising floor, drops nothing and gives the golden records. aero1.jpg at
+// threshold 20 has 4,458 candidates on level 0 (golden); with 2,000 features (n_0 = 434) a
+// capacity of 2,048 holds what the floor keeps.
+// ---------------------------------------------------------------------------------------------
+TEST(RtlDetect, FloorKeepsADenseLevelWithinItsMemory) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::SampleGrey("aero1.jpg");
+  const Params params = MakeParams(8, 20, 2000);
+  constexpr int kCapacity = 2048;
+  const golden::Result want = golden::Run(grey, params);
+  ASSERT_GT(want.candidates[0].size(), size_t(kCapacity)) << "level 0 must not fit unfiltered";
+  dut.Configure(MakeConfig(grey, params, kCapacity));
+  const FrameRun run = dut.Stream(FrameBeats(grey), 1, Random(51)).front();
+  ASSERT_TRUE(run.done);
+  EXPECT_EQ(run.err, 0u);
+  EXPECT_EQ(run.overflow, 0u);
+  EXPECT_EQ(run.cand_dropped, 0u);
+  EXPECT_EQ(CompareWithGolden(want, run), "");
+  for (int k = 0; k < params.levels; ++k) {
+    EXPECT_LE(run.cand_stored[k], run.cand_count[k]) << "level " << k;
+    EXPECT_LE(run.cand_stored[k], uint32_t(kCapacity)) << "level " << k;
+  }
+  // The kept records of level 0 are fewer than its memory holds; the floor stored some more.
+  EXPECT_LT(run.cand_stored[0], want.candidates[0].size());
+  EXPECT_GE(run.cand_stored[0], uint32_t(want.features_per_level[0]));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Candidate memory overflow: flagged, counted, and the kept set is the tie-inclusive best of
-// the candidates that were stored (the first `capacity` in raster order).
+// the candidates that were stored (the first `capacity` in raster order; with 12 entries and
+// n_k above 12 on every level the floor never rises, so every candidate is offered).
 // ---------------------------------------------------------------------------------------------
 TEST(RtlDetect, CandidateOverflowIsFlaggedAndCounted) {
   RtlDetect dut(TracePath());
