@@ -227,8 +227,8 @@ module kpa_fast #(
   end
 
   always_ff @(posedge clk_i) begin
-    u_score_q <= t_score;
-    u_x_q     <= t_x;
+    u_score_q  <= t_score;
+    u_x_q      <= t_x;
     u_y_q      <= t_y;
     u_border_q <= t_border;
     v_score_q  <= u_score_q;

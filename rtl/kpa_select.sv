@@ -22,9 +22,10 @@
 // count and the kept set are those of storing every candidate. What the floor saves is memory
 // and the emitter's reads: the memory holds the candidates that were at the floor when they
 // came, not all of them. counted_o counts every candidate but the dropped ones, stored or
-// below the floor. The counts above the floor are taken from a copy of the histogram in distributed
-// RAM (written with the block RAM, read asynchronously at floor_q + 1), one step every two
-// cycles at most; a step waits while its data may be stale, so the floor may lag, never lead.
+// below the floor. The counts above the floor are taken from a copy of the histogram in
+// distributed RAM (written with the block RAM, read asynchronously at floor_q + 1), one step
+// every two cycles at most; a step waits while its data may be stale, so the floor may lag,
+// never lead.
 //
 // scan_i starts a 260-cycle pass over the histogram from bin 255 down, which clears every bin
 // and finds cutoff_o = the largest s with count(score >= s) >= features_i (0 = keep all when
@@ -450,9 +451,6 @@ module kpa_select #(
           32'(need_m1_q) + 32'(sum_q) + 1 == 32'(features_i) && !need_m1_q[16]);
   a_want: assert property (@(posedge clk_i) disable iff (!rst_ni)
       acc1_q || acc2_q || acc_q |-> want_q == (features_i != 16'd0));
-  // A candidate is stored only below the capacity (checked where the count steps: between
-  // frames count_q keeps the last frame's count, which a capacity programmed since may be
-  // below).
   // The floor's count: the copy's bins above the floor, and the copy is the histogram.
   logic [31:0] above_sum;
   always_comb begin
@@ -467,6 +465,9 @@ module kpa_select #(
   // that wants features: the cut-off was found at or above the floor, or the floor is 0.
   a_floor_below_cutoff: assert property (@(posedge clk_i) disable iff (!rst_ni)
       $fell(busy_q) && want_q |-> (found_q && floor_q <= cutoff_q) || floor_q == '0);
+  // A candidate is stored only below the capacity (checked where the count steps: between
+  // frames count_q keeps the last frame's count, which a capacity programmed since may be
+  // below).
   a_count_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       store |-> count_q < capacity_i && int'(capacity_i) <= int'(CandDepth));
 `endif
