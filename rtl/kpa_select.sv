@@ -241,7 +241,11 @@ module kpa_select #(
   // is (no step and no write of that bin in that cycle), ge_q that above_q was at least
   // features_i in the cycle before: above_q only grows between steps, and a step clears th_ok_q
   // for the next cycle, so a step from these flip-flops is always on counts that hold.
-  logic [CountWidth-1:0] hist_copy [256];
+  // ram_style: its read is registered (th_q), so Yosys would otherwise map the copy to a block
+  // RAM a level (8 RAMB18 of the Zynq-7020 in the whole top, which then needs 144 of its 140
+  // RAMB36; 8 DP16KD of the ECP5); as distributed RAM it is 20 RAM64M (Zynq) or 64
+  // TRELLIS_DPR16X4 (ECP5) a level.
+  (* ram_style = "distributed" *) logic [CountWidth-1:0] hist_copy [256];
   logic [CountWidth-1:0] above_q;
   logic [7:0]            floor_p1_q;  // floor_q + 1
   logic                  floor_max_q; // floor_q == 255
