@@ -252,7 +252,10 @@ module kpa_select #(
   logic [CountWidth-1:0] th_q;
   logic                  th_ok_q, ge_q;
   logic                  step;
-  logic                  inc_w;       // an increment is written this cycle (to bin3_q)
+  logic                  stepped_q;   // the floor stepped in the cycle before
+  logic                  gt_q, gt_p1_q;  // an increment is written this cycle, above floor_q
+                                         // / floor_p1_q as they were in the cycle before
+  logic                  inc_above;   // an increment is written this cycle above the floor
 
   always_ff @(posedge clk_i) begin
     if (hist_we) hist_copy[hist_waddr] <= hist_wdata;
@@ -267,8 +270,14 @@ module kpa_select #(
     else if (scan_i) live_q <= 1'b0;
   end
 
-  assign inc_w = inc3_q && !acc_q;
-  assign step  = th_ok_q && ge_q && !floor_max_q && live_q;
+  // The increment written this cycle (inc3_q && !acc_q, to bin3_q) is compared with the floor a
+  // cycle ahead, on bin2_q, against floor_q and floor_p1_q both (gt_q, gt_p1_q), so that no
+  // comparison lies in series with above_q's sum. The floor it is counted against is floor_p1_q
+  // of the cycle before if the floor steps now (steps are at least two cycles apart, so the
+  // floor is then as it was in the cycle before) or stepped then; else floor_q of the cycle
+  // before (asserted: a_inc_above).
+  assign step      = th_ok_q && ge_q && !floor_max_q && live_q;
+  assign inc_above = (step || stepped_q) ? gt_p1_q : gt_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -278,6 +287,9 @@ module kpa_select #(
       above_q     <= '0;
       th_ok_q     <= 1'b0;
       ge_q        <= 1'b0;
+      stepped_q   <= 1'b0;
+      gt_q        <= 1'b0;
+      gt_p1_q     <= 1'b0;
     end else if (start_i) begin
       floor_q     <= '0;
       floor_p1_q  <= 8'd1;
@@ -285,17 +297,23 @@ module kpa_select #(
       above_q     <= '0;
       th_ok_q     <= 1'b0;
       ge_q        <= 1'b0;
+      stepped_q   <= 1'b0;
+      gt_q        <= 1'b0;
+      gt_p1_q     <= 1'b0;
     end else begin
       if (step) begin
         floor_q     <= floor_p1_q;
         floor_p1_q  <= floor_p1_q + 1'b1;
         floor_max_q <= (floor_p1_q == 8'd255);
-        above_q     <= above_q - th_q + CountWidth'(inc_w && bin3_q > floor_p1_q);
+        above_q     <= above_q - th_q + CountWidth'(inc_above);
       end else begin
-        above_q     <= above_q + CountWidth'(inc_w && bin3_q > floor_q);
+        above_q     <= above_q + CountWidth'(inc_above);
       end
-      th_ok_q <= !step && !(hist_we && hist_waddr == floor_p1_q);
-      ge_q    <= ({16'd0, above_q} >= (CountWidth + 16)'(features_i));
+      th_ok_q   <= !step && !(hist_we && hist_waddr == floor_p1_q);
+      ge_q      <= ({16'd0, above_q} >= (CountWidth + 16)'(features_i));
+      stepped_q <= step;
+      gt_q      <= inc2_q && !acc2_q && (bin2_q > floor_q);
+      gt_p1_q   <= inc2_q && !acc2_q && (bin2_q > floor_p1_q);
     end
   end
 
@@ -463,6 +481,10 @@ module kpa_select #(
   end
   a_above: assert property (@(posedge clk_i) disable iff (!rst_ni)
       live_q |-> 32'(above_q) == above_sum);
+  // The increment counted in above_q is the one written this cycle, above the floor of this
+  // cycle, or above the floor it steps to when it steps.
+  a_inc_above: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      live_q |-> inc_above == (inc3_q && !acc_q && bin3_q > (step ? floor_p1_q : floor_q)));
   a_floor_p1: assert property (@(posedge clk_i) disable iff (!rst_ni)
       floor_p1_q == floor_q + 1'b1 && floor_max_q == (floor_q == 8'd255));
   // The floor never passes the cut-off: every candidate that is kept was stored. After a scan
