@@ -14,7 +14,7 @@ target_link_libraries(rtl_detect_bench PRIVATE kpa_rtl_harness kpa_testutil kpa_
 add_dependencies(benchmarks rtl_detect_bench)
 
 # Unit co-simulations of the description half (blur, describe), of the kpa_accel top, of the
-# ECP5 forms and of the tap DDA.
-foreach(_kpa_part blur describe accel ecp5 dda)
+# ECP5 forms, of the tap DDA and of one level's select.
+foreach(_kpa_part blur describe accel ecp5 dda select)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${_kpa_part}.cmake)
 endforeach()

@@ -1,0 +1,20 @@
+# kpa_select (one level's candidate memory, histogram, floor and cut-off) on its own: a Verilator
+# model co-simulated against ORB's tie-inclusive best n on candidate streams made to step the
+# floor often, with increments in the cycles of its steps (docs/rtl.md, "rtl_select_test").
+# Its lint is part of rtl_lint (kpa_detect instantiates it).
+add_library(kpa_rtl_select STATIC)
+verilate(kpa_rtl_select
+  SOURCES ${PROJECT_SOURCE_DIR}/rtl/kpa_waivers.vlt ${PROJECT_SOURCE_DIR}/rtl/kpa_ram.sv
+          ${PROJECT_SOURCE_DIR}/rtl/kpa_select.sv
+  TOP_MODULE kpa_select
+  PREFIX Vkpa_select
+  VERILATOR_ARGS --assert -Wall -GCandDepth=1024 --x-assign unique --x-initial unique
+  OPT_FAST -O2)
+get_target_property(_kpa_rtl_select_inc kpa_rtl_select INCLUDE_DIRECTORIES)
+set_target_properties(kpa_rtl_select PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
+                      "${_kpa_rtl_select_inc}")
+
+add_executable(rtl_select_test rtl_select_test.cc)
+target_link_libraries(rtl_select_test PRIVATE kpa_rtl_select kpa_root GTest::gtest
+                      GTest::gtest_main kpa_warnings)
+gtest_discover_tests(rtl_select_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 120)
