@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "Vkpa_detect.h"
+#include "testbench/rtl/wide_field.h"
 #include "verilated.h"
 #include "verilated_vcd_c.h"
 
@@ -18,34 +19,6 @@ int BitsFor(int value) {
   int bits = 0;
   while ((1 << bits) <= value) ++bits;
   return bits;
-}
-
-// Fields of the flattened vector ports (Verilator's VlWide words, LSB first).
-template <typename Wide>
-void SetField(Wide& wide, int lsb, int width, uint64_t value) {
-  for (int b = 0; b < width; ++b) {
-    const int bit = lsb + b;
-    auto& word = wide[bit / 32];
-    const uint32_t mask = 1u << (bit % 32);
-    if ((value >> b) & 1u)
-      word |= mask;
-    else
-      word &= ~mask;
-  }
-}
-
-template <typename Wide>
-uint64_t GetField(const Wide& wide, int lsb, int width) {
-  uint64_t value = 0;
-  for (int b = 0; b < width; ++b) {
-    const int bit = lsb + b;
-    if ((wide[bit / 32] >> (bit % 32)) & 1u) value |= uint64_t(1) << b;
-  }
-  return value;
-}
-
-uint64_t GetField(uint64_t word, int lsb, int width) {
-  return (word >> lsb) & ((width >= 64) ? ~uint64_t(0) : ((uint64_t(1) << width) - 1));
 }
 
 int g_argc = 0;
@@ -196,8 +169,7 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
       for (int k = 0; k < kMaxLevels; ++k)
         run.cutoff.push_back(int(GetField(top_->cutoff_o, 9 * k, 9)));
       for (int k = 0; k < kMaxLevels; ++k)
-        run.cand_count.push_back(
-            uint32_t(GetField(top_->cand_count_o, 32 * k, 32)));
+        run.cand_count.push_back(uint32_t(GetField(top_->cand_count_o, 32 * k, 32)));
       run.cand_stored.clear();
       for (int k = 0; k < kMaxLevels; ++k)
         run.cand_stored.push_back(

@@ -18,6 +18,7 @@
 
 #include "Vkpa_select.h"
 #include "testbench/rtl/clocked_model.h"
+#include "testbench/rtl/wide_field.h"
 
 namespace kpa::rtl {
 namespace {
@@ -34,7 +35,7 @@ struct Cand {
 };
 
 struct Result {
-  int stored = 0;    // count_o
+  int stored = 0;  // count_o
   uint32_t counted = 0;
   uint32_t dropped = 0;
   bool overflow = false;
@@ -133,7 +134,7 @@ class Select {
       model_.Cycle();
       if (k == 0) continue;
       for (int j = 0; j < kLanes && (k - 1) * kLanes + j < r.stored; ++j) {
-        const uint32_t rec = Bits(top.rd_data_o, kRecBits * j, kRecBits);
+        const uint32_t rec = uint32_t(GetField(top.rd_data_o, kRecBits * j, kRecBits));
         r.memory.push_back(Cand{int(rec & 0x7ff), int((rec >> 11) & 0x7ff), int(rec >> 22)});
       }
     }
@@ -143,16 +144,6 @@ class Select {
   }
 
  private:
-  template <typename Wide>
-  static uint32_t Bits(const Wide& w, int lsb, int width) {
-    uint64_t v = 0;
-    for (int b = 0; b < width; ++b) {
-      const int i = lsb + b;
-      v |= uint64_t((w[i / 32] >> (i % 32)) & 1u) << b;
-    }
-    return uint32_t(v);
-  }
-
   ClockedModel<Vkpa_select> model_;
 };
 
@@ -205,8 +196,9 @@ TEST(RtlSelect, FloorStepsOnCrowdedScores) {
       const Stream s = MakeStream(3000, seed++, [&](int, std::mt19937& rng) {
         return std::uniform_int_distribution<int>(lo, hi)(rng);
       });
-      ExpectExact(sel, s, features, "scores " + std::to_string(lo) + ".." + std::to_string(hi) +
-                                        ", features " + std::to_string(features));
+      ExpectExact(sel, s, features,
+                  "scores " + std::to_string(lo) + ".." + std::to_string(hi) + ", features " +
+                      std::to_string(features));
     }
   }
 }
