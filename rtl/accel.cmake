@@ -44,30 +44,45 @@ set(KPA_RTL_ACCEL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel.sv
   CACHE INTERNAL "SystemVerilog sources of the kpa_accel top, waivers and packages first")
 
-# The model: MaxWidth 1920, MaxHeight 1080 (the rtl backend serves 1080p frames), the
-# candidate depth of the detect model, the generated pattern files by absolute path.
-add_library(kpa_rtl_accel STATIC)
-verilate(kpa_rtl_accel
-  SOURCES ${KPA_RTL_ACCEL_SOURCES}
-  TOP_MODULE kpa_accel
-  PREFIX Vkpa_accel
-  TRACE
-  VERILATOR_ARGS --assert -Wall -GMaxWidth=1920 -GMaxHeight=1080
-                 -GCandDepth=${KPA_RTL_CAND_DEPTH}
-                 -GPatternFile64=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern64.memh\"
-                 -GPatternFile32=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern32.memh\"
-  OPT_FAST -O2)
-target_compile_definitions(kpa_rtl_accel PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
-# Verilator's headers are not held to the project's warning flags.
-get_target_property(_kpa_rtl_accel_inc kpa_rtl_accel INCLUDE_DIRECTORIES)
-set_target_properties(kpa_rtl_accel PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
-                      "${_kpa_rtl_accel_inc}")
+# A model of the top with `levels` level units (MaxLevels): MaxWidth 1920, MaxHeight 1080 (the
+# rtl backend serves 1080p frames), the candidate depth of the detect model, the generated
+# pattern files by absolute path. Its class is Vkpa_accel whatever the levels, so that the rtl
+# backend (sw/driver) compiles against either: link one of them into a binary, not both.
+function(kpa_accel_model target levels)
+  add_library(${target} STATIC)
+  verilate(${target}
+    SOURCES ${KPA_RTL_ACCEL_SOURCES}
+    TOP_MODULE kpa_accel
+    PREFIX Vkpa_accel
+    TRACE
+    VERILATOR_ARGS --assert -Wall -GMaxWidth=1920 -GMaxHeight=1080 -GMaxLevels=${levels}
+                   -GCandDepth=${KPA_RTL_CAND_DEPTH}
+                   -GPatternFile64=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern64.memh\"
+                   -GPatternFile32=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern32.memh\"
+    OPT_FAST -O2)
+  target_compile_definitions(${target} PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
+  # Verilator's headers are not held to the project's warning flags.
+  get_target_property(_inc ${target} INCLUDE_DIRECTORIES)
+  set_target_properties(${target} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+endfunction()
+# The design's configuration, 8 levels: the rtl backend's model.
+kpa_accel_model(kpa_rtl_accel 8)
+# A build of 4 levels, which fits the Zynq-7020 (docs/rtl.md, "Builds of fewer levels"), for
+# testbench/driver's rtl_levels_test.
+kpa_accel_model(kpa_rtl_accel_l4 4)
 
-# Lint of the top with everything it instantiates, at the synthesized parameters.
+# Lint of the top with everything it instantiates, at the synthesized parameters, and at
+# every other level count a build may have.
 add_test(NAME rtl_lint_accel
   COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module kpa_accel
           ${KPA_RTL_ACCEL_SOURCES})
 set_tests_properties(rtl_lint_accel PROPERTIES LABELS rtl)
+foreach(_levels 1 2 3 4 5 6 7)
+  add_test(NAME rtl_lint_accel_levels_${_levels}
+    COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module kpa_accel -GMaxLevels=${_levels}
+            ${KPA_RTL_ACCEL_SOURCES})
+  set_tests_properties(rtl_lint_accel_levels_${_levels} PROPERTIES LABELS rtl)
+endforeach()
 
 # The pin-reducing wrapper that `scripts/fpga-report --accel --quick` places and routes.
 add_test(NAME rtl_lint_accel_synth_top

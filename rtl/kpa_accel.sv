@@ -7,7 +7,9 @@
 //
 // A frame, from the accepted AP_START (the configuration registers are taken then):
 //   Check   RegsValid of hls/kpa_top.cc (each LEVEL_WIDTH[k] at most level_max(MaxWidth, k),
-//           hls::LevelMaxWidth), the frame within MaxWidth x MaxHeight, OUT_ADDR 8-aligned and
+//           hls::LevelMaxWidth), LEVELS at most MaxLevels (a build may have fewer level units
+//           than the design's 8: MAX_LEVELS says how many, and the per-level registers of the
+//           others read 0, kpa_regs), the frame within MaxWidth x MaxHeight, OUT_ADDR 8-aligned and
 //           CAND_ADDR 4-aligned (as the register model), then the level offsets
 //           (sum of the areas of the levels below, one multiplier, three cycles a level) and
 //           LEVEL_BYTES >= their sum. Refused: STATUS.BAD_REGS, done, nothing read or written.
@@ -98,6 +100,8 @@ module kpa_accel #(
   localparam int unsigned CountWidth = $clog2(CandDepth + 1);
   localparam int unsigned RecWidth   = 2 * CoordWidth + 8;
   localparam int unsigned NumStreams = 2 * MaxLevels;  // level k: stream k; blur k: MaxLevels+k
+  // The bits that index a per-level array (levels are 3 bits wide, 0..MaxLevels-1 in use).
+  localparam int unsigned LvlBits    = (MaxLevels > 1) ? $clog2(MaxLevels) : 1;
   localparam int unsigned MinSize    = 32;             // kpa::kMinWidth, kpa::kMinHeight
   localparam int unsigned FastWindow = 7;              // kpa::kFastWindow
   localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (42)
@@ -265,6 +269,8 @@ module kpa_accel #(
   p2_state_e p2_state_q;
   logic      p2_busy, hand, p1_refused_q, p1_aborted_q, conflict_q, tail_go;
   logic [2:0]  chk_k_q;
+  logic [LvlBits-1:0] chk_lvl;  // chk_k_q as an index (below MaxLevels)
+  assign chk_lvl = LvlBits'(chk_k_q);
   logic        valid_q;
   logic [21:0] area_q;
   logic [12:0] w3_q;              // 3 w_k + 3: offset of the first blurred pixel
@@ -355,14 +361,14 @@ module kpa_accel #(
         end
         StArea: begin
           // Only levels in use add to the sum (unused sizes may be anything).
-          area_q  <= lvl_on[chk_k_q] ? 22'(c_lw_q[chk_k_q][10:0]) * 22'(c_lh_q[chk_k_q][10:0])
+          area_q  <= lvl_on[chk_lvl] ? 22'(c_lw_q[chk_lvl][10:0]) * 22'(c_lh_q[chk_lvl][10:0])
                                      : '0;
-          w3_q    <= 13'(c_lw_q[chk_k_q][10:0]) * 13'd3 + 13'd3;
+          w3_q    <= 13'(c_lw_q[chk_lvl][10:0]) * 13'd3 + 13'd3;
           state_q <= StOffset;
         end
         StOffset: begin
-          off_q[chk_k_q]      <= sum_q;
-          lvl_area_q[chk_k_q] <= area_q;
+          off_q[chk_lvl]      <= sum_q;
+          lvl_area_q[chk_lvl] <= area_q;
           lvl_tmp_q           <= c_level_addr_q + 64'(sum_q);
           blur_tmp_q          <= c_blur_addr_q + 64'(sum_q);
           sum_q               <= sum_q + 32'(area_q);
@@ -799,8 +805,10 @@ module kpa_accel #(
   logic [31:0] jobs_q, recs_q, dropped_q;
   logic [31:0] kept_q [MaxLevels];
   logic [2:0]  m_level;
+  logic [LvlBits-1:0] m_lvl;  // m_level as an index (below MaxLevels)
 
   assign m_level      = kq_out_data[32:30];
+  assign m_lvl        = LvlBits'(m_level);
   assign job_fire     = job_valid_q && job_ready;
   // An entry is taken in P2Run, up to the frame's end mark, when the job register is free (or
   // frees now); a record becomes a job while out_mem has room, else it is dropped and counted.
@@ -832,7 +840,7 @@ module kpa_accel #(
     end else begin
       if (job_fire) job_valid_q <= 1'b0;
       if (m_fire && kq_out_data[KeptWidth-1]) p_mark_q <= 1'b1;
-      if (kq_rec) kept_q[m_level] <= kept_q[m_level] + 1'b1;
+      if (kq_rec) kept_q[m_lvl] <= kept_q[m_lvl] + 1'b1;
       if (job_drop) dropped_q <= dropped_q + 1'b1;
       if (job_load) begin
         job_valid_q  <= 1'b1;
@@ -841,9 +849,9 @@ module kpa_accel #(
         job_y_q      <= kq_out_data[21:11];
         job_level_q  <= {1'b0, m_level};
         job_score_q  <= kq_out_data[29:22];
-        job_stride_q <= p_lw_q[m_level][CoordWidth-1:0];
-        job_image_q  <= p_level_addr_q + 64'(p_off_q[m_level]);
-        job_blur_q   <= p_blur_addr_q + 64'(p_off_q[m_level]);
+        job_stride_q <= p_lw_q[m_lvl][CoordWidth-1:0];
+        job_image_q  <= p_level_addr_q + 64'(p_off_q[m_lvl]);
+        job_blur_q   <= p_blur_addr_q + 64'(p_off_q[m_lvl]);
       end
     end
   end

@@ -37,7 +37,9 @@ module kpa_detect #(
   localparam int unsigned IdxWidth   = $clog2(CandDepth),
   localparam int unsigned RecWidth   = 2 * CoordWidth + 8,
   localparam int unsigned UsageWidth = $clog2(OutDepth + 1),
-  localparam int unsigned LaneBits   = $clog2(EmitLanes)
+  localparam int unsigned LaneBits   = $clog2(EmitLanes),
+  // The bits that index a per-level array (levels are 3 bits wide, 0..MaxLevels-1 in use).
+  localparam int unsigned LvlBits    = (MaxLevels > 1) ? $clog2(MaxLevels) : 1
 ) (
   input  logic                             clk_i,
   input  logic                             rst_ni,
@@ -714,7 +716,7 @@ module kpa_detect #(
   // em_rd_on_q[em_lvl_q] (asserted). Lane j of a read is candidate em_idx_q + j, which is
   // em_idx_q | j (em_idx_q is a multiple of EmitLanes): the lanes at or above the level's count
   // are masked off, here and not in the read decision.
-  assign em_lvl_count = sel_count[em_lvl_q];
+  assign em_lvl_count = sel_count[LvlBits'(em_lvl_q)];
   logic [UsageWidth-1:0] em_free_q;
   logic                  em_pop, em_drop;  // a group leaves the FIFO; one is dropped
   logic                  out_fire;         // a record leaves
@@ -874,8 +876,8 @@ module kpa_detect #(
   always_ff @(posedge clk_i) begin
     em_cnt_q     <= em_lvl_count;
     rec_q        <= lv_or;
-    rec_cutoff_q <= sel_cutoff[rd3_lvl_q];
-    rec_none_q   <= sel_keep_none[rd3_lvl_q];
+    rec_cutoff_q <= sel_cutoff[LvlBits'(rd3_lvl_q)];
+    rec_none_q   <= sel_keep_none[LvlBits'(rd3_lvl_q)];
   end
 
   for (genvar j = 0; j < EmitLanes; j++) begin : g_pass
@@ -973,7 +975,7 @@ module kpa_detect #(
   a_head_left: assert property (@(posedge clk_i) disable iff (!rst_ni)
       head_valid |-> head_left != '0);
   a_em_rd_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      em_issue |-> em_rd_on_q[em_lvl_q]);
+      em_issue |-> em_rd_on_q[LvlBits'(em_lvl_q)]);
   a_em_rd_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
       em_issue |-> em_idx_q < em_lvl_count);
   if ((CandDepth & (CandDepth - 1)) != 0) begin : g_cand_depth

@@ -15,6 +15,8 @@
 // Addresses outside the map (holes, and the unaligned bytes of a register) answer SLVERR, read
 // data 0, and a write there changes nothing. Writes to read-only registers answer OKAY and
 // are ignored, as the register model does (sw/driver/register_model.cc).
+// A build of fewer level units than the map's 8 (MaxLevels, read as MAX_LEVELS) keeps the map:
+// the per-level registers of the levels it lacks answer OKAY, read 0 and ignore writes.
 //
 // One write and one read in flight: AW and W are taken independently, the write is done when
 // both are held and no B is pending. A read takes its address into a register with AR, is
@@ -127,9 +129,15 @@ module kpa_regs
     endcase
   endfunction
 
-  // Register array element: the index when a is inside [base, base + count*4), aligned.
+  // An element of a per-level register array of the map: a inside [base, base + count*4),
+  // aligned (every array has the map's LevelWidthCount elements, one a level).
   function automatic logic in_array(logic [9:0] a, logic [9:0] base);
-    in_array = (a >= base) && (32'(a) < 32'(base) + 4 * MaxLevels) && (a[1:0] == 2'b00);
+    in_array = (a >= base) && (32'(a) < 32'(base) + 4 * LevelWidthCount) && (a[1:0] == 2'b00);
+  endfunction
+  // An element of a level this build has (below MaxLevels): the others read 0 and ignore
+  // writes, like the unused levels of a configuration.
+  function automatic logic in_level(logic [9:0] a, logic [9:0] base);
+    in_level = in_array(a, base) && ((32'(a) - 32'(base)) >> 2) < 32'(MaxLevels);
   endfunction
   function automatic int unsigned elem(logic [9:0] a, logic [9:0] base);
     elem = (32'(a) - 32'(base)) >> 2;
@@ -239,13 +247,13 @@ module kpa_regs
         if (cfg_of(awaddr_q) != CfgNone) begin
           cfg_q[cfg_of(awaddr_q)] <= merge(cfg_q[cfg_of(awaddr_q)], wdata_q, wstrb_q);
         end
-        if (in_array(awaddr_q, LevelWidthOffset))
+        if (in_level(awaddr_q, LevelWidthOffset))
           lw_q[elem(awaddr_q, LevelWidthOffset)] <=
               merge(lw_q[elem(awaddr_q, LevelWidthOffset)], wdata_q, wstrb_q);
-        if (in_array(awaddr_q, LevelHeightOffset))
+        if (in_level(awaddr_q, LevelHeightOffset))
           lh_q[elem(awaddr_q, LevelHeightOffset)] <=
               merge(lh_q[elem(awaddr_q, LevelHeightOffset)], wdata_q, wstrb_q);
-        if (in_array(awaddr_q, LevelFeaturesOffset))
+        if (in_level(awaddr_q, LevelFeaturesOffset))
           lf_q[elem(awaddr_q, LevelFeaturesOffset)] <=
               merge(lf_q[elem(awaddr_q, LevelFeaturesOffset)], wdata_q, wstrb_q);
         if (awaddr_q == CtrlOffset && wstrb_q[0]) begin
@@ -289,16 +297,16 @@ module kpa_regs
     c      = cfg_of(araddr_q);
     rd_val = '0;
     if (c != CfgNone) rd_val = cfg_q[c];
-    if (in_array(araddr_q, LevelWidthOffset)) rd_val = lw_q[elem(araddr_q, LevelWidthOffset)];
-    if (in_array(araddr_q, LevelHeightOffset)) rd_val = lh_q[elem(araddr_q, LevelHeightOffset)];
-    if (in_array(araddr_q, LevelFeaturesOffset))
+    if (in_level(araddr_q, LevelWidthOffset)) rd_val = lw_q[elem(araddr_q, LevelWidthOffset)];
+    if (in_level(araddr_q, LevelHeightOffset)) rd_val = lh_q[elem(araddr_q, LevelHeightOffset)];
+    if (in_level(araddr_q, LevelFeaturesOffset))
       rd_val = lf_q[elem(araddr_q, LevelFeaturesOffset)];
-    if (in_array(araddr_q, CandCountOffset))
+    if (in_level(araddr_q, CandCountOffset))
       rd_val = cand_count_i[32*elem(araddr_q, CandCountOffset) +: 32];
-    if (in_array(araddr_q, CandDroppedOffset))
+    if (in_level(araddr_q, CandDroppedOffset))
       rd_val = cand_dropped_i[32*elem(araddr_q, CandDroppedOffset) +: 32];
-    if (in_array(araddr_q, CutoffOffset)) rd_val = cutoff_i[32*elem(araddr_q, CutoffOffset) +: 32];
-    if (in_array(araddr_q, KeptOffset)) rd_val = kept_i[32*elem(araddr_q, KeptOffset) +: 32];
+    if (in_level(araddr_q, CutoffOffset)) rd_val = cutoff_i[32*elem(araddr_q, CutoffOffset) +: 32];
+    if (in_level(araddr_q, KeptOffset)) rd_val = kept_i[32*elem(araddr_q, KeptOffset) +: 32];
     unique case (araddr_q)
       CtrlOffset: begin
         rd_val[CtrlApStartBit]     = ap_start_q;
@@ -377,8 +385,12 @@ module kpa_regs
       bvalid_o && !bready_i |=> bvalid_o && $stable(bresp_o));
   a_r_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       rvalid_o && !rready_i |=> rvalid_o && $stable({rdata_o, rresp_o}));
-  // The synthesized sizes are what the register map says (MAX_FRAME, MAX_LEVELS fields).
-  a_max_levels: assert property (@(posedge clk_i) MaxLevels == LevelWidthCount);
+  // The map has an element of each per-level array for every level of this build (MAX_LEVELS
+  // is 1 to 8), and they all have the same count.
+  a_max_levels: assert property (@(posedge clk_i) MaxLevels >= 1 && MaxLevels <= LevelWidthCount
+      && LevelHeightCount == LevelWidthCount && LevelFeaturesCount == LevelWidthCount
+      && CandCountCount == LevelWidthCount && CandDroppedCount == LevelWidthCount
+      && CutoffCount == LevelWidthCount && KeptCount == LevelWidthCount);
 `endif
 
 endmodule

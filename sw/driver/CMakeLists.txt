@@ -21,13 +21,16 @@ add_custom_command(
   COMMENT "Register map: kpa_regmap.h and kpa_regmap_pkg.sv from rtl/kpa_regmap.json")
 add_custom_target(kpa_regmap DEPENDS ${KPA_REGMAP_HEADER} ${KPA_REGMAP_SV})
 
-add_library(kpa_driver backend.cc csim_backend.cc device.cc mapped_bus.cc register_model.cc
-                       mmio_backend.cc records.cc ${KPA_REGMAP_HEADER})
-add_dependencies(kpa_driver kpa_regmap)
-target_link_libraries(kpa_driver PRIVATE kpa_hls)
-target_link_libraries(kpa_driver PUBLIC kpa_golden kpa_root PRIVATE kpa_warnings)
-
-# The rtl backend (rtl_bus.cc, rtl_backend.cc): Device over the Verilator model of the RTL top
-# kpa_accel (rtl/accel.cmake).
-target_sources(kpa_driver PRIVATE rtl_bus.cc rtl_backend.cc)
-target_link_libraries(kpa_driver PRIVATE kpa_rtl_accel)
+# The rtl backend (rtl_bus.cc, rtl_backend.cc) runs Device over a Verilator model of the RTL top
+# kpa_accel (rtl/accel.cmake): kpa_driver over the design's (kpa_rtl_accel, 8 levels), and
+# kpa_driver_l4 over the build of 4 levels (kpa_rtl_accel_l4) for the test of such builds
+# (testbench/driver/rtl_levels_test.cc). The two models are one class: a binary links one of
+# these libraries, not both.
+function(kpa_driver_library name model)
+  add_library(${name} backend.cc csim_backend.cc device.cc mapped_bus.cc register_model.cc
+                      mmio_backend.cc records.cc rtl_bus.cc rtl_backend.cc ${KPA_REGMAP_HEADER})
+  add_dependencies(${name} kpa_regmap)
+  target_link_libraries(${name} PRIVATE kpa_hls ${model} kpa_warnings PUBLIC kpa_golden kpa_root)
+endfunction()
+kpa_driver_library(kpa_driver kpa_rtl_accel)
+kpa_driver_library(kpa_driver_l4 kpa_rtl_accel_l4)
