@@ -30,6 +30,7 @@
 #include "sw/driver/rtl_bus.h"
 #include "testbench/common/testutil.h"
 #include "testbench/driver/driver_check.h"
+#include "testbench/driver/rtl_run.h"
 
 namespace kpa {
 namespace {
@@ -48,6 +49,9 @@ using std::chrono::milliseconds;
 using testdriver::Beats;
 using testdriver::Crop;
 using testdriver::ExpectExact;
+using testdriver::FrameCase;
+using testdriver::Make;
+using testdriver::RunOne;
 
 constexpr milliseconds kTimeout{600000};  // the cycle limits below are what stop a hung model
 
@@ -267,35 +271,10 @@ TEST(RtlMemoryModel, ReadsOutsideMemoryAndDroppedValidAreRecorded) {
 // writer; one in ten leaves room.
 constexpr double kStall = 0.1;
 
-Params Make(int levels, int bins, int features = 500, int threshold = 20) {
-  Params p;
-  p.levels = levels;
-  p.bins = bins;
-  p.threshold = threshold;
-  p.features = features;
-  return p;
-}
-
 cv::Mat Resized(const std::string& name, int width, int height) {
   cv::Mat out;
   cv::resize(testutil::SampleGrey(name), out, cv::Size(width, height), 0, 0, cv::INTER_AREA);
   return out;
-}
-
-// One frame on `dev` over `bus`: from memory, or through the video input with the bus's
-// random tvalid gaps.
-FrameStatus RunOne(RtlBus& bus, Device& dev, const cv::Mat& frame, const Params& p,
-                   bool from_memory, BufferOptions o = {}) {
-  o.frame_from_memory = from_memory;
-  dev.Configure(frame.cols, frame.rows, p, o);
-  bus.SetFrameTimeoutCycles(driver::RtlFrameCycleLimit(frame.cols, frame.rows, p.features));
-  if (from_memory) {
-    dev.Submit(frame);
-  } else {
-    bus.QueueStream(Beats(frame));
-    dev.Start();
-  }
-  return dev.Wait(kTimeout);
 }
 
 // Bytes the model must write for a frame: every level image, the blurred interior of each
@@ -310,16 +289,8 @@ uint64_t ExpectedWrites(int width, int height, const Params& p, uint32_t records
   return bytes;
 }
 
-struct Case {
-  std::string what;
-  cv::Mat frame;
-  Params params;
-  uint64_t seed;
-  bool from_memory;
-};
-
-void RunCases(const std::vector<Case>& cases) {
-  for (const Case& c : cases) {
+void RunCases(const std::vector<FrameCase>& cases) {
+  for (const FrameCase& c : cases) {
     SCOPED_TRACE(c.what);
     const golden::Result want = golden::Run(c.frame, c.params);
     EXPECT_GT(want.kept.size(), 0u) << "nothing to compare";
@@ -351,7 +322,7 @@ TEST(RtlBackend, SampleImagesAreBitExact) {
   const std::vector<std::string> images = {
       "graf1.png",  "box_in_scene.png", "building.jpg",   "aero1.jpg",  "basketball1.png",
       "left01.jpg", "stuff.jpg",        "chessboard.png", "fruits.jpg", "baboon.jpg"};
-  std::vector<Case> cases;
+  std::vector<FrameCase> cases;
   for (size_t i = 0; i < images.size(); ++i) {
     const cv::Mat g = testutil::SampleGrey(images[i]);
     const cv::Mat f = Crop(g, std::min(g.cols, 320), std::min(g.rows, 240));

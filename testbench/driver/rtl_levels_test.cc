@@ -22,6 +22,7 @@
 #include "sw/driver/rtl_backend.h"
 #include "sw/driver/rtl_bus.h"
 #include "testbench/driver/driver_check.h"
+#include "testbench/driver/rtl_run.h"
 
 namespace kpa {
 namespace {
@@ -31,9 +32,11 @@ using driver::Device;
 using driver::FrameStatus;
 using driver::RtlBus;
 using driver::RtlBusOptions;
-using testdriver::Beats;
 using testdriver::Crop;
 using testdriver::ExpectExact;
+using testdriver::FrameCase;
+using testdriver::Make;
+using testdriver::RunOne;
 
 constexpr int kBuildLevels = 4;  // rtl/accel.cmake: kpa_accel_model(kpa_rtl_accel_l4 4)
 constexpr std::chrono::milliseconds kTimeout{600000};
@@ -46,34 +49,10 @@ RtlBusOptions Timing(uint64_t seed) {
   return o;
 }
 
-Params Make(int levels, int bins, int features = 500) {
-  Params p;
-  p.levels = levels;
-  p.bins = bins;
-  p.threshold = 20;
-  p.features = features;
-  return p;
-}
-
 cv::Mat Sample(const std::string& name) {
   const cv::Mat g = cv::imread(std::string(KPA_SAMPLE_DATA) + "/" + name, cv::IMREAD_GRAYSCALE);
   EXPECT_FALSE(g.empty()) << "cannot read " << name << " from " << KPA_SAMPLE_DATA;
   return g;
-}
-
-FrameStatus RunOne(RtlBus& bus, Device& dev, const cv::Mat& frame, const Params& p,
-                   bool from_memory) {
-  BufferOptions o;
-  o.frame_from_memory = from_memory;
-  dev.Configure(frame.cols, frame.rows, p, o);
-  bus.SetFrameTimeoutCycles(driver::RtlFrameCycleLimit(frame.cols, frame.rows, p.features));
-  if (from_memory) {
-    dev.Submit(frame);
-  } else {
-    bus.QueueStream(Beats(frame));
-    dev.Start();
-  }
-  return dev.Wait(kTimeout);
 }
 
 TEST(RtlFewerLevels, ReportsItsLevelsAndTheDriverRefusesMore) {
@@ -139,23 +118,16 @@ TEST(RtlFewerLevels, TheDeviceRefusesMoreLevelsThanItHas) {
 // keypoint, descriptor and per-level candidate count == the golden model's, and the counts of
 // the levels the build does not have read 0.
 TEST(RtlFewerLevels, FramesUpToItsLevelsAreBitExact) {
-  struct Case {
-    std::string what;
-    cv::Mat frame;
-    Params params;
-    uint64_t seed;
-    bool from_memory;
-  };
   cv::Mat odd;
   cv::resize(Sample("box_in_scene.png"), odd, cv::Size(641, 479), 0, 0, cv::INTER_AREA);
-  const std::vector<Case> cases = {
+  const std::vector<FrameCase> cases = {
       {"aero1 320x240 levels 4 bins 64", Crop(Sample("aero1.jpg"), 320, 240), Make(4, 64), 1, true},
       {"graf1 97x131 levels 1 bins 32", Crop(Sample("graf1.png"), 97, 131), Make(1, 32, 300), 2,
        false},
       {"building 320x240 levels 3 bins 32", Crop(Sample("building.jpg"), 320, 240), Make(3, 32), 3,
        false},
       {"box_in_scene 641x479 levels 4 bins 64", odd, Make(4, 64, 1000), 4, true}};
-  for (const Case& c : cases) {
+  for (const FrameCase& c : cases) {
     SCOPED_TRACE(c.what);
     const golden::Result want = golden::Run(c.frame, c.params);
     ASSERT_GT(want.kept.size(), 0u) << "nothing to compare";
