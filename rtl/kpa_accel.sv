@@ -638,6 +638,7 @@ module kpa_accel #(
     logic [CoordWidth-1:0] w, h;
     logic                  lv, bv, b_last_col, b_last;
     logic [CoordWidth-1:0] bx, by;  // the blurred pixel's position
+    logic [CoordWidth-1:0] b_xl_q, b_yl_q;  // w - 4, h - 4: the last blurred column and row
 
     assign w = c_lw_q[k][CoordWidth-1:0];
     assign h = c_lh_q[k][CoordWidth-1:0];
@@ -664,14 +665,22 @@ module kpa_accel #(
     assign s_flush[k]          = s_flush_q[k] || (force_flush && !s_done_q[k] && lvl_on[k]);
 
     // Blurred level: the interior, from BLUR_ADDR + offset_k + 3 w_k + 3; the next row's
-    // first pixel is 7 bytes after a row's last.
+    // first pixel is 7 bytes after a row's last. kpa_blur gives only interior pixels (asserted
+    // below, a_blur_inside), so a pixel's validity takes no comparison with the size; the last
+    // column and row are registers taken from the size a cycle after it changes (the size is
+    // taken at the frame's start, its first blurred pixel comes tens of cycles later; asserted,
+    // a_blur_last), so that no subtraction lies between the configuration and the writer.
     assign bx         = b_x[k];
     assign by         = b_y[k];
-    assign b_last_col = (bx == w - 11'd4);
-    assign b_last     = b_last_col && (by == h - 11'd4);
+    assign b_last_col = (bx == b_xl_q);
+    assign b_last     = b_last_col && (by == b_yl_q);
     assign bv = b_valid[k] && !s_done_q[MaxLevels+k] &&
-                (state_q == StPass1 || state_q == StDrain) &&
-                (bx < w - 11'd3) && (by < h - 11'd3);
+                (state_q == StPass1 || state_q == StDrain);
+
+    always_ff @(posedge clk_i) begin
+      b_xl_q <= w - 11'd4;
+      b_yl_q <= h - 11'd4;
+    end
     assign s_valid[MaxLevels+k]          = bv;
     assign s_addr[64*(MaxLevels+k) +: 64] = ptr_q[MaxLevels+k];
     assign s_data[8*(MaxLevels+k) +: 8]   = b_pix[k];
@@ -738,8 +747,9 @@ module kpa_accel #(
     a_blur_raster: assert property (@(posedge clk_i) disable iff (!rst_ni)
         bv |-> bx == bx_q && by == by_q);
     a_blur_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
-        b_valid[k] && lvl_on[k] && state_q == StPass1 |->
-        bx >= 11'd3 && by >= 11'd3 && bx < w - 11'd3 && by < h - 11'd3);
+        bv |-> lvl_on[k] && bx >= 11'd3 && by >= 11'd3 && bx < w - 11'd3 && by < h - 11'd3);
+    a_blur_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        bv |-> b_xl_q == w - 11'd4 && b_yl_q == h - 11'd4);
     a_level_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
         det_lvl_valid[k] && state_q == StPass1 |-> !s_done_q[k]);
 `endif
