@@ -38,11 +38,11 @@ add_dependencies(rtl_driver_test kpaccel)
 gtest_discover_tests(rtl_driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 900)
 
 # The build of 4 levels (kpa_rtl_accel_l4) under the driver: its refusals, the registers of the
-# levels it does not have, bit-exact frames of up to 4 levels. kpa_driver_l4 and not
-# kpa_testutil (its kpa_io links kpa_driver, whose model is the same class).
+# levels it does not have, bit-exact frames of up to 4 levels. kpa_driver_l4, not kpa_driver:
+# the two models are one class.
 add_executable(rtl_levels_test rtl_levels_test.cc)
-target_link_libraries(rtl_levels_test PRIVATE kpa_driver_l4 kpa_hls kpa_golden GTest::gtest_main
-                      kpa_warnings ${OpenCV_LIBS})
+target_link_libraries(rtl_levels_test PRIVATE kpa_driver_l4 kpa_hls kpa_golden kpa_testutil
+                      GTest::gtest_main kpa_warnings)
 gtest_discover_tests(rtl_levels_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 600)
 
 # Cycles, traffic and frames per second (not a test; docs/driver.md, "rtl backend").

@@ -3,8 +3,7 @@
 // what it is (MAX_LEVELS), the driver and the device refuse more levels, the per-level
 // registers of the levels it does not have read 0 and ignore writes, and frames of up to its
 // 4 levels are bit-exact against the golden model (cv::ORB with that many levels), with random
-// back-pressure and memory latency. Linked without kpa_testutil, whose kpa_io brings the
-// 8-level model.
+// back-pressure and memory latency.
 #include <algorithm>
 #include <chrono>
 #include <string>
@@ -12,7 +11,6 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "generated/kpa_regmap.h"
@@ -21,6 +19,7 @@
 #include "sw/driver/device.h"
 #include "sw/driver/rtl_backend.h"
 #include "sw/driver/rtl_bus.h"
+#include "testbench/common/testutil.h"
 #include "testbench/driver/driver_check.h"
 #include "testbench/driver/rtl_run.h"
 
@@ -37,6 +36,7 @@ using testdriver::ExpectExact;
 using testdriver::FrameCase;
 using testdriver::Make;
 using testdriver::RunOne;
+using testutil::SampleGrey;
 
 constexpr int kBuildLevels = 4;  // rtl/accel.cmake: kpa_accel_model(kpa_rtl_accel_l4 4)
 constexpr std::chrono::milliseconds kTimeout{600000};
@@ -47,12 +47,6 @@ RtlBusOptions Timing(uint64_t seed) {
   o.stall_probability = 0.1;  // as rtl_driver_test's frame tests
   o.max_latency = 16;
   return o;
-}
-
-cv::Mat Sample(const std::string& name) {
-  const cv::Mat g = cv::imread(std::string(KPA_SAMPLE_DATA) + "/" + name, cv::IMREAD_GRAYSCALE);
-  EXPECT_FALSE(g.empty()) << "cannot read " << name << " from " << KPA_SAMPLE_DATA;
-  return g;
 }
 
 TEST(RtlFewerLevels, ReportsItsLevelsAndTheDriverRefusesMore) {
@@ -94,7 +88,7 @@ TEST(RtlFewerLevels, RegistersOfMissingLevelsReadZeroAndIgnoreWrites) {
 // LEVELS above the build written behind the driver's back: the device refuses the frame itself
 // (STATUS.BAD_REGS, done, no record), and the next frame is exact.
 TEST(RtlFewerLevels, TheDeviceRefusesMoreLevelsThanItHas) {
-  const cv::Mat f = Crop(Sample("graf1.png"), 97, 131);
+  const cv::Mat f = Crop(SampleGrey("graf1.png"), 97, 131);
   RtlBus bus(Timing(3));
   Device dev(bus);
   BufferOptions o;
@@ -119,12 +113,12 @@ TEST(RtlFewerLevels, TheDeviceRefusesMoreLevelsThanItHas) {
 // the levels the build does not have read 0.
 TEST(RtlFewerLevels, FramesUpToItsLevelsAreBitExact) {
   cv::Mat odd;
-  cv::resize(Sample("box_in_scene.png"), odd, cv::Size(641, 479), 0, 0, cv::INTER_AREA);
+  cv::resize(SampleGrey("box_in_scene.png"), odd, cv::Size(641, 479), 0, 0, cv::INTER_AREA);
   const std::vector<FrameCase> cases = {
-      {"aero1 320x240 levels 4 bins 64", Crop(Sample("aero1.jpg"), 320, 240), Make(4, 64), 1, true},
-      {"graf1 97x131 levels 1 bins 32", Crop(Sample("graf1.png"), 97, 131), Make(1, 32, 300), 2,
+      {"aero1 320x240 levels 4 bins 64", Crop(SampleGrey("aero1.jpg"), 320, 240), Make(4, 64), 1, true},
+      {"graf1 97x131 levels 1 bins 32", Crop(SampleGrey("graf1.png"), 97, 131), Make(1, 32, 300), 2,
        false},
-      {"building 320x240 levels 3 bins 32", Crop(Sample("building.jpg"), 320, 240), Make(3, 32), 3,
+      {"building 320x240 levels 3 bins 32", Crop(SampleGrey("building.jpg"), 320, 240), Make(3, 32), 3,
        false},
       {"box_in_scene 641x479 levels 4 bins 64", odd, Make(4, 64, 1000), 4, true}};
   for (const FrameCase& c : cases) {
