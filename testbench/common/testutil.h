@@ -8,7 +8,20 @@
 
 #include <opencv2/core.hpp>
 
+#include "golden/constants.h"
+
 namespace kpa::testutil {
+
+// Detection parameters of a test: levels and angle bins, then features wanted and the FAST
+// threshold, which most tests leave at Params' defaults.
+inline Params MakeParams(int levels, int bins, int features = 500, int threshold = 20) {
+  Params p;
+  p.levels = levels;
+  p.bins = bins;
+  p.features = features;
+  p.threshold = threshold;
+  return p;
+}
 
 struct SampleImage {
   std::string name;  // file name in KPA_SAMPLE_DATA, e.g. "graf1.png"

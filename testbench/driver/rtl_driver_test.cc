@@ -50,10 +50,9 @@ using testdriver::Beats;
 using testdriver::Crop;
 using testdriver::ExpectExact;
 using testdriver::FrameCase;
-using testdriver::Make;
+using testdriver::kTimeout;
 using testdriver::RunOne;
-
-constexpr milliseconds kTimeout{600000};  // the cycle limits below are what stop a hung model
+using testutil::MakeParams;
 
 // ---------------------------------------------------------------------------------------------
 // The memory model under a master written here.
@@ -326,7 +325,8 @@ TEST(RtlBackend, SampleImagesAreBitExact) {
   for (size_t i = 0; i < images.size(); ++i) {
     const cv::Mat g = testutil::SampleGrey(images[i]);
     const cv::Mat f = Crop(g, std::min(g.cols, 320), std::min(g.rows, 240));
-    cases.push_back({Name(images[i], f), f, Make(8, i % 3 == 2 ? 32 : 64), 1 + i % 3, i % 2 == 0});
+    cases.push_back(
+        {Name(images[i], f), f, MakeParams(8, i % 3 == 2 ? 32 : 64), 1 + i % 3, i % 2 == 0});
   }
   RunCases(cases);
 }
@@ -335,23 +335,23 @@ TEST(RtlBackend, SampleImagesAreBitExact) {
 TEST(RtlBackend, OddSizesLevelsAndBinsAreBitExact) {
   const cv::Mat small = Crop(testutil::SampleGrey("graf1.png"), 97, 131);
   const cv::Mat odd = Resized("box_in_scene.png", 641, 479);
-  RunCases({{"97x131 levels 1 bins 64", small, Make(1, 64, 300, 12), 1, false},
-            {"97x131 levels 8 bins 32", small, Make(8, 32, 300, 12), 2, true},
-            {"97x131 levels 8 bins 64", small, Make(8, 64, 300, 12), 3, false},
-            {"97x131 levels 1 bins 32", small, Make(1, 32, 300, 12), 1, true},
-            {"641x479 levels 8 bins 32", odd, Make(8, 32, 1000), 2, false}});
+  RunCases({{"97x131 levels 1 bins 64", small, MakeParams(1, 64, 300, 12), 1, false},
+            {"97x131 levels 8 bins 32", small, MakeParams(8, 32, 300, 12), 2, true},
+            {"97x131 levels 8 bins 64", small, MakeParams(8, 64, 300, 12), 3, false},
+            {"97x131 levels 1 bins 32", small, MakeParams(1, 32, 300, 12), 1, true},
+            {"641x479 levels 8 bins 32", odd, MakeParams(8, 32, 1000), 2, false}});
 }
 
 TEST(RtlBackend, FullHdIsBitExact) {
-  RunCases({{"aloeL.jpg resized to 1920x1080", Resized("aloeL.jpg", 1920, 1080), Make(8, 64, 2000),
-             3, false}});
+  RunCases({{"aloeL.jpg resized to 1920x1080", Resized("aloeL.jpg", 1920, 1080),
+             MakeParams(8, 64, 2000), 3, false}});
 }
 
 TEST(RtlBackend, BackToBackFramesWithoutReprogramming) {
   RtlBus rtl(Timing(2, kStall, 16));
   testdriver::RecordingBus bus(rtl);
   Device dev(bus);
-  const Params p = Make(8, 64, 300, 12);
+  const Params p = MakeParams(8, 64, 300, 12);
   dev.Configure(97, 131, p);
   rtl.SetFrameTimeoutCycles(driver::RtlFrameCycleLimit(97, 131, p.features));
   for (const char* name : {"graf1.png", "box_in_scene.png", "building.jpg"}) {
@@ -377,11 +377,11 @@ TEST(RtlBackend, ReprogrammingBetweenFrames) {
   };
   // Size, levels, bins and the input change every frame; fewer levels after more leave no
   // stale level.
-  const std::vector<Step> steps = {{&tall, Make(8, 64, 300, 12), true},
-                                   {&wide, Make(1, 32, 300, 12), false},
-                                   {&big, Make(3, 32, 300, 12), true},
-                                   {&wide, Make(8, 64, 300, 12), false},
-                                   {&tall, Make(1, 64, 300, 12), true}};
+  const std::vector<Step> steps = {{&tall, MakeParams(8, 64, 300, 12), true},
+                                   {&wide, MakeParams(1, 32, 300, 12), false},
+                                   {&big, MakeParams(3, 32, 300, 12), true},
+                                   {&wide, MakeParams(8, 64, 300, 12), false},
+                                   {&tall, MakeParams(1, 64, 300, 12), true}};
   for (const Step& s : steps) {
     const FrameStatus st = RunOne(bus, dev, *s.frame, s.p, s.from_memory);
     ExpectExact(dev.ReadResults(st), golden::Run(*s.frame, s.p), "reprogrammed");
@@ -395,7 +395,7 @@ TEST(RtlBackend, ReprogrammingBetweenFrames) {
 // than the same frames one at a time by more than 1.8 frames' worth of pixel clocks: the
 // second and third frames' detection ran during the first and second's description.
 TEST(RtlBackend, PipelinedFramesOverlapAndAreBitExact) {
-  const Params p = Make(8, 64, 400, 12);
+  const Params p = MakeParams(8, 64, 400, 12);
   std::vector<cv::Mat> frames;
   for (const char* name : {"graf1.png", "box_in_scene.png", "building.jpg"})
     frames.push_back(Crop(testutil::SampleGrey(name), 160, 120));
@@ -445,7 +445,7 @@ TEST(RtlBackend, PipelinedFramesOverlapAndAreBitExact) {
 // while the first frame is in flight, the configuration unchanged). Both are exact, and in
 // both the second frame ends at least its pixel clocks after the first.
 TEST(RtlBackend, FramesThatMustWaitAreNotOverlappedAndAreBitExact) {
-  const Params p = Make(8, 64, 400, 12);
+  const Params p = MakeParams(8, 64, 400, 12);
   const cv::Mat a = Crop(testutil::SampleGrey("graf1.png"), 160, 120);
   const cv::Mat b = Crop(testutil::SampleGrey("box_in_scene.png"), 160, 120);
   const uint64_t pixels = a.total();
@@ -502,7 +502,7 @@ TEST(RtlBackend, OutputOverflowIsCountedAndNothingIsWrittenPastTheBuffer) {
   RtlBus bus(Timing(1, kStall, 16));
   Device dev(bus);
   const cv::Mat frame = Crop(testutil::SampleGrey("graf1.png"), 160, 120);
-  const Params p = Make(8, 64, 300, 12);
+  const Params p = MakeParams(8, 64, 300, 12);
   const golden::Result want = golden::Run(frame, p);
   ASSERT_GT(want.kept.size(), 4u);
   BufferOptions o;
@@ -535,15 +535,16 @@ TEST(RtlBackend, OversizeFrameIsRefused) {
   EXPECT_EQ(dev.Info().max_height, kMaxHeight);
   EXPECT_EQ(dev.Info().max_levels, kMaxLevels);
   try {
-    dev.Configure(kMaxWidth + 1, 100, Make(8, 64));
+    dev.Configure(kMaxWidth + 1, 100, MakeParams(8, 64));
     ADD_FAILURE() << "no error for an oversize frame";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("synthesized maximum"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(dev.Configure(97, 131, Make(9, 64)), std::invalid_argument);
+  EXPECT_THROW(dev.Configure(97, 131, MakeParams(9, 64)), std::invalid_argument);
   auto backend = driver::MakeBackend("rtl");
-  EXPECT_THROW(backend->Detect(cv::Mat(100, kMaxWidth + 1, CV_8U, cv::Scalar(0)), Make(8, 64)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      backend->Detect(cv::Mat(100, kMaxWidth + 1, CV_8U, cv::Scalar(0)), MakeParams(8, 64)),
+      std::invalid_argument);
 }
 
 TEST(RtlBackend, TimeoutWhenNoFrameArrives) {
@@ -551,7 +552,7 @@ TEST(RtlBackend, TimeoutWhenNoFrameArrives) {
   Device dev(bus);
   BufferOptions o;
   o.frame_from_memory = false;
-  dev.Configure(97, 131, Make(8, 64), o);
+  dev.Configure(97, 131, MakeParams(8, 64), o);
   dev.Start();  // the video input never delivers a beat
   try {
     dev.Wait(milliseconds(300));
@@ -565,7 +566,7 @@ TEST(RtlBackend, TimeoutWhenNoFrameArrives) {
   limited.frame_timeout_cycles = 20000;
   RtlBus bus2(limited);
   Device dev2(bus2);
-  dev2.Configure(97, 131, Make(8, 64), o);
+  dev2.Configure(97, 131, MakeParams(8, 64), o);
   dev2.Start();
   try {
     dev2.Wait(kTimeout);
@@ -584,7 +585,7 @@ TEST(RtlBackend, MalformedStreamIsFlaggedAndTheNextFramesAreExact) {
   RtlBus bus(Timing(3, kStall, 16));
   Device dev(bus);
   const cv::Mat frame = Crop(testutil::SampleGrey("box_in_scene.png"), 97, 131);
-  const Params p = Make(8, 64, 300, 12);
+  const Params p = MakeParams(8, 64, 300, 12);
   const golden::Result want = golden::Run(frame, p);
   BufferOptions o;
   o.frame_from_memory = false;
@@ -627,7 +628,7 @@ TEST(RtlBackend, IsRegisteredForDetectAndTakesNoDevice) {
   auto rtl = driver::MakeBackend("rtl");
   EXPECT_EQ(rtl->Name(), "rtl");
   const cv::Mat frame = Crop(testutil::SampleGrey("building.jpg"), 97, 131);
-  const Params p = Make(8, 32, 300, 12);
+  const Params p = MakeParams(8, 32, 300, 12);
   ExpectExact(rtl->Detect(frame, p), golden::Run(frame, p), "through the registry");
 }
 

@@ -34,12 +34,12 @@ using driver::RtlBusOptions;
 using testdriver::Crop;
 using testdriver::ExpectExact;
 using testdriver::FrameCase;
-using testdriver::Make;
+using testdriver::kTimeout;
 using testdriver::RunOne;
+using testutil::MakeParams;
 using testutil::SampleGrey;
 
 constexpr int kBuildLevels = 4;  // rtl/accel.cmake: kpa_accel_model(kpa_rtl_accel_l4 4)
-constexpr std::chrono::milliseconds kTimeout{600000};
 
 RtlBusOptions Timing(uint64_t seed) {
   RtlBusOptions o;
@@ -55,13 +55,13 @@ TEST(RtlFewerLevels, ReportsItsLevelsAndTheDriverRefusesMore) {
   EXPECT_EQ(dev.Info().max_levels, kBuildLevels);
   EXPECT_EQ(bus.Read32(regmap::kMaxLevels), uint32_t(kBuildLevels));
   try {
-    dev.Configure(97, 131, Make(kBuildLevels + 1, 64));
+    dev.Configure(97, 131, MakeParams(kBuildLevels + 1, 64));
     ADD_FAILURE() << "no error for more levels than the device has";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("levels must be 1..4 on this device"), std::string::npos)
         << e.what();
   }
-  EXPECT_NO_THROW(dev.Configure(97, 131, Make(kBuildLevels, 64)));
+  EXPECT_NO_THROW(dev.Configure(97, 131, MakeParams(kBuildLevels, 64)));
 }
 
 // The map keeps its 8 elements a per-level array: those of levels 4 to 7 answer OKAY, read 0
@@ -93,7 +93,7 @@ TEST(RtlFewerLevels, TheDeviceRefusesMoreLevelsThanItHas) {
   Device dev(bus);
   BufferOptions o;
   o.frame_from_memory = true;
-  dev.Configure(f.cols, f.rows, Make(kBuildLevels, 64, 300), o);
+  dev.Configure(f.cols, f.rows, MakeParams(kBuildLevels, 64, 300), o);
   bus.Write32(regmap::kLevels, kBuildLevels + 1);
   bus.SetFrameTimeoutCycles(driver::RtlFrameCycleLimit(f.cols, f.rows, 300));
   dev.Submit(f);
@@ -102,7 +102,7 @@ TEST(RtlFewerLevels, TheDeviceRefusesMoreLevelsThanItHas) {
   EXPECT_EQ(st.out_count, 0u);
   EXPECT_EQ(bus.FrameStats().bytes_written, 0u) << "a refused frame writes nothing";
 
-  const Params p = Make(kBuildLevels, 64, 300);
+  const Params p = MakeParams(kBuildLevels, 64, 300);
   const FrameStatus again = RunOne(bus, dev, f, p, true);
   EXPECT_EQ(again.flags, 0u) << again.Describe();
   ExpectExact(dev.ReadResults(again), golden::Run(f, p), "the next frame");
@@ -115,12 +115,13 @@ TEST(RtlFewerLevels, FramesUpToItsLevelsAreBitExact) {
   cv::Mat odd;
   cv::resize(SampleGrey("box_in_scene.png"), odd, cv::Size(641, 479), 0, 0, cv::INTER_AREA);
   const std::vector<FrameCase> cases = {
-      {"aero1 320x240 levels 4 bins 64", Crop(SampleGrey("aero1.jpg"), 320, 240), Make(4, 64), 1, true},
-      {"graf1 97x131 levels 1 bins 32", Crop(SampleGrey("graf1.png"), 97, 131), Make(1, 32, 300), 2,
-       false},
-      {"building 320x240 levels 3 bins 32", Crop(SampleGrey("building.jpg"), 320, 240), Make(3, 32), 3,
-       false},
-      {"box_in_scene 641x479 levels 4 bins 64", odd, Make(4, 64, 1000), 4, true}};
+      {"aero1 320x240 levels 4 bins 64", Crop(SampleGrey("aero1.jpg"), 320, 240), MakeParams(4, 64),
+       1, true},
+      {"graf1 97x131 levels 1 bins 32", Crop(SampleGrey("graf1.png"), 97, 131),
+       MakeParams(1, 32, 300), 2, false},
+      {"building 320x240 levels 3 bins 32", Crop(SampleGrey("building.jpg"), 320, 240),
+       MakeParams(3, 32), 3, false},
+      {"box_in_scene 641x479 levels 4 bins 64", odd, MakeParams(4, 64, 1000), 4, true}};
   for (const FrameCase& c : cases) {
     SCOPED_TRACE(c.what);
     const golden::Result want = golden::Run(c.frame, c.params);

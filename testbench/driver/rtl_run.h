@@ -1,5 +1,5 @@
-// Helpers of the tests of the rtl backend (rtl_driver_test.cc, rtl_levels_test.cc): parameters
-// and one frame through the register-level driver on a Verilator model's bus.
+// Helpers of the tests of the rtl backend (rtl_driver_test.cc, rtl_levels_test.cc): a frame
+// case, its wait, and one frame through the register-level driver on a Verilator model's bus.
 #pragma once
 
 #include <chrono>
@@ -16,14 +16,9 @@
 
 namespace kpa::testdriver {
 
-inline Params Make(int levels, int bins, int features = 500, int threshold = 20) {
-  Params p;
-  p.levels = levels;
-  p.bins = bins;
-  p.threshold = threshold;
-  p.features = features;
-  return p;
-}
+// The wait of the tests' frames. The bus's cycle limit (RtlFrameCycleLimit) is what stops a hung
+// model; this only stops a model far slower than any seen.
+constexpr std::chrono::milliseconds kTimeout{600000};
 
 // A frame of a bit-exact test: its name, the frame, the parameters, the bus's traffic seed,
 // and whether it comes from memory or through the video input.
@@ -36,13 +31,9 @@ struct FrameCase {
 };
 
 // One frame on `dev` over `bus`: from memory, or through the video input with the bus's
-// random tvalid gaps. The bus's cycle limit is the frame's (RtlFrameCycleLimit); `timeout`
-// only stops a model far slower than any seen.
+// random tvalid gaps. The bus's cycle limit is the frame's (RtlFrameCycleLimit).
 inline driver::FrameStatus RunOne(driver::RtlBus& bus, driver::Device& dev, const cv::Mat& frame,
-                                  const Params& p, bool from_memory,
-                                  driver::BufferOptions o = {},
-                                  std::chrono::milliseconds timeout =
-                                      std::chrono::milliseconds(600000)) {
+                                  const Params& p, bool from_memory, driver::BufferOptions o = {}) {
   o.frame_from_memory = from_memory;
   dev.Configure(frame.cols, frame.rows, p, o);
   bus.SetFrameTimeoutCycles(driver::RtlFrameCycleLimit(frame.cols, frame.rows, p.features));
@@ -52,7 +43,7 @@ inline driver::FrameStatus RunOne(driver::RtlBus& bus, driver::Device& dev, cons
     bus.QueueStream(Beats(frame));
     dev.Start();
   }
-  return dev.Wait(timeout);
+  return dev.Wait(kTimeout);
 }
 
 }  // namespace kpa::testdriver

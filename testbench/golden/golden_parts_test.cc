@@ -20,6 +20,7 @@
 namespace kpa::golden {
 namespace {
 
+using testutil::MakeParams;
 using Entry = std::tuple<int, int, int, int>;  // (level, x, y, score)
 
 std::set<Entry> AsSet(const std::vector<Keypoint>& kps) {
@@ -51,15 +52,6 @@ std::vector<std::pair<std::string, cv::Mat>> Frames() {
           {"noise 320x240", testutil::RandomNoise(320, 240, 13)}};
 }
 
-Params MakeParams(int features, int levels, int threshold, int bins) {
-  Params p;
-  p.features = features;
-  p.levels = levels;
-  p.threshold = threshold;
-  p.bins = bins;
-  return p;
-}
-
 TEST(GoldenParts, LevelSizesDifferFromTheDoubleFormulaOnlyAtHalves) {
   // The brief writes the size of level k as cvRound(W / 1.2^k). ORB computes it in float
   // (LevelExtent, checked against ORB's keypoints in golden_orb_test); the two may differ only
@@ -82,7 +74,7 @@ TEST(GoldenParts, LevelSizesDifferFromTheDoubleFormulaOnlyAtHalves) {
 TEST(GoldenParts, LevelImagesAreTheResizeChain) {
   for (const auto& [name, frame] : Frames()) {
     SCOPED_TRACE(name);
-    const Result r = golden::Run(frame, MakeParams(500, 8, 20, 64));
+    const Result r = golden::Run(frame, MakeParams(8, 64));
     ASSERT_EQ(r.levels.size(), 8u);
     EXPECT_EQ(cv::norm(r.levels[0], frame, cv::NORM_INF), 0.0);
     for (int k = 1; k < 8; ++k) {
@@ -100,7 +92,7 @@ TEST(GoldenParts, CandidatesAreFastThenBorderDrop) {
   for (const auto& [name, frame] : Frames()) {
     for (int threshold : {10, 20, 45}) {
       SCOPED_TRACE(name + " t=" + std::to_string(threshold));
-      const Result r = golden::Run(frame, MakeParams(500, 8, threshold, 64));
+      const Result r = golden::Run(frame, MakeParams(8, 64, 500, threshold));
       for (int k = 0; k < 8; ++k) {
         const cv::Mat& level = r.levels[k];
         std::vector<cv::KeyPoint> fast;
@@ -156,7 +148,7 @@ TEST(GoldenParts, SelectionKeepsTiesAtTheCutOff) {
 TEST(GoldenParts, KeptIsRetainBestPerLevel) {
   for (const auto& [name, frame] : Frames()) {
     for (const Params& p :
-         {MakeParams(500, 8, 20, 64), MakeParams(3000, 4, 8, 32), MakeParams(40, 2, 30, 64)}) {
+         {MakeParams(8, 64), MakeParams(4, 32, 3000, 8), MakeParams(2, 64, 40, 30)}) {
       SCOPED_TRACE(name + " N=" + std::to_string(p.features));
       const Result r = golden::Run(frame, p);
       ASSERT_EQ(int(r.features_per_level.size()), p.levels);
@@ -209,7 +201,7 @@ TEST(GoldenParts, MomentsEqualTheDirectIntegerSum) {
   int64_t checked = 0;
   for (const auto& [name, frame] : Frames()) {
     SCOPED_TRACE(name);
-    const Result r = golden::Run(frame, MakeParams(1000, 8, 15, 64));
+    const Result r = golden::Run(frame, MakeParams(8, 64, 1000, 15));
     for (const Keypoint& k : r.kept) {
       int64_t m10, m01;
       DirectMoments(r.levels[k.level], k.x, k.y, &m10, &m01);
@@ -311,7 +303,7 @@ TEST(GoldenParts, DescriptorsAreThePatternTestsAtTheBinAngle) {
   for (const auto& [name, frame] : Frames()) {
     for (int bins : {64, 32}) {
       SCOPED_TRACE(name + " B=" + std::to_string(bins));
-      const Result r = golden::Run(frame, MakeParams(800, 8, 15, bins));
+      const Result r = golden::Run(frame, MakeParams(8, bins, 800, 15));
       ASSERT_EQ(r.descriptors.rows, int(r.kept.size()));
       ASSERT_EQ(r.descriptors.cols, kDescriptorBytes);
       ASSERT_EQ(r.descriptors.type(), CV_8U);
@@ -344,7 +336,7 @@ TEST(GoldenParts, BlurOfASubmatrixIsNotTheWholeImageBlur) {
     pixels += frame.total();
     differ += cv::countNonZero(whole != sub);
     worst = std::max(worst, cv::norm(whole, sub, cv::NORM_INF));
-    const Result r = golden::Run(frame, MakeParams(800, 1, 15, 64));
+    const Result r = golden::Run(frame, MakeParams(1, 64, 800, 15));
     for (size_t i = 0; i < r.kept.size(); ++i) {
       const double bits = cv::norm(r.descriptors.row(int(i)), BriefFromTable(whole, r.kept[i], 64),
                                    cv::NORM_HAMMING);
@@ -394,8 +386,8 @@ TEST(GoldenParts, BadInputThrowsWithAMessage) {
   EXPECT_THROW(golden::Run(cv::Mat(64, 1921, CV_8U, cv::Scalar(0)), Params{}),
                std::invalid_argument);
   for (const Params& bad :
-       {MakeParams(0, 8, 20, 64), MakeParams(500, 9, 20, 64), MakeParams(500, 0, 20, 64),
-        MakeParams(500, 8, 0, 64), MakeParams(500, 8, 256, 64), MakeParams(500, 8, 20, 16)}) {
+       {MakeParams(8, 64, 0), MakeParams(9, 64), MakeParams(0, 64), MakeParams(8, 64, 500, 0),
+        MakeParams(8, 64, 500, 256), MakeParams(8, 16)}) {
     try {
       golden::Run(ok, bad);
       ADD_FAILURE() << "accepted " << bad.Check();

@@ -23,14 +23,7 @@
 namespace kpa::hls {
 namespace {
 
-Params MakeParams(int threshold, int levels, int features, int bins) {
-  Params p;
-  p.threshold = threshold;
-  p.levels = levels;
-  p.features = features;
-  p.bins = bins;
-  return p;
-}
+using testutil::MakeParams;
 
 std::string Describe(const std::string& image, const Params& p) {
   std::ostringstream s;
@@ -126,7 +119,7 @@ cv::Mat Checkerboard(int w, int h, int square) {
 TEST(KernelVsGolden, EverySampleImageAtDefaults) {
   const std::vector<testutil::SampleImage> images = testutil::SampleImages(100, 100);
   ASSERT_GE(images.size(), 20u);
-  const Params p = MakeParams(20, 8, 500, 64);
+  const Params p = MakeParams(8, 64);
   size_t keypoints = 0;
   for (const testutil::SampleImage& s : images)
     keypoints += ExpectSame(s.name, testutil::FitToAccelerator(s.grey), p);
@@ -140,47 +133,47 @@ TEST(KernelVsGolden, ParameterMatrixOnA641x479Scene) {
     for (int levels : {1, 4, 8})
       for (int features : {100, 500, 2000})
         for (int bins : {64, 32})
-          ExpectSame("scene 641x479", scene, MakeParams(t, levels, features, bins));
+          ExpectSame("scene 641x479", scene, MakeParams(levels, bins, features, t));
 }
 
 TEST(KernelVsGolden, OddAndSmallSizes) {
   const cv::Mat scene = testutil::RandomScene(97, 131, 102);
   for (int t : {5, 20, 60})
     for (int levels : {1, 4, 8})
-      for (int bins : {64, 32}) ExpectSame("scene 97x131", scene, MakeParams(t, levels, 500, bins));
-  ExpectSame("scene 32x32", testutil::RandomScene(32, 32, 103), MakeParams(5, 8, 500, 64));
-  ExpectSame("noise 641x479", testutil::RandomNoise(641, 479, 104), MakeParams(20, 8, 2000, 64));
+      for (int bins : {64, 32}) ExpectSame("scene 97x131", scene, MakeParams(levels, bins, 500, t));
+  ExpectSame("scene 32x32", testutil::RandomScene(32, 32, 103), MakeParams(8, 64, 500, 5));
+  ExpectSame("noise 641x479", testutil::RandomNoise(641, 479, 104), MakeParams(8, 64, 2000));
   for (int t : {5, 60})
-    ExpectSame("noise 320x240", testutil::RandomNoise(320, 240, 105), MakeParams(t, 4, 500, 32));
+    ExpectSame("noise 320x240", testutil::RandomNoise(320, 240, 105), MakeParams(4, 32, 500, t));
 }
 
 TEST(KernelVsGolden, FullHd) {
   const cv::Mat scene = testutil::RandomScene(1920, 1080, 106);
-  ExpectSame("scene 1920x1080", scene, MakeParams(20, 8, 2000, 64));
-  ExpectSame("scene 1920x1080", scene, MakeParams(5, 4, 500, 32));
+  ExpectSame("scene 1920x1080", scene, MakeParams(8, 64, 2000));
+  ExpectSame("scene 1920x1080", scene, MakeParams(4, 32, 500, 5));
   ExpectSame("noise 1920x1080", testutil::RandomNoise(1920, 1080, 107),
-             MakeParams(60, 8, 2000, 64));
+             MakeParams(8, 64, 2000, 60));
 }
 
 TEST(KernelVsGolden, UniformAndCheckerboardFrames) {
   for (int value : {0, 255}) {
     const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(value));
     const std::string name = value ? "all-white 640x480" : "all-black 640x480";
-    EXPECT_EQ(ExpectSame(name, flat, MakeParams(5, 8, 500, 64)), 0u) << name;
-    const test::RunOutput k = test::RunKernel(flat, MakeParams(5, 8, 500, 64));
+    EXPECT_EQ(ExpectSame(name, flat, MakeParams(8, 64, 500, 5)), 0u) << name;
+    const test::RunOutput k = test::RunKernel(flat, MakeParams(8, 64, 500, 5));
     EXPECT_EQ(k.status.out_count, 0u) << name;
   }
   // Many equal scores: the tie-inclusive cut-off keeps more than n_k.
   const cv::Mat board = Checkerboard(640, 480, 24);
   for (int bins : {64, 32})
     for (int features : {100, 2000})
-      ExpectSame("checkerboard 640x480", board, MakeParams(20, 8, features, bins));
+      ExpectSame("checkerboard 640x480", board, MakeParams(8, bins, features));
 }
 
 // A frame with more kept keypoints than the output buffer holds.
 TEST(KernelOverflow, OutputBufferWritesWhatFitsAndCountsTheRest) {
   const cv::Mat img = testutil::SampleGrey("graf1.png");
-  const Params p = MakeParams(20, 8, 1000, 64);
+  const Params p = MakeParams(8, 64, 1000);
   const golden::Result g = golden::Run(img, p);
   ASSERT_GT(g.kept.size(), 100u);
   for (int64_t capacity : {int64_t(0), int64_t(1), int64_t(g.kept.size() / 3),
@@ -202,7 +195,7 @@ TEST(KernelOverflow, OutputBufferWritesWhatFitsAndCountsTheRest) {
 
 TEST(KernelOverflow, CandidateMemoryFlagsCountsAndKeepsRecordsExact) {
   const cv::Mat img = testutil::SampleGrey("graf1.png");
-  const Params p = MakeParams(20, 4, 1000, 64);
+  const Params p = MakeParams(4, 64, 1000);
   const golden::Result g = golden::Run(img, p);
   test::RunOptions o;
   o.cand_capacity = 50;
@@ -229,7 +222,7 @@ TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
   const cv::Mat img = testutil::RandomScene(160, 120, 108);
   test::RunOptions o;
   o.drop_tlast = true;
-  const test::RunOutput k = test::RunKernel(img, MakeParams(20, 4, 500, 64), o);
+  const test::RunOutput k = test::RunKernel(img, MakeParams(4, 64), o);
   EXPECT_NE(k.status.flags & kFlagBadStream, 0u);
   EXPECT_EQ(k.status.stream_errors, 1u);
   ExpectHeader(k, "malformed stream");
@@ -240,7 +233,7 @@ TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
 TEST(KernelErrors, PyramidLevelsFitTheLevelUnits) {
   for (int k = 1; k < kMaxLevels; ++k) {
     EXPECT_LE(kpa::LevelExtent(kMaxWidth, k), LevelMaxWidth(k)) << "level " << k;
-    Regs r = MakeRegs(kMaxWidth, kMaxHeight, MakeParams(20, kMaxLevels, 500, 64));
+    Regs r = MakeRegs(kMaxWidth, kMaxHeight, MakeParams(kMaxLevels, 64));
     EXPECT_TRUE(RegsValid(r));
     ASSERT_LT(LevelMaxWidth(k), r.level_width[k - 1]) << "level " << k;
     r.level_width[k] = uint16_t(LevelMaxWidth(k));
@@ -251,7 +244,7 @@ TEST(KernelErrors, PyramidLevelsFitTheLevelUnits) {
 }
 
 TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
-  const Regs good = MakeRegs(64, 48, MakeParams(20, 2, 100, 64));
+  const Regs good = MakeRegs(64, 48, MakeParams(2, 64, 100));
   std::vector<Regs> bad(7, good);
   bad[0].levels = 0;
   bad[1].levels = 9;
@@ -259,7 +252,7 @@ TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
   bad[3].threshold = 0;
   bad[4].level_width[1] = 64;  // not smaller than level 0
   bad[5].width = 1921;
-  bad[6] = MakeRegs(kMaxWidth, 48, MakeParams(20, 2, 100, 64));
+  bad[6] = MakeRegs(kMaxWidth, 48, MakeParams(2, 64, 100));
   bad[6].level_width[1] = uint16_t(LevelMaxWidth(1) + 1);  // smaller than level 0, too wide
   for (size_t i = 0; i < bad.size(); ++i) {
     FrameStream in("frame");
