@@ -23,21 +23,39 @@ set(KPA_RTL_SOURCES
 # through the run-time capacity port. The synthesized depth is a separate choice (docs/rtl.md).
 set(KPA_RTL_CAND_DEPTH 65536 CACHE INTERNAL "CandDepth of the Verilator model")
 
-# The model: a static library of Verilator's C++ (no project warnings on generated code).
-add_library(kpa_rtl_detect STATIC)
-verilate(kpa_rtl_detect
+# kpa_verilated_model(<target> TOP <module> PREFIX <class> [TRACE] SOURCES <files>...
+#                      [ARGS <verilator arguments>...]): a static library <target> of
+# Verilator's C++ model of <module> (class <class>), verilated with --assert -Wall and ARGS,
+# compiled with -O2 (OPT_FAST), with VCD tracing if TRACE. Its include folders are system ones
+# for the targets that link it, so that Verilator's headers are not held to the project's
+# warning flags. Every model of rtl/ and testbench/rtl/ is made by it.
+function(kpa_verilated_model target)
+  cmake_parse_arguments(PARSE_ARGV 1 _m "TRACE" "TOP;PREFIX" "SOURCES;ARGS")
+  if(NOT _m_TOP OR NOT _m_PREFIX OR NOT _m_SOURCES OR _m_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "kpa_verilated_model(${target}): TOP, PREFIX and SOURCES are needed; "
+                        "not understood: ${_m_UNPARSED_ARGUMENTS}")
+  endif()
+  set(_trace)
+  if(_m_TRACE)
+    set(_trace TRACE)
+  endif()
+  add_library(${target} STATIC)
+  verilate(${target}
+    SOURCES ${_m_SOURCES}
+    TOP_MODULE ${_m_TOP}
+    PREFIX ${_m_PREFIX}
+    ${_trace}
+    VERILATOR_ARGS --assert -Wall ${_m_ARGS}
+    OPT_FAST -O2)
+  get_target_property(_inc ${target} INCLUDE_DIRECTORIES)
+  set_target_properties(${target} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+endfunction()
+
+# The model of the front end.
+kpa_verilated_model(kpa_rtl_detect TOP kpa_detect PREFIX Vkpa_detect TRACE
   SOURCES ${KPA_RTL_SOURCES}
-  TOP_MODULE kpa_detect
-  PREFIX Vkpa_detect
-  TRACE
-  VERILATOR_ARGS --assert -Wall -GCandDepth=${KPA_RTL_CAND_DEPTH} --x-assign unique
-                 --x-initial unique
-  OPT_FAST -O2)
+  ARGS -GCandDepth=${KPA_RTL_CAND_DEPTH} --x-assign unique --x-initial unique)
 target_compile_definitions(kpa_rtl_detect PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
-# Verilator's headers are not held to the project's warning flags.
-get_target_property(_kpa_rtl_inc kpa_rtl_detect INCLUDE_DIRECTORIES)
-set_target_properties(kpa_rtl_detect PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
-                      "${_kpa_rtl_inc}")
 
 # Lint: every module as its own top, then the whole front end, under -Wall.
 # kpa_synth_top.sv (the top that scripts/fpga-report synthesizes) is linted, not simulated.

@@ -49,21 +49,12 @@ set(KPA_RTL_ACCEL_SOURCES
 # pattern files by absolute path. Its class is Vkpa_accel whatever the levels, so that the rtl
 # backend (sw/driver) compiles against either: link one of them into a binary, not both.
 function(kpa_accel_model target levels)
-  add_library(${target} STATIC)
-  verilate(${target}
+  kpa_verilated_model(${target} TOP kpa_accel PREFIX Vkpa_accel TRACE
     SOURCES ${KPA_RTL_ACCEL_SOURCES}
-    TOP_MODULE kpa_accel
-    PREFIX Vkpa_accel
-    TRACE
-    VERILATOR_ARGS --assert -Wall -GMaxWidth=1920 -GMaxHeight=1080 -GMaxLevels=${levels}
-                   -GCandDepth=${KPA_RTL_CAND_DEPTH}
-                   -GPatternFile64=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern64.memh\"
-                   -GPatternFile32=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern32.memh\"
-    OPT_FAST -O2)
+    ARGS -GMaxWidth=1920 -GMaxHeight=1080 -GMaxLevels=${levels} -GCandDepth=${KPA_RTL_CAND_DEPTH}
+         -GPatternFile64=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern64.memh\"
+         -GPatternFile32=\"${KPA_RTL_GENERATED_DIR}/kpa_pattern32.memh\")
   target_compile_definitions(${target} PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
-  # Verilator's headers are not held to the project's warning flags.
-  get_target_property(_inc ${target} INCLUDE_DIRECTORIES)
-  set_target_properties(${target} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
 endfunction()
 # The design's configuration, 8 levels: the rtl backend's model.
 kpa_accel_model(kpa_rtl_accel 8)

@@ -7,19 +7,10 @@ set(KPA_RTL_BLUR_SOURCES
   ${PROJECT_SOURCE_DIR}/rtl/kpa_blur.sv)
 set(KPA_RTL_BLUR_MAX_WIDTH 700)
 
-add_library(kpa_rtl_blur STATIC)
-verilate(kpa_rtl_blur
+kpa_verilated_model(kpa_rtl_blur TOP kpa_blur PREFIX Vkpa_blur TRACE
   SOURCES ${KPA_RTL_BLUR_SOURCES}
-  TOP_MODULE kpa_blur
-  PREFIX Vkpa_blur
-  TRACE
-  VERILATOR_ARGS --assert -Wall -GMaxWidth=${KPA_RTL_BLUR_MAX_WIDTH} --x-assign unique
-                 --x-initial unique
-  OPT_FAST -O2)
+  ARGS -GMaxWidth=${KPA_RTL_BLUR_MAX_WIDTH} --x-assign unique --x-initial unique)
 target_compile_definitions(kpa_rtl_blur PUBLIC KPA_RTL_BLUR_MAX_WIDTH=${KPA_RTL_BLUR_MAX_WIDTH})
-get_target_property(_kpa_rtl_blur_inc kpa_rtl_blur INCLUDE_DIRECTORIES)
-set_target_properties(kpa_rtl_blur PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
-                      "${_kpa_rtl_blur_inc}")
 
 add_executable(rtl_blur_test rtl_blur_test.cc)
 target_link_libraries(rtl_blur_test PRIVATE kpa_rtl_blur kpa_hls kpa_golden kpa_testutil

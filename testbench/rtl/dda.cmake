@@ -1,16 +1,9 @@
 # The tap DDA rtl/kpa_resize_dda.sv on its own: a Verilator model co-simulated against the tap
 # rule of hls/kpa_pyramid.h (hls::ResizeTapOf) on sizes beyond ORB's level chains (docs/rtl.md,
 # "rtl_dda_test"). Its lint is part of rtl_lint (kpa_detect instantiates it).
-add_library(kpa_rtl_dda STATIC)
-verilate(kpa_rtl_dda
+kpa_verilated_model(kpa_rtl_dda TOP kpa_resize_dda PREFIX Vkpa_resize_dda
   SOURCES ${PROJECT_SOURCE_DIR}/rtl/kpa_waivers.vlt ${PROJECT_SOURCE_DIR}/rtl/kpa_resize_dda.sv
-  TOP_MODULE kpa_resize_dda
-  PREFIX Vkpa_resize_dda
-  VERILATOR_ARGS --assert -Wall --x-assign unique --x-initial unique
-  OPT_FAST -O2)
-get_target_property(_kpa_rtl_dda_inc kpa_rtl_dda INCLUDE_DIRECTORIES)
-set_target_properties(kpa_rtl_dda PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
-                      "${_kpa_rtl_dda_inc}")
+  ARGS --x-assign unique --x-initial unique)
 
 add_executable(rtl_dda_test rtl_dda_test.cc)
 target_link_libraries(rtl_dda_test PRIVATE kpa_rtl_dda kpa_hls kpa_root GTest::gtest

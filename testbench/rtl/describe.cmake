@@ -19,19 +19,11 @@ set(KPA_RTL_DESCRIBE_SOURCES
 # The pattern tables next to the package (rtl/CMakeLists.txt writes them at configure time).
 get_filename_component(_kpa_rtl_gen_dir ${KPA_RTL_TABLES_PKG} DIRECTORY)
 
-add_library(kpa_rtl_describe STATIC)
-verilate(kpa_rtl_describe
+kpa_verilated_model(kpa_rtl_describe TOP kpa_describe_tb PREFIX Vkpa_describe TRACE
   SOURCES ${KPA_RTL_DESCRIBE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_tb.sv
-  TOP_MODULE kpa_describe_tb
-  PREFIX Vkpa_describe
-  TRACE
-  VERILATOR_ARGS --assert -Wall --x-assign unique --x-initial unique
-                 -GPatternFile64=\"${_kpa_rtl_gen_dir}/kpa_pattern64.memh\"
-                 -GPatternFile32=\"${_kpa_rtl_gen_dir}/kpa_pattern32.memh\"
-  OPT_FAST -O2)
-get_target_property(_kpa_rtl_describe_inc kpa_rtl_describe INCLUDE_DIRECTORIES)
-set_target_properties(kpa_rtl_describe PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
-                      "${_kpa_rtl_describe_inc}")
+  ARGS --x-assign unique --x-initial unique
+       -GPatternFile64=\"${_kpa_rtl_gen_dir}/kpa_pattern64.memh\"
+       -GPatternFile32=\"${_kpa_rtl_gen_dir}/kpa_pattern32.memh\")
 
 add_executable(rtl_describe_test rtl_describe_test.cc)
 target_link_libraries(rtl_describe_test PRIVATE kpa_rtl_describe kpa_hls kpa_golden kpa_testutil

@@ -16,15 +16,9 @@ function(kpa_ecp5_cosim block model)
             ${PROJECT_SOURCE_DIR}/rtl/kpa_${block}.sv)
   set(KPA_RTL_${_up}_ECP5_SOURCES ${_srcs} PARENT_SCOPE)
   set(_lib kpa_rtl_${block}_ecp5)
-  add_library(${_lib} STATIC)
-  verilate(${_lib}
+  kpa_verilated_model(${_lib} TOP kpa_${block}_ecp5_tb PREFIX Vkpa_${block}_ecp5_tb
     SOURCES ${_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/kpa_${block}_ecp5_tb.sv
-    TOP_MODULE kpa_${block}_ecp5_tb
-    PREFIX Vkpa_${block}_ecp5_tb
-    VERILATOR_ARGS --assert -Wall --x-assign unique --x-initial unique
-    OPT_FAST -O2)
-  get_target_property(_inc ${_lib} INCLUDE_DIRECTORIES)
-  set_target_properties(${_lib} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+    ARGS --x-assign unique --x-initial unique)
   add_executable(rtl_${block}_ecp5_test kpa_${block}_ecp5_test.cc)
   target_link_libraries(rtl_${block}_ecp5_test PRIVATE ${_lib} kpa_root GTest::gtest
                         GTest::gtest_main kpa_warnings)

@@ -2,17 +2,10 @@
 # model co-simulated against ORB's tie-inclusive best n on candidate streams made to step the
 # floor often, with increments in the cycles of its steps (docs/rtl.md, "rtl_select_test").
 # Its lint is part of rtl_lint (kpa_detect instantiates it).
-add_library(kpa_rtl_select STATIC)
-verilate(kpa_rtl_select
+kpa_verilated_model(kpa_rtl_select TOP kpa_select PREFIX Vkpa_select
   SOURCES ${PROJECT_SOURCE_DIR}/rtl/kpa_waivers.vlt ${PROJECT_SOURCE_DIR}/rtl/kpa_ram.sv
           ${PROJECT_SOURCE_DIR}/rtl/kpa_select.sv
-  TOP_MODULE kpa_select
-  PREFIX Vkpa_select
-  VERILATOR_ARGS --assert -Wall -GCandDepth=1024 --x-assign unique --x-initial unique
-  OPT_FAST -O2)
-get_target_property(_kpa_rtl_select_inc kpa_rtl_select INCLUDE_DIRECTORIES)
-set_target_properties(kpa_rtl_select PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
-                      "${_kpa_rtl_select_inc}")
+  ARGS -GCandDepth=1024 --x-assign unique --x-initial unique)
 
 add_executable(rtl_select_test rtl_select_test.cc)
 target_link_libraries(rtl_select_test PRIVATE kpa_rtl_select kpa_root GTest::gtest
