@@ -7,13 +7,15 @@
 // model's memory traffic per frame, frames per second at --clock-mhz, and cv::ORB (same N,
 // 8 levels, scale 1.2, FAST threshold, FAST score) wall time on one core of this machine
 // (cv::setNumThreads(1)), median of 5.
-// Then the same frames pipelined: through the video input, two buffer slots, three frames in
-// a row with two in flight (the next frame submitted before the last one is waited for), so
-// that kpa_accel detects a frame while it describes the one before; the period is the cycles
-// from one frame's done to the next one's (seen by polling every 16 cycles), the last of the
-// two periods printed (the first follows a frame that had no predecessor to overlap), and the
-// cycles the source was kept waiting inside a frame (RtlBus::InputStalls, the three frames'
-// sum): the input held while kpa_mem_writer's FIFOs are close to full.
+// Then the same frames pipelined: through the video input, two buffer slots, kPipelined frames
+// in a row with two in flight (the next frame submitted before the last one is waited for), so
+// that kpa_accel detects a frame while it describes the one before. A period is the cycles from
+// one frame's done to the next one's (seen by polling every 16 cycles). The steady state is
+// that of the periods between two frames that both overlap a frame before them and a frame
+// after them (the first frame has no predecessor, the last no successor): the median of those
+// kPipelined - 3 periods is printed, with their least and greatest. Also printed: the cycles
+// the source was kept waiting inside a frame (RtlBus::InputStalls, the sum over the frames),
+// the input held while kpa_mem_writer's FIFOs are close to full.
 // Every frame is also compared with the golden model (keypoint count and equality).
 // Run: rtl_accel_bench [--clock-mhz F] [--frame NAME] [--features N] [--table T]
 // (default clock: the ECP5-85F clock of docs/results/fpga.md, read from the file when the
@@ -109,6 +111,9 @@ kpa::driver::RtlBusOptions BenchMemory(const cv::Mat& grey, int n, int frames) {
       uint64_t(frames) * kpa::driver::RtlFrameCycleLimit(grey.cols, grey.rows, n);
   return o;
 }
+
+// Frames in a row in the pipelined table: 3 steady-state periods (see above).
+constexpr int kPipelined = 6;
 
 }  // namespace
 
@@ -237,11 +242,13 @@ int main(int argc, char** argv) {
 
   if (only_table == "single") return all_exact ? 0 : 1;
   std::printf(
-      "\nPipelined: video input, 2 buffer slots, 3 frames in a row; period = cycles from one "
-      "frame's done to the next one's\n\n"
-      "| frame | N | kept | period | period/(W*H) | CYCLES of a frame | input held | fps | "
-      "== golden |\n"
-      "|---|---|---|---|---|---|---|---|---|\n");
+      "\nPipelined: video input, 2 buffer slots, %d frames in a row; period = cycles from one "
+      "frame's done to the next one's, the median of the %d between frames that overlap a frame "
+      "on both sides (least..greatest beside it)\n\n"
+      "| frame | N | kept | period | least..greatest | period/(W*H) | CYCLES of a frame | "
+      "input held | fps | == golden |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n",
+      kPipelined, kPipelined - 3);
   for (const Frame& f : frames) {
     for (int n : counts) {
       const kpa::Params p = BenchParams(n);
@@ -271,18 +278,24 @@ int main(int argc, char** argv) {
         return st.cycles;
       };
       uint64_t cycles = 0;
-      for (int i = 0; i < 3; ++i) {
+      for (int i = 0; i < kPipelined; ++i) {
         bus.QueueStream(beats);
         dev.Start();
         if (i >= 1) cycles = wait_one();
       }
       cycles = wait_one();
       all_exact = all_exact && exact;
-      const uint64_t period = done[2] - done[1];
-      std::printf("| %s | %d | %zu | %llu | %.4f | %llu | %llu | %.1f | %s |\n", f.name.c_str(), n,
-                  kept, (unsigned long long)period, double(period) / double(f.grey.total()),
-                  (unsigned long long)cycles, (unsigned long long)bus.InputStalls(),
-                  clock_mhz * 1e6 / double(period), exact ? "yes" : "NO");
+      // done[i] - done[i - 1] for frames i - 1 and i that each have a frame before and after.
+      std::vector<uint64_t> periods;
+      for (int i = 2; i + 1 < kPipelined; ++i) periods.push_back(done[i] - done[i - 1]);
+      std::sort(periods.begin(), periods.end());
+      const uint64_t period = periods[periods.size() / 2];
+      std::printf("| %s | %d | %zu | %llu | %llu..%llu | %.4f | %llu | %llu | %.1f | %s |\n",
+                  f.name.c_str(), n, kept, (unsigned long long)period,
+                  (unsigned long long)periods.front(), (unsigned long long)periods.back(),
+                  double(period) / double(f.grey.total()), (unsigned long long)cycles,
+                  (unsigned long long)bus.InputStalls(), clock_mhz * 1e6 / double(period),
+                  exact ? "yes" : "NO");
       std::fflush(stdout);
     }
   }
