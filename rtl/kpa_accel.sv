@@ -205,7 +205,7 @@ module kpa_accel #(
   logic [MaxLevels*CoordWidth-1:0] d_lw, d_lh;
   logic [MaxLevels*16-1:0]         d_lf;
   logic [CountWidth-1:0]           d_capacity;
-  logic [MaxLevels-1:0]            lvl_on;
+  logic [MaxLevels-1:0]            lvl_on_q;  // level k is in the frame (k < LEVELS)
   logic [MaxLevels-1:0]            lw_fits;  // LEVEL_WIDTH[k] within level k's line buffers
 
   assign d_levels   = c_levels_q[3:0];
@@ -215,8 +215,15 @@ module kpa_accel #(
     assign d_lw[CoordWidth*k +: CoordWidth] = c_lw_q[k][CoordWidth-1:0];
     assign d_lh[CoordWidth*k +: CoordWidth] = c_lh_q[k][CoordWidth-1:0];
     assign d_lf[16*k +: 16]                 = c_lf_q[k];
-    assign lvl_on[k]                        = (32'(k) < c_levels_q);
     assign lw_fits[k]                       = (32'(c_lw_q[k]) <= level_max(MaxWidth, k));
+  end
+  // A register, so that LEVELS's 32-bit comparisons do not lie between the configuration and
+  // the writer's FIFOs (through the streams' flush). LEVELS is taken on the start, StCheck comes
+  // next, and nothing reads lvl_on_q before StArea (asserted, a_lvl_on).
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) lvl_on_q <= '0;
+    else
+      for (int k = 0; k < MaxLevels; k++) lvl_on_q[k] <= (32'(k) < c_levels_q);
   end
 
   // hls::RegsValid and the frame limits, on the taken configuration (registered in StCheck).
@@ -361,7 +368,7 @@ module kpa_accel #(
         end
         StArea: begin
           // Only levels in use add to the sum (unused sizes may be anything).
-          area_q  <= lvl_on[chk_lvl] ? 22'(c_lw_q[chk_lvl][10:0]) * 22'(c_lh_q[chk_lvl][10:0])
+          area_q  <= lvl_on_q[chk_lvl] ? 22'(c_lw_q[chk_lvl][10:0]) * 22'(c_lh_q[chk_lvl][10:0])
                                      : '0;
           w3_q    <= 13'(c_lw_q[chk_lvl][10:0]) * 13'd3 + 13'd3;
           state_q <= StOffset;
@@ -646,7 +653,7 @@ module kpa_accel #(
     kpa_blur #(.MaxWidth(LvlWidth)) u_blur (
       .clk_i,
       .rst_ni,
-      .frame_start_i(det_frame_start && lvl_on[k]),
+      .frame_start_i(det_frame_start && lvl_on_q[k]),
       .width_i      (w),
       .height_i     (h),
       .pix_valid_i  (det_lvl_valid[k]),
@@ -662,7 +669,7 @@ module kpa_accel #(
     assign s_valid[k]          = lv;
     assign s_addr[64*k +: 64]  = ptr_q[k];
     assign s_data[8*k +: 8]    = det_lvl_pix[8*k +: 8];
-    assign s_flush[k]          = s_flush_q[k] || (force_flush && !s_done_q[k] && lvl_on[k]);
+    assign s_flush[k]          = s_flush_q[k] || (force_flush && !s_done_q[k] && lvl_on_q[k]);
 
     // Blurred level: the interior, from BLUR_ADDR + offset_k + 3 w_k + 3; the next row's
     // first pixel is 7 bytes after a row's last. kpa_blur gives only interior pixels (asserted
@@ -685,7 +692,7 @@ module kpa_accel #(
     assign s_addr[64*(MaxLevels+k) +: 64] = ptr_q[MaxLevels+k];
     assign s_data[8*(MaxLevels+k) +: 8]   = b_pix[k];
     assign s_flush[MaxLevels+k] = s_flush_q[MaxLevels+k] ||
-                                  (force_flush && !s_done_q[MaxLevels+k] && lvl_on[k]);
+                                  (force_flush && !s_done_q[MaxLevels+k] && lvl_on_q[k]);
 
     always_ff @(posedge clk_i or negedge rst_ni) begin
       if (!rst_ni) begin
@@ -704,8 +711,8 @@ module kpa_accel #(
           ptr_q[MaxLevels+k] <= blur_ptr0;
           lcnt_q[k]          <= '0;
           // Levels not in use are complete from the start.
-          s_done_q[k]           <= !lvl_on[k];
-          s_done_q[MaxLevels+k] <= !lvl_on[k];
+          s_done_q[k]           <= !lvl_on_q[k];
+          s_done_q[MaxLevels+k] <= !lvl_on_q[k];
         end
         if (lv) begin
           ptr_q[k]  <= ptr_q[k] + 1'b1;
@@ -747,7 +754,7 @@ module kpa_accel #(
     a_blur_raster: assert property (@(posedge clk_i) disable iff (!rst_ni)
         bv |-> bx == bx_q && by == by_q);
     a_blur_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
-        bv |-> lvl_on[k] && bx >= 11'd3 && by >= 11'd3 && bx < w - 11'd3 && by < h - 11'd3);
+        bv |-> lvl_on_q[k] && bx >= 11'd3 && by >= 11'd3 && bx < w - 11'd3 && by < h - 11'd3);
     a_blur_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
         bv |-> b_xl_q == w - 11'd4 && b_yl_q == h - 11'd4);
     a_level_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
@@ -1151,7 +1158,7 @@ module kpa_accel #(
   logic [31:0] p1_flags;
   always_comb begin
     p1_flags = '0;
-    if ((det_overflow & lvl_on) != '0) p1_flags[kpa_regmap_pkg::StatusCandOverflowBit] = 1'b1;
+    if ((det_overflow & lvl_on_q) != '0) p1_flags[kpa_regmap_pkg::StatusCandOverflowBit] = 1'b1;
     if (det_drop_count != '0 || det_err[2:0] != '0)
       p1_flags[kpa_regmap_pkg::StatusBadStreamBit] = 1'b1;
     if (det_err[3] || p1_refused_q) p1_flags[kpa_regmap_pkg::StatusBadRegsBit] = 1'b1;
@@ -1182,7 +1189,7 @@ module kpa_accel #(
         for (int k = 0; k < MaxLevels; k++) cand_q[k] <= '0;
       end
       for (int k = 0; k < MaxLevels; k++)
-        if (det_cand_valid[k] && lvl_on[k] && state_q != StIdle) cand_q[k] <= cand_q[k] + 1'b1;
+        if (det_cand_valid[k] && lvl_on_q[k] && state_q != StIdle) cand_q[k] <= cand_q[k] + 1'b1;
     end
   end
 
@@ -1230,7 +1237,7 @@ module kpa_accel #(
       end
       if (kq_mark_push) begin
         p_status_valid_q <= det_done_q;
-        p_lvl_on_q       <= lvl_on;
+        p_lvl_on_q       <= lvl_on_q;
         p_flags_q        <= p1_flags;
         p_stream_err_q   <= det_drop_count + 32'(det_err[0]) + 32'(det_err[1]) +
                             32'(det_err[2]);
@@ -1348,6 +1355,14 @@ module kpa_accel #(
       kq_mark_push |-> !det_m_valid);
   a_stream_idle: assert property (@(posedge clk_i) disable iff (!rst_ni)
       s_axis_tready_o |-> state_q == StPass1);
+  // lvl_on_q is LEVELS's comparison a cycle late: right but in StCheck, where nothing that
+  // reads it is live (no candidate comes before the frame starts).
+  for (genvar k = 0; k < MaxLevels; k++) begin : g_lvl_on_check
+    a_lvl_on: assert property (@(posedge clk_i) disable iff (!rst_ni)
+        state_q != StCheck |-> lvl_on_q[k] == (32'(k) < c_levels_q));
+  end
+  a_no_cand_in_check: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      state_q == StCheck |-> det_cand_valid == '0 && !det_frame_start);
 `endif
 
 endmodule
