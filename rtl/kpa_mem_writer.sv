@@ -15,14 +15,20 @@
 // about 3.0 + 2.7 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels
 // are 3.0 times the frame, the blurred interiors a little less). The byte ports cannot be
 // stalled once their pixels exist (the detection pipeline has no back-pressure); instead hold_o
-// rises while any byte port has at most Margin (9) words or CmdMargin (3) bursts of room, and
+// rises while any byte port has at most Margin (10) words or CmdMargin (4) bursts of room, and
 // the top then stops the input of kpa_detect. hold_o is a flip-flop (the OR over the ports is
 // not on the input handshake's path), so it comes a cycle after the condition: after the
 // input stops, each stream carries at most that cycle's pixel and the pixels in flight in the
 // pipeline (the blur's 42 cycles and the few of the input stages), at most a byte a cycle a
-// port: under 8 words, and the ninth word of Margin covers the packer's partial word. So a
-// FIFO never overflows (asserted; in hardware fault_o, sticky, sets STATUS.BUS_ERROR of every
-// later frame).
+// port: under 8 words; the ninth word of Margin covers the packer's partial word, the tenth
+// the word in the register between the packer and its burst builder (as the fourth burst of
+// CmdMargin covers the burst that word may close). So a FIFO never
+// overflows (asserted; in hardware fault_o, sticky, sets STATUS.BUS_ERROR of every later
+// frame).
+//
+// That register (a word, its strobes and the close a byte port) keeps the packer's word
+// comparison and the burst builder's push in separate cycles: in one they were the whole top's
+// worst path (docs/rtl.md, "Builds of fewer levels").
 module kpa_mem_writer #(
   parameter int unsigned NumBytePorts  = 16,
   parameter int unsigned DataDepth     = 32,  // FIFO words of a byte port
@@ -30,8 +36,8 @@ module kpa_mem_writer #(
   parameter int unsigned WordDataDepth = 32,  // the same of the word port (back-pressure,
   parameter int unsigned WordCmdDepth  = 8,   // no hold margin)
   parameter int unsigned MaxBeats      = 16,
-  parameter int unsigned Margin        = 9,   // see the header
-  parameter int unsigned CmdMargin     = 3,
+  parameter int unsigned Margin        = 10,  // see the header
+  parameter int unsigned CmdMargin     = 4,
   localparam int unsigned NumPorts     = NumBytePorts + 1,
   localparam int unsigned SelWidth     = $clog2(NumPorts)
 ) (
@@ -77,7 +83,11 @@ module kpa_mem_writer #(
 
   logic [NumPorts-1:0]    p_valid, p_close, p_ready, cmd_valid, cmd_ready, dat_valid, dat_ready;
   logic [NumPorts-1:0]    p_empty, p_fault, urgent, full_soon;
-  logic [NumBytePorts-1:0] pk_pending;
+  logic [NumBytePorts-1:0] pk_pending, pk_valid, pk_close;
+  logic [60:0]             pk_waddr [NumBytePorts];
+  logic [63:0]             pk_data [NumBytePorts];
+  logic [7:0]              pk_strb [NumBytePorts];
+  logic [NumBytePorts-1:0] st_valid_q, st_close_q;
   logic [60:0]            p_waddr [NumPorts];
   logic [63:0]            p_data [NumPorts];
   logic [7:0]             p_strb [NumPorts];
@@ -94,13 +104,39 @@ module kpa_mem_writer #(
       .in_addr_i  (byte_addr_i[64*i +: 64]),
       .in_byte_i  (byte_data_i[8*i +: 8]),
       .flush_i    (byte_flush_i[i]),
-      .out_valid_o(p_valid[i]),
-      .out_close_o(p_close[i]),
-      .out_waddr_o(p_waddr[i]),
-      .out_data_o (p_data[i]),
-      .out_strb_o (p_strb[i]),
+      .out_valid_o(pk_valid[i]),
+      .out_close_o(pk_close[i]),
+      .out_waddr_o(pk_waddr[i]),
+      .out_data_o (pk_data[i]),
+      .out_strb_o (pk_strb[i]),
       .pending_o  (pk_pending[i])
     );
+
+    // The register between the packer and the burst builder (see the header).
+    logic [60:0] st_waddr_q;
+    logic [63:0] st_data_q;
+    logic [7:0]  st_strb_q;
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        st_valid_q[i] <= 1'b0;
+        st_close_q[i] <= 1'b0;
+      end else begin
+        st_valid_q[i] <= pk_valid[i];
+        st_close_q[i] <= pk_close[i];
+      end
+    end
+    always_ff @(posedge clk_i) begin
+      if (pk_valid[i]) begin
+        st_waddr_q <= pk_waddr[i];
+        st_data_q  <= pk_data[i];
+        st_strb_q  <= pk_strb[i];
+      end
+    end
+    assign p_valid[i] = st_valid_q[i];
+    assign p_close[i] = st_close_q[i];
+    assign p_waddr[i] = st_waddr_q;
+    assign p_data[i]  = st_data_q;
+    assign p_strb[i]  = st_strb_q;
   end
   assign p_valid[NumBytePorts] = word_valid_i;
   assign p_close[NumBytePorts] = word_close_i && word_valid_i;
@@ -237,7 +273,8 @@ module kpa_mem_writer #(
     end
   end
 
-  assign bytes_empty_o = (&p_empty[NumBytePorts-1:0]) && !(|pk_pending);
+  assign bytes_empty_o = (&p_empty[NumBytePorts-1:0]) && !(|pk_pending) && !(|st_valid_q) &&
+                         !(|st_close_q);
   assign word_empty_o  = p_empty[NumBytePorts];
   assign taken_o       = taken_q;
   assign acked_o       = acked_q;
