@@ -1,12 +1,20 @@
 // Stage 2, fast: FAST-9/16 corner score on a 7x7 window and the 3x3 non-maximum suppression,
 // equal to cv::FAST(img, t, true) (TYPE_9_16).
 //
-// d_i = centre - ring_i (s9) for the 16 pixels of the radius-3 Bresenham circle. For each of
-// the 16 arcs of 9 consecutive circle pixels, m_arc = max(min d, min -d) over the arc; best =
-// max over arcs. The pixel is a corner iff best > t (9 consecutive pixels all brighter than
+// cv::FAST's score, with d_i = centre - ring_i over the 16 pixels of the radius-3 Bresenham
+// circle: best = max over the 16 arcs of 9 consecutive circle pixels of max(min d, min -d)
+// over the arc. The pixel is a corner iff best > t (9 consecutive pixels all brighter than
 // centre + t, or all darker than centre - t), and its score is best - 1 (u8, t..254), the
 // largest threshold at which it is still a corner. Non-corners score 0. Only pixels with
 // 3 <= x < w-3 and 3 <= y < h-3 are scored, as cv::FAST does.
+//
+// The reductions run on the u8 ring pixels, as rtl/kpa_fast_score.sv does: the centre c is
+// the same in every term, so min d over an arc is c - (max of the arc's pixels) and min -d is
+// (min of the arc's pixels) - c, and best = max(c - A, B - c) with A the min over the arcs of
+// their max and B the max over the arcs of their min. The arc from j (pixels j..j+8) is pixel
+// j and the run of 8 from j+1 for even j, the run of 8 from j and pixel j+8 for odd j, so the
+// runs of 8 are needed from the odd positions only; they come by doubling (runs of 2, 4, 8
+// from odd positions, one compare-and-select each).
 // NMS keeps a corner only if its score is strictly greater than its 8 neighbours'.
 #pragma once
 
@@ -21,49 +29,56 @@ namespace kpa::hls {
 constexpr int kCircleDx[16] = {0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3, -3, -3, -2, -1};
 constexpr int kCircleDy[16] = {-3, -3, -2, -1, 0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3};
 
-// Whether a 16-bit circular mask has 9 consecutive ones.
-inline bool NineInARow(uint32_t mask) {
-#pragma HLS INLINE
-  uint32_t run = mask | (mask << 16);  // the circle unrolled twice, bit i+16 = bit i
-  uint32_t all = run;
-fast_run:
-  for (int k = 1; k < 9; ++k) {
-#pragma HLS UNROLL
-    all &= run >> k;
-  }
-  return (all & 0xffffu) != 0;
-}
-
-// Score of the window's centre at threshold t (0 when not a corner). The corner test (two
-// 16-bit masks, d > t and d < -t) gates the arc search; hardware evaluates both in parallel.
+// Score of the window's centre at threshold t (0 when not a corner).
 inline uint8_t FastScore(const Window<uint8_t, kFastWindow>& w, int t) {
 #pragma HLS INLINE
   const int c = w.win[3][3];
-  int d[16];                          // s9
-  uint32_t darker = 0, brighter = 0;  // u16 masks: ring pixel darker / brighter than c -+ t
+  uint8_t ring[16];
 fast_ring:
   for (int i = 0; i < 16; ++i) {
 #pragma HLS UNROLL
-    d[i] = c - int(w.win[3 + kCircleDy[i]][3 + kCircleDx[i]]);
-    if (d[i] > t) darker |= 1u << i;
-    if (d[i] < -t) brighter |= 1u << i;
+    ring[i] = w.win[3 + kCircleDy[i]][3 + kCircleDx[i]];
   }
-  if (!NineInARow(darker) && !NineInARow(brighter)) return 0;
-  int best = 0;  // s9, the best arc margin
-fast_arcs:
-  for (int a = 0; a < 16; ++a) {
+  // hi[k], lo[k]: max and min of the run of 2, then 4, then 8 ring pixels from 2k+1.
+  uint8_t hi[8], lo[8];
+fast_run2:
+  for (int k = 0; k < 8; ++k) {
 #pragma HLS UNROLL
-    int lo_dark = 255, lo_bright = 255;  // min d, min -d over the arc
-  fast_arc:
-    for (int k = 0; k < 9; ++k) {
+    const uint8_t p = ring[2 * k + 1], q = ring[(2 * k + 2) & 15];
+    hi[k] = p > q ? p : q;
+    lo[k] = p > q ? q : p;
+  }
+fast_double:
+  for (int step = 1; step <= 2; ++step) {  // runs of 4 (k, k+1), then of 8 (k, k+2)
 #pragma HLS UNROLL
-      const int v = d[(a + k) & 15];
-      if (v < lo_dark) lo_dark = v;
-      if (-v < lo_bright) lo_bright = -v;
+    uint8_t nhi[8], nlo[8];
+  fast_double_pos:
+    for (int k = 0; k < 8; ++k) {
+#pragma HLS UNROLL
+      const int n = (k + step) & 7;
+      nhi[k] = hi[k] > hi[n] ? hi[k] : hi[n];
+      nlo[k] = lo[k] < lo[n] ? lo[k] : lo[n];
     }
-    const int m = lo_dark > lo_bright ? lo_dark : lo_bright;
-    if (m > best) best = m;
+  fast_double_copy:
+    for (int k = 0; k < 8; ++k) {
+#pragma HLS UNROLL
+      hi[k] = nhi[k];
+      lo[k] = nlo[k];
+    }
   }
+  int a = 255, b = 0;  // A: min over the arcs of their max; B: max over the arcs of their min
+fast_arcs:
+  for (int k = 0; k < 8; ++k) {
+#pragma HLS UNROLL
+    const uint8_t e = ring[2 * k], o = ring[(2 * k + 9) & 15];  // arcs 2k and 2k+1
+    const int hi_even = e > hi[k] ? e : hi[k], lo_even = e < lo[k] ? e : lo[k];
+    const int hi_odd = o > hi[k] ? o : hi[k], lo_odd = o < lo[k] ? o : lo[k];
+    if (hi_even < a) a = hi_even;
+    if (hi_odd < a) a = hi_odd;
+    if (lo_even > b) b = lo_even;
+    if (lo_odd > b) b = lo_odd;
+  }
+  const int best = c - a > b - c ? c - a : b - c;
   return best > t ? uint8_t(best - 1) : uint8_t(0);
 }
 

@@ -7,9 +7,12 @@
 // for a non-corner or when in_mask_i (the pixel is inside the level's 3-pixel FAST margin) is
 // low.
 //
-// The darker-centre arcs are computed as brighter-centre arcs of the negated differences
-// n_j = -e_j (-min_i max(e_i..e_i+8) = max_i min(n_i..n_i+8)), so both halves are the same
-// min-then-max reduction and their results are compared directly, without a negation.
+// The reductions run on the 8-bit circle pixels themselves, not on 10-bit differences: with
+// the centre c the same for every term, min_j (c - p_j) = c - max_j p_j and
+// max_j (c - p_j) = c - min_j p_j, so
+//   m = max(c - A, B - c),  A = min over the arcs of (max of the arc's pixels),
+//                           B = max over the arcs of (min of the arc's pixels),
+// and the score is m - 1, exactly. Only the last two stages see differences.
 //
 // Fully pipelined, one compare-and-select (or one subtraction) a stage: one pixel a cycle,
 // latency 11. in_tag_i travels alongside, unchanged.
@@ -34,21 +37,22 @@ module kpa_fast_score #(
 
   typedef logic signed [9:0] diff_t;  // -255..255
 
-  function automatic diff_t min2(diff_t a, diff_t b);
+  function automatic logic [7:0] min2(logic [7:0] a, logic [7:0] b);
     if (a < b) min2 = a;
     else min2 = b;
   endfunction
-  function automatic diff_t max2(diff_t a, diff_t b);
+  function automatic logic [7:0] max2(logic [7:0] a, logic [7:0] b);
     if (a > b) max2 = a;
     else max2 = b;
   endfunction
 
   // ------------------------------------------------------------------------------------------
-  // Valid, mask and tag delay line.
+  // Valid, mask and tag delay line; the centre pixel waits for the reductions.
   // ------------------------------------------------------------------------------------------
   logic [Latency-1:0] valid_q;
   logic [Latency-1:0] mask_q;
   logic [TagWidth-1:0] tag_q [Latency];
+  logic [7:0]          centre_q [8];  // centre_q[s]: the centre of stage s+1
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) valid_q <= '0;
@@ -59,49 +63,76 @@ module kpa_fast_score #(
     mask_q   <= {mask_q[Latency-2:0], in_mask_i};
     tag_q[0] <= in_tag_i;
     for (int s = 1; s < Latency; s++) tag_q[s] <= tag_q[s-1];
+    centre_q[0] <= in_centre_i;
+    for (int s = 1; s < 8; s++) centre_q[s] <= centre_q[s-1];
   end
 
   // ------------------------------------------------------------------------------------------
-  // The two halves: h = 0, e_j = centre - circle_j (brighter centre); h = 1, n_j = -e_j
-  // (darker centre). Per half: stage 1 differences; stages 2 to 4, min over the 2, 4 and 8
-  // contiguous pixels starting at each j; stage 5, min over the 9-pixel arc starting at j (the
-  // 8 from j and the 8 from j+1); stages 6 to 9, max over the 16 arcs (8, 4, 2, 1 values).
+  // Stages 1 to 4: the max (h = 0) and the min (h = 1) of every arc. The arc from j (pixels
+  // j..j+8) is the 8 pixels from odd i = j+1 and pixel j for even j, the 8 from i = j and
+  // pixel j+8 for odd j, so runs of 8 are needed only from odd positions, and they come by
+  // doubling from odd positions: stage 1 the runs of 2 (i, i+1; one comparison for both
+  // halves), stage 2 of 4 (i, i+2), stage 3 of 8 (i, i+4), stage 4 the 16 arcs. Stages 5 to
+  // 8: A, the min over the 16 arcs of their max (8, 4, 2, 1 values); B, the max of their min.
   // ------------------------------------------------------------------------------------------
-  diff_t d1_q [2][16];   // differences
-  diff_t mn2_q [2][16];  // min over pixels j, j+1
-  diff_t mn4_q [2][16];  // ... j..j+3
-  diff_t mn8_q [2][16];  // ... j..j+7
-  diff_t mn9_q [2][16];  // ... j..j+8: the arc starting at j
-  diff_t a8_q [2][8];    // max over arcs
-  diff_t a4_q [2][4];
-  diff_t a2_q [2][2];
-  diff_t a1_q [2];
+  logic [7:0] r2_q [2][8];   // r2_q[h][k]: the run of 2 from i = 2k+1
+  logic [7:0] r4_q [2][8];   // ... of 4
+  logic [7:0] r8_q [2][8];   // ... of 8
+  logic [7:0] r9_q [2][16];  // the arc starting at j
+  logic [7:0] ring_q [3][16];  // the circle pixels of stages 1 to 3
+  logic [7:0] a8_q [2][8];   // across the arcs: min for h = 0, max for h = 1
+  logic [7:0] a4_q [2][4];
+  logic [7:0] a2_q [2][2];
+  logic [7:0] a1_q [2];      // A, B
 
   always_ff @(posedge clk_i) begin
-    for (int j = 0; j < 16; j++) begin
-      d1_q[0][j] <= diff_t'({2'b00, in_centre_i}) - diff_t'({2'b00, in_circle_i[8*j +: 8]});
-      d1_q[1][j] <= diff_t'({2'b00, in_circle_i[8*j +: 8]}) - diff_t'({2'b00, in_centre_i});
-    end
-    for (int h = 0; h < 2; h++) begin
-      for (int j = 0; j < 16; j++) begin
-        mn2_q[h][j] <= min2(d1_q[h][j], d1_q[h][(j+1)%16]);
-        mn4_q[h][j] <= min2(mn2_q[h][j], mn2_q[h][(j+2)%16]);
-        mn8_q[h][j] <= min2(mn4_q[h][j], mn4_q[h][(j+4)%16]);
-        mn9_q[h][j] <= min2(mn8_q[h][j], mn8_q[h][(j+1)%16]);
+    for (int j = 0; j < 16; j++) ring_q[0][j] <= in_circle_i[8*j +: 8];
+    for (int s = 1; s < 3; s++) ring_q[s] <= ring_q[s-1];
+    for (int k = 0; k < 8; k++) begin
+      if (in_circle_i[8*(2*k+1) +: 8] > in_circle_i[8*((2*k+2)%16) +: 8]) begin
+        r2_q[0][k] <= in_circle_i[8*(2*k+1) +: 8];
+        r2_q[1][k] <= in_circle_i[8*((2*k+2)%16) +: 8];
+      end else begin
+        r2_q[0][k] <= in_circle_i[8*((2*k+2)%16) +: 8];
+        r2_q[1][k] <= in_circle_i[8*(2*k+1) +: 8];
       end
-      for (int g = 0; g < 8; g++) a8_q[h][g] <= max2(mn9_q[h][2*g], mn9_q[h][2*g+1]);
-      for (int g = 0; g < 4; g++) a4_q[h][g] <= max2(a8_q[h][2*g], a8_q[h][2*g+1]);
-      for (int g = 0; g < 2; g++) a2_q[h][g] <= max2(a4_q[h][2*g], a4_q[h][2*g+1]);
-      a1_q[h] <= max2(a2_q[h][0], a2_q[h][1]);
+      r4_q[0][k] <= max2(r2_q[0][k], r2_q[0][(k+1)%8]);
+      r4_q[1][k] <= min2(r2_q[1][k], r2_q[1][(k+1)%8]);
+      r8_q[0][k] <= max2(r4_q[0][k], r4_q[0][(k+2)%8]);
+      r8_q[1][k] <= min2(r4_q[1][k], r4_q[1][(k+2)%8]);
     end
+    for (int k = 0; k < 8; k++) begin
+      // arc 2k: pixel 2k and the 8 from 2k+1; arc 2k+1: the 8 from 2k+1 and pixel 2k+9
+      r9_q[0][2*k]   <= max2(ring_q[2][2*k], r8_q[0][k]);
+      r9_q[1][2*k]   <= min2(ring_q[2][2*k], r8_q[1][k]);
+      r9_q[0][2*k+1] <= max2(r8_q[0][k], ring_q[2][(2*k+9)%16]);
+      r9_q[1][2*k+1] <= min2(r8_q[1][k], ring_q[2][(2*k+9)%16]);
+    end
+    for (int g = 0; g < 8; g++) begin
+      a8_q[0][g] <= min2(r9_q[0][2*g], r9_q[0][2*g+1]);
+      a8_q[1][g] <= max2(r9_q[1][2*g], r9_q[1][2*g+1]);
+    end
+    for (int g = 0; g < 4; g++) begin
+      a4_q[0][g] <= min2(a8_q[0][2*g], a8_q[0][2*g+1]);
+      a4_q[1][g] <= max2(a8_q[1][2*g], a8_q[1][2*g+1]);
+    end
+    for (int g = 0; g < 2; g++) begin
+      a2_q[0][g] <= min2(a4_q[0][2*g], a4_q[0][2*g+1]);
+      a2_q[1][g] <= max2(a4_q[1][2*g], a4_q[1][2*g+1]);
+    end
+    a1_q[0] <= min2(a2_q[0][0], a2_q[0][1]);
+    a1_q[1] <= max2(a2_q[1][0], a2_q[1][1]);
   end
 
   // ------------------------------------------------------------------------------------------
-  // Stage 10: m = max(best bright arc, best dark arc); the score is m - 1.
+  // Stage 9: the best bright arc c - A and the best dark arc B - c. Stage 10: m, their max;
+  // the score is m - 1.
   // ------------------------------------------------------------------------------------------
-  diff_t m10_q;
+  diff_t bright9_q, dark9_q, m10_q;
   always_ff @(posedge clk_i) begin
-    m10_q <= max2(a1_q[0], a1_q[1]);
+    bright9_q <= diff_t'({2'b00, centre_q[7]}) - diff_t'({2'b00, a1_q[0]});
+    dark9_q   <= diff_t'({2'b00, a1_q[1]}) - diff_t'({2'b00, centre_q[7]});
+    m10_q     <= (bright9_q > dark9_q) ? bright9_q : dark9_q;
   end
 
   // ------------------------------------------------------------------------------------------
@@ -111,7 +142,7 @@ module kpa_fast_score #(
   // it (in one placement the comparison sat 3 ns of route away from m10_q). threshold_o gives
   // the copy out: kpa_detect chains the units' thresholds down the levels (level k's unit takes
   // level k-1's threshold_o), because copies of one input are one flip-flop after Yosys's merge
-  // (at c3125f8, ECP5 seed 1, level 2's copy fed level 1's comparison over 3.3 ns of route).
+  // (one unit's copy then feeds another unit's comparison across the chip).
   // Asserted equal wherever read: the threshold changes only between frames.
   logic [7:0] threshold_q;
   always_ff @(posedge clk_i) threshold_q <= threshold_i;

@@ -168,6 +168,48 @@ TEST(FastNms, EqualsCvFast) {
   }
 }
 
+// The score alone, against cv::FAST's response on many single windows: a 7x7 image has one
+// scored pixel, its centre, whose unscored neighbours are 0 to the NMS, so cv::FAST(t, NMS)
+// returns it with its score exactly when it is a corner (the score of a corner is >= t >= 1).
+// Half the windows are uniform noise; the other half are built corners near the decision: a
+// run of 7 to 12 ring pixels brighter (or darker) than the centre by t - 2 .. t + 40, the
+// rest random.
+TEST(FastScore, EqualsCvFastResponseOnSingleWindows) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  int corners = 0;
+  constexpr int kWindows = 20000;
+  for (int n = 0; n < kWindows; ++n) {
+    const int t = 1 + n % 60;
+    cv::Mat img(kFastWindow, kFastWindow, CV_8U);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) img.at<uint8_t>(y, x) = uint8_t(byte(rng));
+    if (n % 2 == 1) {
+      const int c = byte(rng);
+      img.at<uint8_t>(3, 3) = uint8_t(c);
+      const int start = byte(rng) % 16, len = 7 + byte(rng) % 6;
+      const int sign = (byte(rng) % 2) ? 1 : -1;
+      for (int k = 0; k < len; ++k) {
+        const int i = (start + k) % 16;
+        const int v = std::clamp(c + sign * (t - 2 + byte(rng) % 43), 0, 255);
+        img.at<uint8_t>(3 + kCircleDy[i], 3 + kCircleDx[i]) = uint8_t(v);
+      }
+    }
+    std::vector<cv::KeyPoint> kps;
+    cv::FAST(img, kps, t, true);
+    ASSERT_LE(kps.size(), 1u);
+    Window<uint8_t, kFastWindow> w;
+    for (int y = 0; y < kFastWindow; ++y)
+      for (int x = 0; x < kFastWindow; ++x) w.win[y][x] = img.at<uint8_t>(y, x);
+    const int want = kps.empty() ? 0 : cvRound(kps[0].response);
+    ASSERT_EQ(int(FastScore(w, t)), want) << "window " << n << " t " << t;
+    corners += !kps.empty();
+  }
+  // Both outcomes are exercised often.
+  EXPECT_GT(corners, kWindows / 10);
+  EXPECT_LT(corners, kWindows - kWindows / 10);
+}
+
 // ORB's blur: GaussianBlur(7x7, 2, BORDER_REFLECT_101) in place on the level inside a
 // 32-pixel REFLECT_101 border of a larger buffer (a submatrix, so OpenCV's float path).
 cv::Mat OrbBlur(const cv::Mat& level) {
