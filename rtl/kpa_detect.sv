@@ -366,7 +366,7 @@ module kpa_detect #(
       // by its line RAM and multipliers, the FAST unit by its own line RAMs, and the output
       // valid also feeds the next level and the blur: a flip-flop of the downscaler, two LUTs
       // beside it and a 5.0 ns route into the enable of FAST's row counter set the clock
-      // (ECP5, 169f063, seed 1: level 7, 9.5 ns). FAST takes the pixels a cycle later than the
+      // (on the ECP5, 9.5 ns at level 7). FAST takes the pixels a cycle later than the
       // next level and the blur do. No other flip-flop takes lvl_valid / lvl_pix alone (the
       // blur's window and the memory writer's packer take them with enables of their own), so
       // Yosys has nothing to merge these with (see start0_q; (* keep *) on an always_ff does
@@ -545,8 +545,8 @@ module kpa_detect #(
 
   // The sequencer's frame events, kpa_video_in's a cycle later. kpa_video_in lies by the input
   // and its output flip-flops drive the levels too; with the state logic on the route from
-  // them, that route and three or four LUTs into state_q and good_q set the clock (ECP5,
-  // 9267c67: 8.7 to 9.2 ns). From flip-flops a cycle later the route has no logic on it. The
+  // them, that route and three or four LUTs into state_q and good_q set the clock (on the
+  // ECP5, 8.7 to 9.2 ns). From flip-flops a cycle later the route has no logic on it. The
   // start a cycle later is level 0's start0_q (lvl_start0[0]), the first link of the levels'
   // start chain: a copy of it would take the same input and Yosys would merge the two (see
   // start0_q). The sequencer lags the stream by a cycle: it leaves StIdle the cycle after

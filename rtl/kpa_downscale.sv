@@ -99,8 +99,8 @@ module kpa_downscale #(
   // pixel that completes a column, col + 1 against the next tap's trigger (trigger_next_o);
   // after another pixel, col + 1 against the same trigger. hemit, with its many loads (the tap
   // step, hidx_q, the pipeline), is then one gate from flip-flops. col + 1 is kpa_raster_pos's
-  // flip-flop x_p1_o, so the two comparisons start at flip-flops too (at 392a6bf, seed 2, the
-  // carry chain of col + 1, which Yosys shared with the counter's own, was on the worst path).
+  // flip-flop x_p1_o, so the two comparisons start at flip-flops too (a carry chain of col + 1
+  // would be shared by Yosys with the counter's own and lie on the worst path).
   logic hmatch_q;
   logic hmatch_next, hmatch_same;
 
@@ -150,8 +150,8 @@ module kpa_downscale #(
   assign unused_vtrig_next = ^vtrig_next;
 
   // hidx_q steps with hemit to hidx_p1_q, which holds hidx_q + 1 (asserted: a_hidx_p1): the
-  // adder's carry chain is between flip-flops, and hemit (with its route from hmatch_q, 4.8 ns
-  // on the ECP5 at 9267c67, seed 2) meets only a multiplexer before the flip-flops.
+  // adder's carry chain is between flip-flops, and hemit (with its long route from hmatch_q, near
+  // 5 ns on the ECP5) meets only a multiplexer before the flip-flops.
   logic [DstColWidth-1:0] hidx_p1_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -224,8 +224,8 @@ module kpa_downscale #(
   // A column is written back 4 cycles after its read and read again a source row later, so
   // source rows of 6 columns or more are exact. The line buffer reads on every cycle, at
   // idx_q[1], which is hidx_q a cycle later: neither hemit nor hidx_q's step reaches the
-  // block RAM (at 392a6bf, seed 1, hemit's route into hidx_q, whose flip-flops sat by the RAM
-  // they addressed, was the worst path). lb_rdata is used only three cycles after a pixel with
+  // block RAM (hemit's route into hidx_q, whose flip-flops the placer puts by the RAM they
+  // address, would otherwise be the worst path). lb_rdata is used only three cycles after a pixel with
   // hemit (lb_q[4] takes it beside stage 3 of that pixel). That read never meets the
   // write-back of its own address for sources of 7 columns or more (the write of destination
   // column 0, at source column 1, is 4 cycles after its read; an earlier end of the row resets
