@@ -58,10 +58,10 @@ kpa_verilated_model(kpa_rtl_detect TOP kpa_detect PREFIX Vkpa_detect TRACE
 target_compile_definitions(kpa_rtl_detect PUBLIC KPA_RTL_CAND_DEPTH=${KPA_RTL_CAND_DEPTH})
 
 # Lint: every module as its own top, then the whole front end, under -Wall.
-# kpa_synth_top.sv (the top that scripts/fpga-report synthesizes) is linted, not simulated.
+# kpa_detect_synth_top.sv (the top that scripts/fpga-report synthesizes) is linted, not simulated.
 add_test(NAME rtl_lint
   COMMAND ${CMAKE_COMMAND} -DVERILATOR=${VERILATOR_BIN}
-          "-DSOURCES=${KPA_RTL_SOURCES};${CMAKE_CURRENT_SOURCE_DIR}/kpa_synth_top.sv"
+          "-DSOURCES=${KPA_RTL_SOURCES};${CMAKE_CURRENT_SOURCE_DIR}/kpa_detect_synth_top.sv"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/lint.cmake)
 set_tests_properties(rtl_lint PROPERTIES LABELS rtl)
 

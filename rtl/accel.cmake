@@ -26,16 +26,17 @@ set_tests_properties(rtl_regmap_pkg_match PROPERTIES LABELS rtl)
 file(GLOB _kpa_describe_parts ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_*.sv)
 set(_kpa_accel_units ${CMAKE_CURRENT_SOURCE_DIR}/kpa_blur.sv ${_kpa_describe_parts}
     ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe.sv)
-set(_kpa_accel_waivers ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_waivers.vlt
-    ${CMAKE_CURRENT_SOURCE_DIR}/kpa_describe_waivers.vlt)
+# The one waiver file (rtl/kpa_waivers.vlt, the first of KPA_RTL_SOURCES) goes first.
+set(_kpa_front_sources ${KPA_RTL_SOURCES})
+list(REMOVE_ITEM _kpa_front_sources ${CMAKE_CURRENT_SOURCE_DIR}/kpa_waivers.vlt)
 set(KPA_RTL_ACCEL_SOURCES
-  ${_kpa_accel_waivers}
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_waivers.vlt
   ${KPA_RTL_TABLES_PKG}
   ${KPA_RTL_REGMAP_PKG}
-  ${KPA_RTL_SOURCES}
+  ${_kpa_front_sources}
   ${_kpa_accel_units}
-  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_packer.sv
-  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_burst.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mem_writer_packer.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mem_writer_burst.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_accel_rd_split.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_mem_writer.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/kpa_frame_reader.sv

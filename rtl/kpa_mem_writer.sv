@@ -2,14 +2,14 @@
 // bursts, AWSIZE 3, no IDs, responses in order).
 //
 // NumBytePorts byte streams (the level and blur images), each addressed byte by byte: a packer
-// (kpa_accel_packer) into 64-bit words with strobes, flushed by flush_i at the stream's end;
+// (kpa_mem_writer_packer) into 64-bit words with strobes, flushed by flush_i at the stream's end;
 // one word port (the output records) with back-pressure. Every port has its burst builder
-// (kpa_accel_burst: bursts of up to MaxBeats beats, never across 4 KiB). An arbiter takes one
-// burst command a cycle into AW and a queue of the bursts whose W beats are to go; W streams
-// them back to back; the bursts taken and the B responses are counted (taken_o, acked_o, for
-// the top's write fences). It serves round robin, but ports whose data FIFO is at least half
-// full first (round robin among them): plain round robin over 17 ports would let the level-0
-// streams (a byte a clock each) wait behind 16 full bursts.
+// (kpa_mem_writer_burst: bursts of up to MaxBeats beats, never across 4 KiB). An arbiter takes one
+// burst command a cycle into AW and a queue of the bursts whose W beats are to go; W streams them
+// back to back; the bursts taken and the B responses are counted (taken_o, acked_o, for the top's
+// write fences). It serves round robin, but ports whose data FIFO is at least half full first
+// (round robin among them): plain round robin over 17 ports would let the level-0 streams (a byte a
+// clock each) wait behind 16 full bursts.
 //
 // Bandwidth: W beats go back to back (8 bytes a cycle while the memory takes them) against
 // about 3.0 + 2.7 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels
@@ -97,7 +97,7 @@ module kpa_mem_writer #(
   logic [7:0]             dat_strb [NumPorts];
 
   for (genvar i = 0; i < NumBytePorts; i++) begin : g_pack
-    kpa_accel_packer u_pack (
+    kpa_mem_writer_packer u_pack (
       .clk_i,
       .rst_ni,
       .in_valid_i (byte_valid_i[i]),
@@ -146,7 +146,7 @@ module kpa_mem_writer #(
   assign word_ready_o          = p_ready[NumBytePorts];
 
   for (genvar i = 0; i < NumPorts; i++) begin : g_burst
-    kpa_accel_burst #(
+    kpa_mem_writer_burst #(
       .DataDepth((i == NumBytePorts) ? WordDataDepth : DataDepth),
       .CmdDepth ((i == NumBytePorts) ? WordCmdDepth : CmdDepth),
       .MaxBeats(MaxBeats), .Margin(Margin), .CmdMargin(CmdMargin)

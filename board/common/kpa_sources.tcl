@@ -35,8 +35,8 @@ namespace eval kpa {
     kpa_describe_fetch.sv
     kpa_describe_pattern.sv
     kpa_describe.sv
-    kpa_accel_packer.sv
-    kpa_accel_burst.sv
+    kpa_mem_writer_packer.sv
+    kpa_mem_writer_burst.sv
     kpa_accel_rd_split.sv
     kpa_mem_writer.sv
     kpa_frame_reader.sv

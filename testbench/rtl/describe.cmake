@@ -6,7 +6,6 @@
 # Waivers first, then the generated package, then the modules, leaves first.
 set(KPA_RTL_DESCRIBE_SOURCES
   ${PROJECT_SOURCE_DIR}/rtl/kpa_waivers.vlt
-  ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_waivers.vlt
   ${KPA_RTL_TABLES_PKG}
   ${PROJECT_SOURCE_DIR}/rtl/kpa_ram.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_fifo.sv

@@ -1,4 +1,4 @@
-// kpa_accel_burst: turns a stream of 64-bit words (word address, data, strobes) into AXI4
+// kpa_mem_writer_burst: turns a stream of 64-bit words (word address, data, strobes) into AXI4
 // INCR write bursts for the memory writer (rtl/kpa_mem_writer.sv): a data FIFO of the words
 // and a command FIFO of the bursts (first word address, beats - 1).
 //
@@ -8,7 +8,7 @@
 // or without a word) closes the burst after the word. Closing takes effect one cycle later, so
 // at most one command is pushed a cycle; a burst's command is pushed after its last word, so
 // the arbiter never waits for data once it has taken a command.
-module kpa_accel_burst #(
+module kpa_mem_writer_burst #(
   parameter int unsigned DataDepth = 32,
   parameter int unsigned CmdDepth  = 8,
   parameter int unsigned MaxBeats  = 16,

@@ -1,4 +1,4 @@
-// kpa_synth_top: kpa_detect as scripts/fpga-report synthesizes it.
+// kpa_detect_synth_top: kpa_detect as scripts/fpga-report synthesizes it.
 //
 // The run-time ports of kpa_detect (sizes, levels, threshold, features, capacity: 329 bits)
 // are loaded through a byte-wide shift register here, standing in for the AXI4-Lite register
@@ -6,7 +6,7 @@
 // unused and are removed by synthesis. The figures of docs/results/fpga.md are this top's, at
 // the default parameters; `scripts/fpga-report --quick` sets smaller ones. Not used in
 // simulation.
-module kpa_synth_top #(
+module kpa_detect_synth_top #(
   parameter int unsigned MaxWidth  = 1920,
   parameter int unsigned MaxHeight = 1080,
   parameter int unsigned MaxLevels = 8,

@@ -1,4 +1,4 @@
-// kpa_accel_packer: packs a byte stream, addressed byte by byte, into 64-bit words with byte
+// kpa_mem_writer_packer: packs a byte stream, addressed byte by byte, into 64-bit words with byte
 // strobes for the memory writer (rtl/kpa_mem_writer.sv).
 //
 // A byte whose word differs from the word being filled first sends that word on (one word a
@@ -6,7 +6,7 @@
 // after the last byte, never with a byte) sends the partial word with close_o, or close_o
 // alone when no word is pending, so that the burst builder closes its burst. Raster streams
 // fill words in address order; any order within a word is allowed.
-module kpa_accel_packer (
+module kpa_mem_writer_packer (
   input  logic        clk_i,
   input  logic        rst_ni,
   input  logic        in_valid_i,
