@@ -13,12 +13,12 @@
 // flip-flop, for a user that compares its position with the next trigger a cycle ahead.
 //
 // Set-up: a change of src_i or dst_i (and reset) is seen a cycle later, from a flip-flop
-// (changed_q: the comparison of the inputs with the sizes held is a path of its own, apart
-// from the set-up registers it enables). Then a restoring divider computes 128 S = Q D + R in
-// 18 cycles, the step's carry and remainder are registered in one more, and the tap
-// pipeline's state at index 0 is computed in three more; ready_o is low from the cycle after
-// the change until then (24 cycles). restart_i loads index 0, advance_i moves to the next
-// index; both take one cycle, so a tap can be used every cycle.
+// (changed_q: the comparison of the inputs with the sizes held is a path of its own, apart from the
+// set-up registers it enables). Then a restoring divider computes 128 S = Q D + R in 18 cycles, the
+// step's carry and remainder are registered in one more, and the tap pipeline computes its own
+// state at index 0 in three more (no second copy of its logic); ready_o is low from the cycle after
+// the change until then (24 cycles). restart_i loads index 0, advance_i moves to the next index;
+// both take one cycle, so a tap can be used every cycle.
 // ready_ahead_o is ready_o of the next cycle, from flip-flops only, for a user that decides a
 // cycle ahead. Neither sees a change in the cycle it is made: that user must track changes
 // itself for two cycles.
@@ -237,39 +237,26 @@ module kpa_resize_dda #(
     end
   end
 
-  // Index 0 of the tap pipeline, in three steps once the constants are written: init_next_q
-  // takes index 0's state with the constants; then init_part_q and init_next_q hold index 0's
-  // rounding and index 1's state, then index 1's and index 2's, then index 2's and index 3's,
-  // while init_tap_q takes index 0's tap (second step) and init_tap1_q index 1's (third step).
-  // The steps always start from init_next_q, so that no multiplexer (and its select's fan-out)
-  // lies in front of the rounding's comparison.
+  // Index 0 of the tap pipeline, computed by the tap pipeline itself (the set-up uses no
+  // copy of step, derive1 or derive2): as the constants are written next_q takes index 0's
+  // state (su_load); three advances follow (init_ph_q 0..2, su_adv), after which tap_q,
+  // tap1_q, part_q and next_q hold indices 0 to 3; the third advance also writes its results
+  // into init_*, which restart_i loads from then on. The taps are not in use while the set-up
+  // runs (ready_o is low; a_used_ready), and a restart then is ignored (a_no_restart_setup).
   logic [1:0] init_ph_q;  // 0: constants written, 1, 2: steps done, 3: ready
+  logic       su_load, su_adv, su_last;
   tap_t       init_tap_q, init_tap1_q;
   part_t      init_part_q;
   dda_t       init_next_q;
+
+  assign su_load = pre_ok_q && !const_ok_q && !changed_q;
+  assign su_adv  = const_ok_q && init_ph_q != 2'd3;
+  assign su_last = const_ok_q && init_ph_q == 2'd2;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) init_ph_q <= '0;
     else if (changed_q || !const_ok_q) init_ph_q <= '0;
     else if (init_ph_q != 2'd3) init_ph_q <= init_ph_q + 1'b1;
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (pre_ok_q && !const_ok_q && !changed_q) begin
-      init_next_q.pos <= PosWidth'(div_quo_q) - PosWidth'(128);
-      init_next_q.rho <= div_rem_q;
-    end else if (const_ok_q && init_ph_q != 2'd3) begin
-      init_next_q <= step(init_next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
-    end
-    if (const_ok_q && init_ph_q != 2'd3) begin
-      init_part_q <= derive1(init_next_q, dst_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
-    end
-    if (const_ok_q && init_ph_q == 2'd1) begin
-      init_tap_q <= derive2(init_part_q, s_m1_q);
-    end
-    if (const_ok_q && init_ph_q == 2'd2) begin
-      init_tap1_q <= derive2(init_part_q, s_m1_q);
-    end
   end
 
   // Ready once index 0 is complete (init_ph_q reaches 3 as ready_q rises).
@@ -290,18 +277,35 @@ module kpa_resize_dda #(
   tap_t  tap_q, tap1_q;
   part_t part_q;
   dda_t  next_q;
+  tap_t  adv_tap1;
+  part_t adv_part;
+  dda_t  adv_next, index0;
+
+  assign adv_tap1 = derive2(part_q, s_m1_q);
+  assign adv_part = derive1(next_q, dst_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
+  assign adv_next = step(next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
+  assign index0.pos = PosWidth'(div_quo_q) - PosWidth'(128);
+  assign index0.rho = div_rem_q;
 
   always_ff @(posedge clk_i) begin
-    if (restart_i) begin
+    if (su_load) begin
+      next_q <= index0;
+    end else if (restart_i && !su_adv) begin
       tap_q  <= init_tap_q;
       tap1_q <= init_tap1_q;
       part_q <= init_part_q;
       next_q <= init_next_q;
-    end else if (advance_i) begin
+    end else if (advance_i || su_adv) begin
       tap_q  <= tap1_q;
-      tap1_q <= derive2(part_q, s_m1_q);
-      part_q <= derive1(next_q, dst_q, s_m1_w_q, s_m2_w_q, s_lt2_q);
-      next_q <= step(next_q, step_pos_q, step_pos1_q, step_rho_q, step_rhod_q);
+      tap1_q <= adv_tap1;
+      part_q <= adv_part;
+      next_q <= adv_next;
+    end
+    if (su_last) begin
+      init_tap_q  <= tap1_q;
+      init_tap1_q <= adv_tap1;
+      init_part_q <= adv_part;
+      init_next_q <= adv_next;
     end
   end
 
@@ -323,6 +327,8 @@ module kpa_resize_dda #(
   // Taps are used only once the set-up is done.
   a_used_ready: assert property (@(posedge clk_i) disable iff (!rst_ni)
       advance_i |-> ready_o);
+  a_no_restart_setup: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      restart_i |-> !su_load && !su_adv);
 `endif
 
 endmodule
