@@ -1,5 +1,11 @@
+// Camera files read and checked, chessboard calibration with outlier views dropped, undistortion.
 #include "sw/calib/calib.h"
 
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -7,6 +13,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "sw/io/image.h"
+#include "sw/io/input_file.h"
+#include "sw/io/output_file.h"
 
 namespace kpa::calib {
 
@@ -27,50 +37,146 @@ std::string Camera::Check() const {
   return {};
 }
 
+namespace {
+
+constexpr size_t kMaxCameraFileBytes = size_t{1} << 20;  // a camera file is some 2 kB
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error("calibration " + path + ": " + what);
+}
+
+std::string Number(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// What a node holds, as the messages say it.
+std::string Describe(const cv::FileNode& n) {
+  if (n.isInt()) return "the integer " + std::to_string(int(n));
+  if (n.isReal()) return "the real number " + Number(double(n));
+  if (n.isString()) return "the string '" + std::string(n) + "'";
+  if (n.isSeq()) return "a sequence";
+  if (n.isMap()) return "a map";
+  return "nothing";
+}
+
+int ReadSize(const cv::FileStorage& fs, const std::string& path, const char* key, int lo, int hi) {
+  const cv::FileNode n = fs[key];
+  if (n.empty() || n.isNone()) Fail(path, std::string(key) + " missing");
+  if (!n.isInt()) Fail(path, std::string(key) + " must be an integer, got " + Describe(n));
+  const int v = int(n);
+  if (v < lo || v > hi)
+    Fail(path, std::string(key) + " must be " + std::to_string(lo) + ".." + std::to_string(hi) +
+                   " (the frames the commands take), got " + std::to_string(v));
+  return v;
+}
+
+// The numbers of an opencv-matrix node (rows, cols, dt, data), row by row, each checked: dt
+// d or f, as many numbers as rows x cols, every one a finite number.
+std::vector<double> ReadMatrix(const cv::FileStorage& fs, const std::string& path,
+                               const std::string& key, const std::string& if_missing, int* rows,
+                               int* cols) {
+  const cv::FileNode n = fs[key];
+  if (n.empty() || n.isNone()) Fail(path, key + " missing" + if_missing);
+  if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["dt"].isString() ||
+      !n["data"].isSeq())
+    Fail(path, key + " must be an opencv-matrix (rows, cols, dt, data), got " + Describe(n));
+  *rows = int(n["rows"]);
+  *cols = int(n["cols"]);
+  if (*rows < 0 || *cols < 0 || *rows > 64 || *cols > 64)
+    Fail(path, key + ": " + std::to_string(*rows) + "x" + std::to_string(*cols) +
+                   " is no size for this matrix");
+  const std::string dt = std::string(n["dt"]);
+  if (dt != "d" && dt != "f")
+    Fail(path, key + ": dt is '" + dt +
+                   "', must be d or f (floating point; other element types are converted, "
+                   "500 as dt u reads 255)");
+  const cv::FileNode data = n["data"];
+  const size_t want = size_t(*rows) * size_t(*cols);
+  if (data.size() != want)
+    Fail(path, key + ": data holds " + std::to_string(data.size()) + " numbers, rows x cols is " +
+                   std::to_string(want));
+  std::vector<double> values;
+  for (size_t i = 0; i < want; ++i) {
+    const cv::FileNode e = data[int(i)];
+    if (!e.isReal() && !e.isInt())
+      Fail(path, key + ": data[" + std::to_string(i) + "] is " + Describe(e) + ", not a number");
+    const double v = e.isInt() ? double(int(e)) : double(e);
+    if (!std::isfinite(v))
+      Fail(path, key + ": data[" + std::to_string(i) + "] is " + Number(v) + ", not finite");
+    values.push_back(v);
+  }
+  return values;
+}
+
+}  // namespace
+
 Camera ReadCamera(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::runtime_error("calibration " + path + ": no such file");
+  std::vector<unsigned char> bytes;
+  const std::string read_error =
+      io::ReadInputFile(path, kMaxCameraFileBytes, "a camera file", &bytes);
+  if (!read_error.empty()) Fail(path, read_error);
+  if (bytes.empty()) Fail(path, "is empty (0 bytes), expected a camera file");
   cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("calibration " + path + ": not a readable OpenCV YAML/XML file");
+    fs.open(std::string(bytes.begin(), bytes.end()),
+            cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  } catch (const cv::Exception&) {
+    Fail(path, "not a readable OpenCV YAML/XML file");
   }
   if (!fs.isOpened())
-    throw std::runtime_error("calibration " + path +
-                             ": cannot open (need an OpenCV YAML file "
-                             "with image_width, image_height, camera_matrix)");
+    Fail(path,
+         "cannot be parsed (need an OpenCV YAML file with image_width, image_height, "
+         "camera_matrix, distortion_coefficients)");
   Camera c;
-  cv::Mat K, D;
+  int rows = 0, cols = 0;
+  std::vector<double> k, d;
   try {
-    fs["image_width"] >> c.width;
-    fs["image_height"] >> c.height;
-    fs["camera_matrix"] >> K;
-    fs["distortion_coefficients"] >> D;
+    c.width = ReadSize(fs, path, "image_width", kMinWidth, kMaxWidth);
+    c.height = ReadSize(fs, path, "image_height", kMinHeight, kMaxHeight);
+    k = ReadMatrix(fs, path, "camera_matrix", "", &rows, &cols);
+    if (rows != 3 || cols != 3)
+      Fail(path,
+           "camera_matrix must be 3x3, got " + std::to_string(rows) + "x" + std::to_string(cols));
+    d = ReadMatrix(fs, path, "distortion_coefficients",
+                   " (a camera without distortion has five zeros)", &rows, &cols);
+    if (rows != 1 && cols != 1)
+      Fail(path, "distortion_coefficients must be one row or one column, got " +
+                     std::to_string(rows) + "x" + std::to_string(cols));
   } catch (const cv::Exception&) {
-    throw std::runtime_error("calibration " + path + ": malformed entries");
+    Fail(path, "malformed entries");
   }
-  if (K.empty()) throw std::runtime_error("calibration " + path + ": no camera_matrix");
-  if (K.rows != 3 || K.cols != 3)
-    throw std::runtime_error("calibration " + path + ": camera_matrix must be 3x3");
-  if (c.width <= 0 || c.height <= 0)
-    throw std::runtime_error("calibration " + path + ": no image_width/image_height");
-  K.convertTo(K, CV_64F);
-  c.K = cv::Matx33d(K);
-  if (!D.empty()) {
-    D.convertTo(D, CV_64F);
-    c.distortion = D.reshape(1, 1).clone();
-  }
+  c.K = cv::Matx33d(k.data());
+  const double fx = c.K(0, 0), fy = c.K(1, 1), cx = c.K(0, 2), cy = c.K(1, 2);
+  if (!(fx > 0) || !(fy > 0))
+    Fail(path, "camera_matrix: fx and fy must be > 0, got fx " + Number(fx) + ", fy " + Number(fy));
+  if (c.K(1, 0) != 0 || c.K(2, 0) != 0 || c.K(2, 1) != 0 || c.K(2, 2) != 1)
+    Fail(path, "camera_matrix must be [fx s cx; 0 fy cy; 0 0 1]");
+  if (cx < 0 || cx > c.width || cy < 0 || cy > c.height)
+    Fail(path, "camera_matrix: the principal point (" + Number(cx) + ", " + Number(cy) +
+                   ") is outside the " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                   " image");
+  const size_t n = d.size();
+  if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
+    Fail(path,
+         "distortion_coefficients must have 4, 5, 8, 12 or 14 entries, got " + std::to_string(n));
+  for (size_t i = 0; i < n; ++i)
+    if (std::abs(d[i]) > kMaxDistortionCoefficient)
+      Fail(path, "distortion_coefficients: entry " + std::to_string(i) + " is " + Number(d[i]) +
+                     ", beyond +-" + Number(kMaxDistortionCoefficient) + " (no lens has it)");
+  c.distortion = cv::Mat(d, true).reshape(1, 1);
   const std::string err = c.Check();
-  if (!err.empty()) throw std::runtime_error("calibration " + path + ": " + err);
+  if (!err.empty()) Fail(path, err);
   return c;
 }
 
 void WriteCamera(const std::string& path, const CalibrationResult& r, const cv::Size& board,
                  double square) {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw std::runtime_error("cannot write " + path);
+  // Encoded in memory, then written through the checked path of sw/io/output_file.h.
+  cv::FileStorage fs(
+      ".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fs << "nframes" << int(r.used.size());
   fs << "image_width" << r.camera.width;
   fs << "image_height" << r.camera.height;
@@ -82,80 +188,190 @@ void WriteCamera(const std::string& path, const CalibrationResult& r, const cv::
      << r.camera.distortion.reshape(1, int(r.camera.distortion.total()));
   fs << "avg_reprojection_error" << r.rms;
   fs << "per_view_reprojection_errors" << cv::Mat(r.per_view_rms);
+  io::WriteOutputFile(path, fs.releaseAndGetString());
 }
 
 std::string CalibrateOptions::Check() const {
-  if (board.width < 2 || board.height < 2)
-    return "board must have at least 2x2 inner corners, e.g. 9x6";
-  if (!(square > 0)) return "square size must be > 0 metres";
+  const auto within = [](int v) { return v >= kMinBoardCorners && v <= kMaxBoardCorners; };
+  if (!within(board.width) || !within(board.height))
+    return "board must have " + std::to_string(kMinBoardCorners) + "x" +
+           std::to_string(kMinBoardCorners) + " to " + std::to_string(kMaxBoardCorners) + "x" +
+           std::to_string(kMaxBoardCorners) + " inner corners (columns x rows), got " +
+           std::to_string(board.width) + "x" + std::to_string(board.height) +
+           "; count the corners where 4 squares meet, e.g. 9x6 on a board of 10x7 squares";
+  if (!std::isfinite(square) || !(square > 0)) return "square size must be > 0 metres";
   return {};
 }
 
 bool ParseBoard(const std::string& s, cv::Size* board) {
+  const size_t x = s.find_first_of("xX");
+  if (x == std::string::npos) return false;
+  const auto side = [](const std::string& digits, int* v) {
+    if (digits.empty() || digits.size() > 9) return false;
+    *v = 0;
+    for (char c : digits) {
+      if (c < '0' || c > '9') return false;
+      *v = *v * 10 + (c - '0');
+    }
+    return true;
+  };
   int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return false;
+  if (!side(s.substr(0, x), &w) || !side(s.substr(x + 1), &h)) return false;
   *board = cv::Size(w, h);
-  return w > 0 && h > 0;
+  return true;
+}
+
+namespace {
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// One cv::calibrateCamera over `views`; fills camera, rms, used and per_view_rms.
+void CalibrateOnce(const std::vector<BoardView>& views, const cv::Size& image_size,
+                   const CalibrateOptions& options, CalibrationResult* res) {
+  std::vector<cv::Point3f> board_points;
+  for (int r = 0; r < options.board.height; ++r)
+    for (int c = 0; c < options.board.width; ++c)
+      board_points.emplace_back(float(c * options.square), float(r * options.square), 0.f);
+  std::vector<std::vector<cv::Point2f>> corners;
+  for (const BoardView& v : views) corners.push_back(v.corners);
+  std::vector<std::vector<cv::Point3f>> objects(corners.size(), board_points);
+  cv::Mat K = cv::Mat::eye(3, 3, CV_64F), D;
+  std::vector<cv::Mat> rvecs, tvecs;
+  const int flags = options.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0;
+  cv::Mat std_in, std_ex, per_view;
+  res->rms = cv::calibrateCamera(objects, corners, image_size, K, D, rvecs, tvecs, std_in, std_ex,
+                                 per_view, flags);
+  res->camera.width = image_size.width;
+  res->camera.height = image_size.height;
+  res->camera.K = cv::Matx33d(K);
+  res->camera.distortion = D.reshape(1, 1).clone();
+  res->used.clear();
+  res->per_view_rms.clear();
+  for (int i = 0; i < per_view.rows; ++i) {
+    res->used.push_back(views[size_t(i)].name);
+    res->per_view_rms.push_back(per_view.at<double>(i));
+  }
+}
+
+// FNV-1a over the pixels: a cheap key under which views with identical pixels meet.
+uint64_t PixelHash(const cv::Mat& grey) {
+  uint64_t h = 1469598103934665603ull;
+  for (int r = 0; r < grey.rows; ++r) {
+    const uchar* p = grey.ptr<uchar>(r);
+    for (int c = 0; c < grey.cols; ++c) h = (h ^ p[c]) * 1099511628211ull;
+  }
+  return h ^ (uint64_t(grey.cols) << 32 | uint64_t(grey.rows));
+}
+
+}  // namespace
+
+CalibrationResult CalibrateViews(const std::vector<BoardView>& views, const cv::Size& image_size,
+                                 const CalibrateOptions& options) {
+  const std::string err = options.Check();
+  if (!err.empty()) throw std::runtime_error(err);
+  if (views.size() < 3)
+    throw std::runtime_error("the board (" + std::to_string(options.board.width) + "x" +
+                             std::to_string(options.board.height) +
+                             " inner corners) was found in " + std::to_string(views.size()) +
+                             " image(s); at least 3 are needed");
+  for (const BoardView& v : views)
+    if (int(v.corners.size()) != options.board.area())
+      throw std::runtime_error(v.name + " has " + std::to_string(v.corners.size()) +
+                               " corners, the board " + std::to_string(options.board.area()));
+  CalibrationResult res;
+  CalibrateOnce(views, image_size, options, &res);
+  res.first_rms = res.rms;
+  res.first_median = Median(res.per_view_rms);
+  std::vector<BoardView> kept;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const double e = res.per_view_rms[i];
+    if (e > kOutlierFactor * res.first_median && e > kOutlierMinPixels)
+      res.outliers.push_back({views[i].name, e, false});
+    else
+      kept.push_back(views[i]);
+  }
+  if (!res.outliers.empty() && kept.size() >= 3) {
+    for (Outlier& o : res.outliers) o.dropped = true;
+    CalibrateOnce(kept, image_size, options, &res);
+  }
+  return res;
 }
 
 CalibrationResult Calibrate(const std::vector<std::string>& images,
                             const CalibrateOptions& options) {
   const std::string err = options.Check();
   if (!err.empty()) throw std::runtime_error(err);
-  std::vector<cv::Point3f> board_points;
-  for (int r = 0; r < options.board.height; ++r)
-    for (int c = 0; c < options.board.width; ++c)
-      board_points.emplace_back(float(c * options.square), float(r * options.square), 0.f);
-  CalibrationResult res;
-  std::vector<std::vector<cv::Point2f>> corners;
+  const cv::Size max_size(kMaxWidth, kMaxHeight);
+  std::vector<std::string> rejected;
+  std::vector<BoardView> views;
   cv::Size size;
+  // The same file twice (under any name: stat() follows links), before anything is read.
+  struct Seen {
+    std::string path, normal;  // as given, and lexically normal ("a/./b" -> "a/b")
+    bool stat_ok = false;
+    dev_t dev = 0;
+    ino_t ino = 0;
+    bool read = false;  // decoded, with `hash` its pixels' hash
+    uint64_t hash = 0;
+  };
+  std::vector<Seen> seen;
   for (const std::string& path : images) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      res.rejected.push_back(path + " (no such file)");
+    Seen s;
+    s.path = path;
+    s.normal = std::filesystem::path(path).lexically_normal().string();
+    struct stat st {};
+    s.stat_ok = ::stat(path.c_str(), &st) == 0;
+    s.dev = st.st_dev;
+    s.ino = st.st_ino;
+    for (const Seen& o : seen)
+      if ((s.stat_ok && o.stat_ok && s.dev == o.dev && s.ino == o.ino) || s.normal == o.normal)
+        throw std::runtime_error(path + " is the same file as " + o.path + "; give each view once");
+    seen.push_back(s);
+  }
+  for (size_t k = 0; k < images.size(); ++k) {
+    const std::string& path = images[k];
+    cv::Mat img;
+    try {
+      img = io::ReadGreyImage(path, max_size);
+    } catch (const std::invalid_argument& e) {
+      std::string why = e.what();
+      if (why.rfind(path + ": ", 0) == 0) why = why.substr(path.size() + 2);
+      rejected.push_back(path + " (" + why + ")");
       continue;
     }
-    const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (img.empty()) {
-      res.rejected.push_back(path + " (unreadable)");
-      continue;
+    // Another file with the same pixels (a copy): the same view twice. Equal hashes are
+    // confirmed pixel by pixel on the earlier view, read again.
+    seen[k].read = true;
+    seen[k].hash = PixelHash(img);
+    for (size_t i = 0; i < k; ++i) {
+      if (!seen[i].read || seen[i].hash != seen[k].hash) continue;
+      const cv::Mat other = io::ReadGreyImage(seen[i].path, max_size);
+      if (other.size() == img.size() && cv::countNonZero(other != img) == 0)
+        throw std::runtime_error(path + " has the same pixels as " + seen[i].path +
+                                 "; give each view once");
     }
     if (size.area() == 0) size = img.size();
     if (img.size() != size)
-      throw std::runtime_error("calibrate: " + path + " is " + std::to_string(img.cols) + "x" +
+      throw std::runtime_error(path + " is " + std::to_string(img.cols) + "x" +
                                std::to_string(img.rows) + ", the first image " +
                                std::to_string(size.width) + "x" + std::to_string(size.height));
     std::vector<cv::Point2f> c;
     const bool found = cv::findChessboardCorners(
         img, options.board, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
     if (!found) {
-      res.rejected.push_back(path + " (no complete board)");
+      rejected.push_back(path + " (no complete board)");
       continue;
     }
     cv::cornerSubPix(img, c, cv::Size(11, 11), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 0.01));
-    corners.push_back(c);
-    res.used.push_back(path);
+    views.push_back({path, c});
   }
-  if (corners.size() < 3)
-    throw std::runtime_error("calibrate: the board (" + std::to_string(options.board.width) + "x" +
-                             std::to_string(options.board.height) +
-                             " inner corners) was found in " + std::to_string(corners.size()) +
-                             " image(s); at least 3 are needed");
-  std::vector<std::vector<cv::Point3f>> objects(corners.size(), board_points);
-  cv::Mat K = cv::Mat::eye(3, 3, CV_64F), D;
-  std::vector<cv::Mat> rvecs, tvecs;
-  const int flags = options.fix_aspect_ratio ? cv::CALIB_FIX_ASPECT_RATIO : 0;
-  cv::Mat std_in, std_ex, per_view;
-  res.rms = cv::calibrateCamera(objects, corners, size, K, D, rvecs, tvecs, std_in, std_ex,
-                                per_view, flags);
-  res.camera.width = size.width;
-  res.camera.height = size.height;
-  res.camera.K = cv::Matx33d(K);
-  res.camera.distortion = D.reshape(1, 1).clone();
-  for (int i = 0; i < per_view.rows; ++i) res.per_view_rms.push_back(per_view.at<double>(i));
+  CalibrationResult res = CalibrateViews(views, size, options);
+  res.rejected = rejected;
   return res;
 }
 

@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "golden/constants.h"
+
 namespace kpa::calib {
 
 struct Camera {
@@ -20,35 +22,102 @@ struct Camera {
   bool HasDistortion() const { return !distortion.empty() && cv::countNonZero(distortion) > 0; }
 };
 
-// Reads a camera file. Throws std::runtime_error naming the file and what is missing or wrong.
+// The largest magnitude a distortion coefficient of a camera file may have. The coefficients
+// multiply powers of the normalized image coordinates (|x|, |y| about 1 at the corner of a
+// 90-degree view): lenses calibrated with OpenCV's models give |k| of a few tenths to some tens
+// (the rational model's k1..k6 grow together, numerator and denominator, to a few hundred at
+// most); 1e3 keeps all of those, and refuses values that only a wrong or corrupt file holds.
+constexpr double kMaxDistortionCoefficient = 1e3;
+
+// Reads a camera file (the YAML of OpenCV's calibration sample; XML and JSON as
+// cv::FileStorage reads them) and checks every entry before use. The file must be a regular
+// file (a named pipe, a device or a folder is refused without being opened) of at most 1 MiB;
+// it is read whole once and parsed from memory. Its entries:
+// - image_width, image_height: integers (not strings, not reals) within the frames the
+//   commands take, kMinWidth..kMaxWidth x kMinHeight..kMaxHeight (golden/constants.h);
+// - camera_matrix: an opencv-matrix (rows, cols, dt, data) of 3x3 floating-point numbers
+//   (dt d or f: another element type would be converted, fx = 500 read as dt u becoming 255),
+//   all finite, [fx s cx; 0 fy cy; 0 0 1] with fx, fy > 0 and the principal point (cx, cy)
+//   inside the image, 0..image_width x 0..image_height;
+// - distortion_coefficients: present (a camera without distortion has five zeros), an
+//   opencv-matrix of one row or one column of 4, 5, 8, 12 or 14 finite floating-point numbers,
+//   each within +-kMaxDistortionCoefficient.
+// Throws std::runtime_error with one line naming the file and the key and what is wrong:
+// "calibration camera.yml: camera_matrix: dt is 'u', must be d or f (floating point)".
 Camera ReadCamera(const std::string& path);
+
+// A view is an outlier when its RMS reprojection error is above kOutlierFactor times the median
+// over all views and above kOutlierMinPixels: a board found with a corner misplaced, or a view
+// blurred by motion. Below a pixel no view is singled out, whatever the ratio.
+constexpr double kOutlierFactor = 3.0;
+constexpr double kOutlierMinPixels = 1.0;
+
+struct Outlier {
+  std::string view;      // the image
+  double rms = 0;        // its RMS reprojection error in the first calibration, pixels
+  bool dropped = false;  // left out of the final calibration
+};
 
 struct CalibrationResult {
   Camera camera;
   double rms = 0;                     // RMS reprojection error over all corners, pixels
-  std::vector<std::string> used;      // images whose board was found
+  std::vector<std::string> used;      // images in the calibration (board found, not dropped)
   std::vector<std::string> rejected;  // images without a complete board (or unreadable)
   std::vector<double> per_view_rms;   // per used image, pixels
+  // The first calibration, over every image whose board was found: its RMS, the median of its
+  // per-view RMS, and the views far above the rest (kOutlierFactor, kOutlierMinPixels). These
+  // are dropped and the camera calibrated again without them (once, not repeated), unless
+  // fewer than 3 views would remain: then they are kept, and listed with dropped = false.
+  double first_rms = 0, first_median = 0;
+  std::vector<Outlier> outliers;
 };
 
-// Writes the camera and the calibration's figures; throws std::runtime_error on failure.
+// Writes the camera and the calibration's figures through an OutputFile (sw/io/output_file.h):
+// `path` is the complete new file or left as it was. Throws std::runtime_error naming `path`.
 void WriteCamera(const std::string& path, const CalibrationResult& result, const cv::Size& board,
                  double square);
+
+// Boards of 2 to kMaxBoardCorners inner corners a side. cornerSubPix refines each corner in a
+// 23x23 window (winSize 11x11), so squares narrower than kMinSquarePixels put one corner's
+// window over the next; the widest frame the commands take (kMaxWidth) holds kMaxWidth /
+// kMinSquarePixels such squares, one inner corner fewer. Either side may lie along the width.
+constexpr int kMinSquarePixels = 12;
+constexpr int kMinBoardCorners = 2;
+constexpr int kMaxBoardCorners = kMaxWidth / kMinSquarePixels - 1;  // 159
 
 struct CalibrateOptions {
   cv::Size board = cv::Size(9, 6);  // inner corners, columns x rows
   double square = 0.025;            // metres
   bool fix_aspect_ratio = true;     // fx = fy (CALIB_FIX_ASPECT_RATIO, as the sample's flags 2)
-  std::string Check() const;
+  std::string Check() const;        // board within the bounds above, square finite and > 0
 };
 
-// Parses "9x6" into a board size; false when malformed.
+// Parses "9x6" (columns x rows, decimal digits only) into a board size; false when malformed
+// or a side has more than 9 digits. The bounds are CalibrateOptions::Check's.
 bool ParseBoard(const std::string& s, cv::Size* board);
 
-// Finds the board in every image (sub-pixel corners) and calibrates. Throws
-// std::runtime_error when fewer than 3 images show the board or sizes differ.
+// Reads every image (kpa::io::ReadGreyImage, at most kMaxWidth x kMaxHeight: the camera is for
+// the frames the commands take), finds the board (sub-pixel corners) and calibrates
+// (CalibrateViews). Images that cannot be read, and those without a complete board, are listed
+// in `rejected` with the reason and skipped. Throws std::runtime_error when an image is given
+// twice (the same file under any name, or another file with the same pixels), when image sizes
+// differ, or when fewer than 3 images show the board.
 CalibrationResult Calibrate(const std::vector<std::string>& images,
                             const CalibrateOptions& options = {});
+
+// One view of the board: its name and its options.board.area() corners in image pixels, row by
+// row as cv::findChessboardCorners orders them.
+struct BoardView {
+  std::string name;
+  std::vector<cv::Point2f> corners;
+};
+
+// Calibrates from views whose corners are found (cv::calibrateCamera), then drops the outliers
+// and calibrates again as CalibrationResult describes. `used` and `per_view_rms` are those of
+// the final calibration; `rejected` is left empty. Throws std::runtime_error for fewer than 3
+// views or a view whose corner count is not the board's.
+CalibrationResult CalibrateViews(const std::vector<BoardView>& views, const cv::Size& image_size,
+                                 const CalibrateOptions& options = {});
 
 // Distorted pixel coordinates -> undistorted ("ideal") pixel coordinates of the same K.
 std::vector<cv::Point2d> UndistortPoints(const std::vector<cv::Point2f>& pts, const Camera& cam);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -13,6 +14,7 @@
 #include "sw/depth/depth.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
+#include "sw/io/output_file.h"
 #include "sw/scene/scene.h"
 
 namespace kpa::cli {
@@ -65,9 +67,11 @@ int RunDemo(const std::vector<std::string>& raw) {
   const cv::Mat f1 = scene::Render(world, camera, p1, ro).image;
   ro.seed = 2;
   const cv::Mat f2 = scene::Render(world, camera, p2, ro).image;
-  std::filesystem::create_directories(out);
-  if (!cv::imwrite(out + "/frame1.png", f1) || !cv::imwrite(out + "/frame2.png", f2))
-    throw std::runtime_error("cannot write the frames into " + out);
+  // The frames and the depth outputs are one set (sw/io/output_file.h), replaced together.
+  io::OutputSet set;
+  set.CreateFolder(out);
+  for (const auto& [name, frame] : {std::pair{"/frame1.png", &f1}, std::pair{"/frame2.png", &f2}})
+    set.Put(out + name, depth::EncodePng(out + name, *frame));
 
   Params params;
   params.features = 2000;
@@ -81,7 +85,8 @@ int RunDemo(const std::vector<std::string>& raw) {
   const depth::Result r =
       depth::EstimateDepth(f1, f2, match::FeaturesFromKeypoints(d1.keypoints, d1.descriptors),
                            match::FeaturesFromKeypoints(d2.keypoints, d2.descriptors), cam, o);
-  depth::WriteOutputs(out, f2, r, backend->Name());
+  depth::AddOutputs(&set, out, f2, r, backend->Name());
+  set.Commit();
 
   std::vector<double> err[2];
   for (const depth::Point& p : r.points) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,7 @@
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
+#include "sw/io/output_file.h"
 
 namespace kpa::cli {
 namespace {
@@ -78,6 +80,10 @@ CommandSpec DepthSpec() {
       "size_mismatch); 2 a wrong command line; 3 the geometry gives no depth (zero_baseline,\n"
       "no_parallax, pure_rotation, too_few_matches, planar_degenerate); 4 depth written but\n"
       "flagged low_parallax. summary.json names the status and says what to do.\n"
+      "Outputs: the four files are replaced together or not at all; a run that fails (1, 3)\n"
+      "writes them only into a folder that holds none of them, never over earlier results.\n"
+      "--video: 3 when no pair gave depth (pairs.csv then only into a folder without one);\n"
+      "interrupted (SIGINT, SIGTERM), pairs.csv keeps the complete rows done so far.\n"
       "example: kpaccel depth a.png b.png --calib camera.yml --baseline 0.1 --out depth-ab";
   return spec;
 }
@@ -178,7 +184,22 @@ depth::Result StatusOnly(depth::Status st, const std::string& msg) {
   return r;
 }
 
-int Report(const depth::Result& r, const std::string& out) {
+// A run that gives depth (exit status 0 or 4) replaces the four files in `out` as one set. A run
+// that fails never replaces earlier results: its files (the summary says why it failed) are
+// written only into a folder that holds none of them. Returns whether they were written.
+bool WriteResult(const std::string& out, const cv::Mat& frame2, const depth::Result& r,
+                 const std::string& backend) {
+  io::OutputSet set;
+  depth::AddOutputs(&set, out, frame2, r, backend);
+  const int code = depth::ExitCode(r.status);
+  if (code == 0 || code == 4) {
+    set.Commit();
+    return true;
+  }
+  return set.CommitIfNoneExists();
+}
+
+int Report(const depth::Result& r, const std::string& out, bool written) {
   std::printf("status %s: %s\n", depth::StatusName(r.status), r.message.c_str());
   if (!r.points.empty() || r.status == depth::Status::kOk)
     std::printf(
@@ -188,13 +209,18 @@ int Report(const depth::Result& r, const std::string& out) {
         r.median_parallax_deg);
   std::printf(
       "counts: %d/%d keypoints, %d matches, %d refined, %d pose inliers, %d points "
-      "(dropped: %d behind, %d reprojection, %d parallax)\nwrote %s/{points.csv, "
-      "points.ply, depth.png, summary.json}\n",
+      "(dropped: %d behind, %d reprojection, %d parallax)\n",
       r.counts.keypoints1, r.counts.keypoints2, r.counts.matches, r.counts.refined,
       r.counts.pose_inliers, r.counts.points, r.counts.dropped_behind,
-      r.counts.dropped_reprojection, r.counts.dropped_parallax, out.c_str());
+      r.counts.dropped_reprojection, r.counts.dropped_parallax);
+  if (written)
+    std::printf("wrote %s/{points.csv, points.ply, depth.png, summary.json}\n", out.c_str());
+  else
+    std::printf("nothing written: %s holds the results of an earlier run, left as they were\n",
+                out.c_str());
   if (r.status != depth::Status::kOk && r.status != depth::Status::kLowParallax)
-    std::fprintf(stderr, "kpaccel depth: %s: %s\n", depth::StatusName(r.status), r.message.c_str());
+    std::fprintf(stderr, "kpaccel depth: %s: %s%s\n", depth::StatusName(r.status),
+                 r.message.c_str(), written ? "" : ("; " + out + " left as it was").c_str());
   return depth::ExitCode(r.status);
 }
 
@@ -205,13 +231,17 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
   std::vector<geometry::Pose> poses;
   if (args.Has("poses")) poses = ReadPoseLines(args.String("poses", ""));
   const int total = int(cap.get(cv::CAP_PROP_FRAME_COUNT));
-  std::filesystem::create_directories(out);
-  std::ofstream csv(out + "/pairs.csv");
-  if (!csv) throw std::runtime_error("cannot write " + out + "/pairs.csv");
-  csv << "frame1,frame2,status,points,median_depth_m,median_disparity_px,rotation_deg,tx_m,ty_m,"
-         "tz_m,ms\n";
+  // pairs.csv grows a complete row a pair at a temporary name; it replaces the earlier file at
+  // the end, or, on SIGINT or SIGTERM, with the rows done so far.
+  io::OutputSet set;
+  set.CreateFolder(out);
+  io::OutputFile& csv = set.Add(out + "/pairs.csv");
+  csv.Write(
+      "frame1,frame2,status,points,median_depth_m,median_disparity_px,rotation_deg,tx_m,ty_m,"
+      "tz_m,ms\n");
   cv::Mat prev, frame;
-  int index = 0, pairs = 0, ok = 0;
+  int index = 0, pairs = 0, ok = 0, usable = 0;
+  std::map<std::string, int> failed;  // status -> pairs
   auto grey_of = [](const cv::Mat& f) {
     cv::Mat g;
     if (f.channels() == 3)
@@ -238,9 +268,15 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
     std::snprintf(buf, sizeof buf, "%d,%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n", index - 1,
                   index, depth::StatusName(r.status), r.counts.points, r.median_depth,
                   r.median_disparity, r.rotation_deg, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), ms);
-    csv << buf;
+    csv.Write(buf);
+    csv.KeepOnSignal();
     ++pairs;
     ok += r.status == depth::Status::kOk;
+    const int code = depth::ExitCode(r.status);
+    if (code == 0 || code == 4)
+      ++usable;
+    else
+      ++failed[depth::StatusName(r.status)];
     const int width = 30;
     const int done = total > 1 ? std::min(width, width * index / (total - 1)) : width;
     std::fprintf(stderr, "\r[%s%s] %d/%d pairs, %d ok", std::string(done, '#').c_str(),
@@ -249,6 +285,18 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
   }
   std::fprintf(stderr, "\n");
   if (pairs == 0) throw std::runtime_error("video " + path + ": fewer than two frames");
+  if (usable == 0) {
+    // A run without depth never replaces earlier results (see WriteResult).
+    std::string why;
+    for (const auto& [status, n] : failed)
+      why += (why.empty() ? "" : ", ") + std::to_string(n) + " " + status;
+    const bool written = set.CommitIfNoneExists();
+    std::fprintf(
+        stderr, "kpaccel depth: video %s: 0 of %d pairs gave depth (%s); %s/pairs.csv %s\n",
+        path.c_str(), pairs, why.c_str(), out.c_str(), written ? "written" : "left as it was");
+    return 3;
+  }
+  set.Commit();
   std::printf("%d pairs, %d with status ok; wrote %s/pairs.csv\n", pairs, ok, out.c_str());
   return 0;
 }
@@ -325,38 +373,36 @@ int RunDepth(const std::vector<std::string>& raw) {
     if (video) throw;
     cv::Mat blank;
     try {
-      blank = io::ReadGreyImage(args.positional()[1]);
+      blank = io::ReadGreyImage(args.positional()[1], cv::Size(kMaxWidth, kMaxHeight));
     } catch (const std::exception&) {
     }
     const depth::Result r = StatusOnly(depth::Status::kBadCalibration, e.what());
-    depth::WriteOutputs(out, blank.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : blank, r,
-                        s.backend_name);
-    return Report(r, out);
+    const bool written = WriteResult(
+        out, blank.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : blank, r, s.backend_name);
+    return Report(r, out, written);
   }
   if (video) return RunVideo(args, s, out);
 
   cv::Mat a, b;
   try {
-    a = io::ReadGreyImage(args.positional()[0]);
-    b = io::ReadGreyImage(args.positional()[1]);
+    a = io::ReadGreyImage(args.positional()[0], cv::Size(kMaxWidth, kMaxHeight));
+    b = io::ReadGreyImage(args.positional()[1], cv::Size(kMaxWidth, kMaxHeight));
   } catch (const std::invalid_argument& e) {
     const depth::Result r = StatusOnly(depth::Status::kBadInput, e.what());
-    depth::WriteOutputs(out, b.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : b, r,
-                        s.backend_name);
-    return Report(r, out);
+    const bool written = WriteResult(out, b.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : b,
+                                     r, s.backend_name);
+    return Report(r, out, written);
   }
   for (const cv::Mat* m : {&a, &b}) {
     const std::string e = CheckFrameSize(m->cols, m->rows);
     if (!e.empty()) {
       const depth::Result r = StatusOnly(depth::Status::kBadInput, "frame: " + e);
-      depth::WriteOutputs(out, b, r, s.backend_name);
-      return Report(r, out);
+      return Report(r, out, WriteResult(out, b, r, s.backend_name));
     }
   }
   const cv::Mat pa = Prepare(a, s), pb = a.size() == b.size() ? Prepare(b, s) : b;
   const depth::Result r = RunPair(pa, pb, s);
-  depth::WriteOutputs(out, pb, r, s.backend_name);
-  return Report(r, out);
+  return Report(r, out, WriteResult(out, pb, r, s.backend_name));
 }
 
 }  // namespace kpa::cli

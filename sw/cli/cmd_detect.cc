@@ -32,7 +32,11 @@ CommandSpec DetectSpec() {
       "Keypoints are ordered by level, then y, then x: equal results give equal files.\n"
       "Frames from " +
       std::to_string(kMinWidth) + "x" + std::to_string(kMinHeight) + " to " +
-      std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) + " pixels.";
+      std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) +
+      " pixels. IMAGE must be a regular file (a\n"
+      "pipe or a device is refused without being opened); its size is read from its header\n"
+      "and a larger one is refused before decoding; a PNG or JPEG that is cut short or\n"
+      "corrupt (a bad chunk CRC, a missing end marker) is refused.";
   spec.flags = {
       {"levels", "n",
        "pyramid levels, 1.." + std::to_string(kMaxLevels) + " (default " +
@@ -96,7 +100,7 @@ int RunDetect(const std::vector<std::string>& raw) {
   if (!folder.empty() && !std::filesystem::is_directory(folder))
     throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
 
-  const cv::Mat grey = io::ReadGreyImage(image_path);
+  const cv::Mat grey = io::ReadGreyImage(image_path, cv::Size(kMaxWidth, kMaxHeight));
   const std::string size_error = CheckFrameSize(grey.cols, grey.rows);
   if (!size_error.empty()) throw std::invalid_argument(image_path + ": " + size_error);
 

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -17,11 +16,14 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "golden/constants.h"
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/depth/output.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
+#include "sw/io/output_file.h"
 #include "sw/map/localize.h"
 #include "sw/map/map.h"
 #include "sw/map/overlay.h"
@@ -125,7 +127,7 @@ class Frames {
     }
     if (index_ >= int(inputs_.size())) return false;
     *name = inputs_[index_++];
-    *grey = io::ReadGreyImage(*name);
+    *grey = io::ReadGreyImage(*name, cv::Size(kMaxWidth, kMaxHeight));
     return true;
   }
 
@@ -220,15 +222,14 @@ int RunLocalize(const std::vector<std::string>& raw) {
   map::Localizer loc(m, o);
   Frames frames(args.positional());
 
+  // The trajectory and the overlay are one set (sw/io/output_file.h): written at temporary
+  // names and renamed together at the end, so a failed run leaves the earlier ones as they were.
+  // On SIGINT or SIGTERM the CSV keeps its complete rows and the overlay its complete frames.
+  io::OutputSet set;
   const std::string overlay = args.String("overlay", "");
   const bool overlay_video = !overlay.empty() && IsVideo(overlay);
   cv::VideoWriter writer;
-  if (!overlay.empty() && !overlay_video) {
-    std::error_code ec;
-    std::filesystem::create_directories(overlay, ec);
-    if (!std::filesystem::is_directory(overlay))
-      throw std::runtime_error(overlay + ": cannot create the overlay folder");
-  }
+  if (!overlay.empty() && !overlay_video) set.CreateFolder(overlay);
   map::OverlayObject object = map::DefaultObject(m);
   if (args.Has("anchor")) {
     const std::string a = args.String("anchor", "");
@@ -241,86 +242,87 @@ int RunLocalize(const std::vector<std::string>& raw) {
   object.size = args.Double("size", object.size);
   if (!(object.size > 0)) throw UsageError("--size must be > 0 metres");
 
-  const std::string tmp = out + ".tmp";
-  std::ofstream csv(tmp);
-  if (!csv) throw std::runtime_error(out + ": cannot open for writing");
-  csv << "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,qy,"
-         "qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n";
+  io::OutputFile& csv = set.Add(out);
+  csv.Write(
+      "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,"
+      "qy,qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n");
+  io::OutputFile* video = nullptr;
+  if (overlay_video) video = &set.Add(overlay, std::filesystem::path(overlay).extension());
   int n = 0, valid = 0, global = 0, tracking = 0, flowed = 0;
   std::vector<double> ms_total;
   cv::Mat grey;
   std::string name;
-  try {
-    while (frames.Next(&grey, &name)) {
-      if (grey.cols != m.camera.width || grey.rows != m.camera.height)
-        throw std::invalid_argument(name + ": " + std::to_string(grey.cols) + "x" +
-                                    std::to_string(grey.rows) + ", the map's camera is " +
-                                    std::to_string(m.camera.width) + "x" +
-                                    std::to_string(m.camera.height));
-      const auto t0 = Clock::now();
-      map::FrameResult r;
-      double ms_detect = 0;
-      if (n % flow != 0) {
-        r = loc.ProcessFlow(grey);
-      } else {
-        const driver::Detection d = backend->Detect(grey, params);
-        ms_detect = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        r = loc.Process(match::FeaturesFromKeypoints(d.keypoints, d.descriptors),
-                        flow > 1 ? grey : cv::Mat());
-      }
-      const double total = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      ms_total.push_back(total);
-      valid += r.valid;
-      global += r.mode == map::Mode::kGlobal;
-      tracking += r.mode == map::Mode::kTracking;
-      flowed += r.mode == map::Mode::kFlow;
-      const Eigen::Quaterniond q(r.pose.R);
-      const Eigen::Vector3d c = r.pose.Center();
-      char row[512];
-      std::snprintf(row, sizeof row,
-                    "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
-                    "%.6f,%.3f,%.3f,%.3f,%.3f,",
-                    int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
-                    r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
-                    q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
-                    Stage(r, "pnp"), total);
-      csv << n << ',' << Quote(name) << ',' << row << Quote(r.reason) << '\n';
-      if (!overlay.empty()) {
-        char text[160];
-        std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
-                      r.valid ? "valid" : "INVALID", r.inliers);
-        const cv::Mat img = map::DrawOverlay(grey, camera, r.pose, r.valid, object, text);
-        if (overlay_video) {
-          if (!writer.isOpened()) {
-            writer.open(overlay, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, img.size());
-            if (!writer.isOpened()) throw std::runtime_error(overlay + ": cannot write a video");
-          }
-          writer.write(img);
-        } else {
-          char file[32];
-          std::snprintf(file, sizeof file, "frame_%06d.png", n);
-          const std::string path = (std::filesystem::path(overlay) / file).string();
-          if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write");
-        }
-      }
-      ++n;
-      Progress(n, frames.total(), valid);
+  while (frames.Next(&grey, &name)) {
+    if (grey.cols != m.camera.width || grey.rows != m.camera.height)
+      throw std::invalid_argument(name + ": " + std::to_string(grey.cols) + "x" +
+                                  std::to_string(grey.rows) + ", the map's camera is " +
+                                  std::to_string(m.camera.width) + "x" +
+                                  std::to_string(m.camera.height));
+    const auto t0 = Clock::now();
+    map::FrameResult r;
+    double ms_detect = 0;
+    if (n % flow != 0) {
+      r = loc.ProcessFlow(grey);
+    } else {
+      const driver::Detection d = backend->Detect(grey, params);
+      ms_detect = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      r = loc.Process(match::FeaturesFromKeypoints(d.keypoints, d.descriptors),
+                      flow > 1 ? grey : cv::Mat());
     }
-  } catch (...) {
-    csv.close();
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
+    const double total = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    ms_total.push_back(total);
+    valid += r.valid;
+    global += r.mode == map::Mode::kGlobal;
+    tracking += r.mode == map::Mode::kTracking;
+    flowed += r.mode == map::Mode::kFlow;
+    const Eigen::Quaterniond q(r.pose.R);
+    const Eigen::Vector3d c = r.pose.Center();
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
+                  "%.6f,%.3f,%.3f,%.3f,%.3f,",
+                  int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
+                  r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
+                  q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
+                  Stage(r, "pnp"), total);
+    csv.Write(std::to_string(n) + ',' + Quote(name) + ',' + row + Quote(r.reason) + '\n');
+    csv.KeepOnSignal();
+    if (!overlay.empty()) {
+      char text[160];
+      std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
+                    r.valid ? "valid" : "INVALID", r.inliers);
+      const cv::Mat img = map::DrawOverlay(grey, camera, r.pose, r.valid, object, text);
+      if (overlay_video) {
+        if (!writer.isOpened()) {
+          writer.open(video->temporary(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                      img.size());
+          if (!writer.isOpened())
+            throw std::runtime_error(overlay + ": cannot write (OpenCV cannot open a video)");
+        }
+        writer.write(img);
+      } else {
+        char file[32];
+        std::snprintf(file, sizeof file, "frame_%06d.png", n);
+        const std::string path = (std::filesystem::path(overlay) / file).string();
+        io::OutputFile& png = set.Add(path);
+        png.Write(depth::EncodePng(path, img));
+        png.Close();
+        png.KeepOnSignal();
+      }
+    }
+    ++n;
+    Progress(n, frames.total(), valid);
   }
-  csv.close();
-  if (n == 0) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
+  if (n == 0) throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
+  if (video) {
+    // cv::VideoWriter writes the file itself: it is checked by reading it back.
+    writer.release();
+    cv::VideoCapture check(video->temporary());
+    if (!check.isOpened() || int(check.get(cv::CAP_PROP_FRAME_COUNT)) != n)
+      throw std::runtime_error(overlay + ": cannot write (the video does not read back with " +
+                               std::to_string(n) + " frames)");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, out, ec);
-  if (ec) throw std::runtime_error(out + ": cannot write (" + ec.message() + ")");
+  set.Commit();
   std::printf(
       "%d frames, %d valid (%.1f%%): %d global, %d tracking, %d flow; map %d points; median "
       "%.1f ms a frame (backend %s)\nwrote %s\n",

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "golden/constants.h"
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
@@ -116,7 +117,7 @@ int MapBuild(const std::vector<std::string>& raw) {
   std::vector<match::Features> features;
   std::vector<std::string> names;
   for (const std::string& path : args.positional()) {
-    const cv::Mat grey = io::ReadGreyImage(path);
+    const cv::Mat grey = io::ReadGreyImage(path, cv::Size(kMaxWidth, kMaxHeight));
     if (grey.cols != camera.width || grey.rows != camera.height)
       throw std::invalid_argument(path + ": " + std::to_string(grey.cols) + "x" +
                                   std::to_string(grey.rows) + ", the calibration is for " +

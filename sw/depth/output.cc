@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "sw/io/output_file.h"
 
 namespace kpa::depth {
 namespace {
@@ -41,26 +42,20 @@ cv::Vec3b Colour(double z, double lo, double hi) {
   return c.at<cv::Vec3b>(0, 0);
 }
 
-std::ofstream Open(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  return f;
-}
-
 }  // namespace
 
-void WriteCsv(const std::string& path, const Result& r) {
-  std::ofstream f = Open(path);
+std::string CsvText(const Result& r) {
+  std::ostringstream f;
   f << "u1,v1,u2,v2,X,Y,Z,reprojection_px\n";
   for (const Point& p : r.points)
     f << Num(p.x1.x) << ',' << Num(p.x1.y) << ',' << Num(p.x2.x) << ',' << Num(p.x2.y) << ','
       << Num(p.X.x()) << ',' << Num(p.X.y()) << ',' << Num(p.X.z()) << ',' << Num(p.reprojection)
       << '\n';
-  if (!f) throw std::runtime_error("cannot write " + path);
+  return f.str();
 }
 
-void WritePly(const std::string& path, const Result& r) {
-  std::ofstream f = Open(path);
+std::string PlyText(const Result& r) {
+  std::ostringstream f;
   double lo, hi;
   DepthRange(r, &lo, &hi);
   f << "ply\nformat ascii 1.0\ncomment kpaccel depth: metres, camera-1 frame (x right, y down, "
@@ -73,7 +68,27 @@ void WritePly(const std::string& path, const Result& r) {
     f << Num(p.X.x()) << ' ' << Num(p.X.y()) << ' ' << Num(p.X.z()) << ' ' << int(c[2]) << ' '
       << int(c[1]) << ' ' << int(c[0]) << '\n';
   }
-  if (!f) throw std::runtime_error("cannot write " + path);
+  return f.str();
+}
+
+void WriteCsv(const std::string& path, const Result& r) {
+  io::WriteOutputFile(path, CsvText(r));
+}
+
+void WritePly(const std::string& path, const Result& r) {
+  io::WriteOutputFile(path, PlyText(r));
+}
+
+std::string EncodePng(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  bool ok = false;
+  try {
+    ok = cv::imencode(".png", image, png);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot write (PNG encoding failed: " + e.what() + ")");
+  }
+  if (!ok) throw std::runtime_error(path + ": cannot write (PNG encoding failed)");
+  return std::string(png.begin(), png.end());
 }
 
 cv::Mat RenderDepthOverlay(const cv::Mat& frame2, const Result& r) {
@@ -169,18 +184,21 @@ std::string SummaryJson(const Result& r, const std::string& backend) {
   return j.str();
 }
 
+void AddOutputs(io::OutputSet* set, const std::string& dir, const cv::Mat& frame2, const Result& r,
+                const std::string& backend) {
+  set->CreateFolder(dir);
+  set->Put(dir + "/points.csv", CsvText(r));
+  set->Put(dir + "/points.ply", PlyText(r));
+  const std::string png = dir + "/depth.png";
+  set->Put(png, EncodePng(png, RenderDepthOverlay(frame2, r)));
+  set->Put(dir + "/summary.json", SummaryJson(r, backend));
+}
+
 void WriteOutputs(const std::string& dir, const cv::Mat& frame2, const Result& r,
                   const std::string& backend) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
-  WriteCsv(dir + "/points.csv", r);
-  WritePly(dir + "/points.ply", r);
-  if (!cv::imwrite(dir + "/depth.png", RenderDepthOverlay(frame2, r)))
-    throw std::runtime_error("cannot write " + dir + "/depth.png");
-  std::ofstream f = Open(dir + "/summary.json");
-  f << SummaryJson(r, backend);
-  if (!f) throw std::runtime_error("cannot write " + dir + "/summary.json");
+  io::OutputSet set;
+  AddOutputs(&set, dir, frame2, r, backend);
+  set.Commit();
 }
 
 }  // namespace kpa::depth

@@ -1,22 +1,14 @@
 #include "sw/io/detection_yaml.h"
 
-#include <unistd.h>
-
 #include <cstdint>
-#include <filesystem>
 #include <stdexcept>
-#include <system_error>
 
 #include <opencv2/core/persistence.hpp>
 
+#include "sw/io/output_file.h"
+
 namespace kpa::io {
 namespace {
-
-std::string TemporaryNameFor(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::string name = "." + p.filename().string() + ".tmp-" + std::to_string(::getpid());
-  return (p.parent_path() / name).string();
-}
 
 int ReadInt(const cv::FileStorage& fs, const std::string& path, const char* node) {
   const cv::FileNode n = fs[node];
@@ -40,10 +32,11 @@ void WriteDetection(const std::string& path, const driver::Detection& d) {
     keypoints.push_back(golden::ToCvKeyPoint(k, d.params.bins));
   const cv::Mat descriptors = n > 0 ? d.descriptors : cv::Mat(0, kDescriptorBytes, CV_8U);
 
-  const std::string temporary = TemporaryNameFor(path);
+  // Encoded in memory, then written through the checked path of output_file.h.
+  std::string bytes;
   try {
-    cv::FileStorage fs(temporary, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) throw std::runtime_error("cannot create a file there");
+    cv::FileStorage fs(
+        ".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     fs << "width" << d.width << "height" << d.height;
     fs << "levels" << d.params.levels << "threshold" << d.params.threshold << "features"
        << d.params.features << "angle_bins" << d.params.bins;
@@ -52,19 +45,11 @@ void WriteDetection(const std::string& path, const driver::Detection& d) {
     fs << "dropped" << static_cast<int>(d.dropped) << "flags" << static_cast<int>(d.flags);
     cv::write(fs, "keypoints", keypoints);
     fs << "descriptors" << descriptors;
-    fs.release();
+    bytes = fs.releaseAndGetString();
   } catch (const std::exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
     throw std::runtime_error(path + ": cannot write (" + e.what() + ")");
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error(path + ": cannot write (" + ec.message() + ")");
-  }
+  WriteOutputFile(path, bytes);
 }
 
 driver::Detection ReadDetection(const std::string& path) {

@@ -15,10 +15,10 @@
 
 namespace kpa::io {
 
-// Writes `d` to `path` (YAML whatever the extension). The file is written to a temporary file
-// in the same folder and renamed over `path`: `path` is either the complete new file or left as
-// it was. Throws std::runtime_error naming the path when it cannot be written, and
-// std::invalid_argument when `d` is inconsistent (descriptor rows != keypoints).
+// Writes `d` to `path` (YAML whatever the extension), encoded in memory and written through
+// an OutputFile (output_file.h): `path` is either the complete new file or left as it was. Throws
+// std::runtime_error naming the path when it cannot be written, and std::invalid_argument when `d`
+// is inconsistent (descriptor rows != keypoints).
 void WriteDetection(const std::string& path, const driver::Detection& d);
 
 // Reads a file WriteDetection wrote. Keypoints come back with level, x, y, score and bin; the

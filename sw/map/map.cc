@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "sw/io/output_file.h"
+
 namespace kpa::map {
 namespace {
 
@@ -95,10 +97,11 @@ uint64_t Checksum(const Map& m) {
 void WriteMap(const std::string& path, const Map& m) {
   const std::string err = m.Check();
   if (!err.empty()) throw std::runtime_error(path + ": not written, the map is invalid: " + err);
-  const std::string tmp = path + ".tmp.yml";
+  // Encoded in memory, then written through the checked path of sw/io/output_file.h.
+  std::string bytes;
   {
-    cv::FileStorage fs(tmp, cv::FileStorage::WRITE);
-    if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open for writing");
+    cv::FileStorage fs(
+        ".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     fs << "format" << kMapFormat << "version" << kMapVersion;
     fs << "camera"
        << "{"
@@ -133,14 +136,9 @@ void WriteMap(const std::string& path, const Map& m) {
     for (const auto& list : m.observed_by) flat.insert(flat.end(), list.begin(), list.end());
     fs << "observed_by" << cv::Mat(flat, true);
     fs << "checksum" << Hex(Checksum(m));
-    fs.release();
+    bytes = fs.releaseAndGetString();
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot write (" + ec.message() + ")");
-  }
+  io::WriteOutputFile(path, bytes);
 }
 
 Map ReadMap(const std::string& path) {

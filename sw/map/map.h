@@ -57,7 +57,8 @@ struct Map {
 // FNV-1a 64 of the map's contents in the file's order (see the file format above).
 uint64_t Checksum(const Map& map);
 
-// Writes to a temporary file next to `path`, then renames it. Throws std::runtime_error.
+// Encodes the map in memory and writes it through an OutputFile (sw/io/output_file.h): `path`
+// is the complete new map or left as it was. Throws std::runtime_error naming `path`.
 void WriteMap(const std::string& path, const Map& map);
 
 // Throws std::runtime_error with one line naming the file and what is wrong: missing,

@@ -1,19 +1,25 @@
 // The kpaccel binary as a user runs it: help on every command, the detect file, and every
-// bad-input path (message, exit status, no output file and no temporary file left behind).
+// bad-input path (message, exit status, no output file and no temporary file left behind):
+// images that are not regular files, cut short, corrupt or too large, and calibrate's checks;
+// and the outputs of detect and demo on a full or failing disk and under two racing runs.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "golden/golden.h"
 #include "sw/io/detection_yaml.h"
+#include "sw/io/image_header.h"
 #include "testbench/common/testutil.h"
 
 namespace kpa {
@@ -56,9 +62,13 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs `kpaccel args...` in the test's folder.
-  Outcome Run(const std::vector<std::string>& args) {
-    std::string cmd = "cd " + Quote(dir_.string()) + " && " + Quote(KPACCEL_BINARY);
+  // Runs `kpaccel args...` in the test's folder; with timeout_s > 0 under timeout(1), which
+  // ends it after that many seconds (status 124); `env` ("NAME=value ") goes before it.
+  Outcome Run(const std::vector<std::string>& args, int timeout_s = 0,
+              const std::string& env = "") {
+    std::string cmd = "cd " + Quote(dir_.string()) + " && " + env +
+                      (timeout_s > 0 ? "timeout " + std::to_string(timeout_s) + " " : "") +
+                      Quote(KPACCEL_BINARY);
     for (const std::string& a : args) cmd += " " + Quote(a);
     cmd += " >stdout.txt 2>stderr.txt";
     const int raw = std::system(cmd.c_str());
@@ -82,11 +92,12 @@ class Cli : public ::testing::Test {
   // A bad detect: the status, one line on stderr containing `message`, nothing on stdout, and
   // no file in the folder apart from `keep`.
   void ExpectRejected(const std::vector<std::string>& args, int status, const std::string& message,
-                      const std::vector<std::string>& keep = {}) {
+                      const std::vector<std::string>& keep = {}, int timeout_s = 0,
+                      const std::string& env = "") {
     std::string joined;
     for (const std::string& a : args) joined += a + " ";
-    SCOPED_TRACE("kpaccel " + joined);
-    const Outcome o = Run(args);
+    SCOPED_TRACE(env + "kpaccel " + joined);
+    const Outcome o = Run(args, timeout_s, env);
     EXPECT_EQ(o.status, status);
     EXPECT_EQ(Lines(o.err), 1) << o.err;
     EXPECT_NE(o.err.find(message), std::string::npos) << "stderr: " << o.err;
@@ -228,7 +239,10 @@ TEST_F(Cli, DetectRejectsBadFiles) {
   fs::remove(dir_ / "taken.yml");
   // Larger than the accelerator's largest frame.
   cv::imwrite((dir_ / "huge.png").string(), cv::Mat(1081, 1920, CV_8U, cv::Scalar(9)));
-  ExpectRejected({"detect", "huge.png", "--out", "o.yml"}, 1, "got 1920x1081", {"huge.png"});
+  ExpectRejected({"detect", "huge.png", "--out", "o.yml"}, 1,
+                 "huge.png: PNG of 1920x1081 pixels, larger than the largest image read here, "
+                 "1920x1080 (not decoded)",
+                 {"huge.png"});
 }
 
 TEST_F(Cli, DetectRejectsBadParameters) {
@@ -273,6 +287,79 @@ TEST_F(Cli, FailedDetectLeavesAnExistingOutputAsItWas) {
   EXPECT_EQ(Slurp(dir_ / "o.yml"), "previous\n");
 }
 
+// Every file of `dir` (dot files too) with its bytes.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename()] = Slurp(e.path());
+  return files;
+}
+
+// A full disk or a failing one (KPACCEL_FAIL_OUTPUT makes the writer's n-th write, fsync or
+// rename fail): exit 1, one line naming the file, the earlier output byte-identical, no
+// temporary left.
+TEST_F(Cli, DetectOnAFullDiskLeavesTheOldFile) {
+  ASSERT_EQ(Run({"detect", Graf1(), "--out", "o.yml"}).status, 0);
+  const std::string good = Slurp(dir_ / "o.yml");
+  ASSERT_GT(good.size(), 1000u);
+  for (const auto& [fault, what] :
+       std::vector<std::pair<std::string, std::string>>{{"write:1", "No space left on device"},
+                                                        {"fsync:1", "Input/output error"},
+                                                        {"rename:1", "Input/output error"}}) {
+    ExpectRejected({"detect", Graf1(), "--features", "200", "--out", "o.yml"}, 1,
+                   "kpaccel detect: o.yml: cannot write (" + what + ")", {"o.yml"}, 0,
+                   "KPACCEL_FAIL_OUTPUT=" + fault + " ");
+    EXPECT_TRUE(Slurp(dir_ / "o.yml") == good) << fault;
+  }
+}
+
+TEST_F(Cli, DemoOnAFullDiskLeavesTheOldFolder) {
+  ASSERT_EQ(Run({"demo", "--out", "d"}).status, 0);
+  const auto good = Snapshot(dir_ / "d");
+  ASSERT_EQ(good.size(), 6u);
+  // The six files are written one after the other; whichever fails, none is replaced.
+  for (const std::string fault : {"write:1", "write:6", "rename:1"}) {
+    SCOPED_TRACE(fault);
+    const Outcome o = Run({"demo", "--out", "d"}, 0, "KPACCEL_FAIL_OUTPUT=" + fault + " ");
+    EXPECT_EQ(o.status, 1);
+    EXPECT_EQ(Lines(o.err), 1) << o.err;
+    EXPECT_EQ(o.err.rfind("kpaccel demo: d/", 0), 0u) << o.err;
+    EXPECT_NE(o.err.find(": cannot write ("), std::string::npos) << o.err;
+    EXPECT_TRUE(o.out.empty()) << o.out;
+    EXPECT_TRUE(Snapshot(dir_ / "d") == good) << "files changed or a temporary left";
+  }
+  // Into a new folder: not even the folder is left.
+  EXPECT_EQ(Run({"demo", "--out", "new"}, 0, "KPACCEL_FAIL_OUTPUT=write:2 ").status, 1);
+  EXPECT_FALSE(fs::exists(dir_ / "new"));
+}
+
+// Two runs writing one output at once, 20 times: each exits 0 and the file is always the whole
+// output of one of them (their temporaries are distinct), with no temporary left.
+TEST_F(Cli, TwoDetectsRacingOnOneOutput) {
+  cv::Mat small;
+  cv::resize(cv::imread(Graf1(), cv::IMREAD_GRAYSCALE), small, cv::Size(320, 256));
+  ASSERT_TRUE(cv::imwrite((dir_ / "small.png").string(), small));
+  ASSERT_EQ(Run({"detect", "small.png", "--features", "100", "--out", "a.yml"}).status, 0);
+  ASSERT_EQ(Run({"detect", "small.png", "--features", "200", "--out", "b.yml"}).status, 0);
+  const std::string a = Slurp(dir_ / "a.yml"), b = Slurp(dir_ / "b.yml");
+  ASSERT_NE(a, b);
+  fs::remove(dir_ / "a.yml");
+  fs::remove(dir_ / "b.yml");
+  const std::string k = Quote(KPACCEL_BINARY) + " detect small.png --out o.yml";
+  const std::string cmd = "cd " + Quote(dir_.string()) + " && (" + k +
+                          " --features 100 >/dev/null; echo $? >s1) & (cd " + Quote(dir_.string()) +
+                          " && " + k + " --features 200 >/dev/null; echo $? >s2) & wait";
+  for (int round = 0; round < 20; ++round) {
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_EQ(Slurp(dir_ / "s1"), "0\n") << round;
+    EXPECT_EQ(Slurp(dir_ / "s2"), "0\n") << round;
+    fs::remove(dir_ / "s1");
+    fs::remove(dir_ / "s2");
+    const std::string o = Slurp(dir_ / "o.yml");
+    EXPECT_TRUE(o == a || o == b) << "round " << round << ": o.yml is neither run's output";
+    EXPECT_EQ(Files(), (std::vector<std::string>{"o.yml", "small.png"})) << round;
+  }
+}
+
 TEST_F(Cli, DemoWritesIntoItsFolder) {
   // `kpaccel demo` is the depth pipeline on the built-in synthetic scene (sw/cli/cmd_demo.cc);
   // its accuracy is tested in testbench/depth.
@@ -280,8 +367,8 @@ TEST_F(Cli, DemoWritesIntoItsFolder) {
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_NE(o.out.find("status ok"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("depth error against ground truth"), std::string::npos) << o.out;
-  for (const char* f : {"frame1.png", "frame2.png", "points.csv", "points.ply", "depth.png",
-                        "summary.json"})
+  for (const char* f :
+       {"frame1.png", "frame2.png", "points.csv", "points.ply", "depth.png", "summary.json"})
     EXPECT_TRUE(fs::exists(dir_ / "kpaccel-demo" / f)) << f;
   EXPECT_EQ(Run({"demo", "--out", "elsewhere"}).status, 0);
   EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "points.csv"));
@@ -289,6 +376,109 @@ TEST_F(Cli, DemoWritesIntoItsFolder) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("unknown backend 'nonesuch'"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
+// Inputs checked before use: a named pipe is refused at once (the run is under a timeout, so a
+// regression fails instead of hanging), a header over the size limit before decoding, a PNG
+// or JPEG cut short or with a flipped byte.
+TEST_F(Cli, DetectRefusesPipesAndBrokenImages) {
+  ASSERT_EQ(::mkfifo((dir_ / "pipe.png").c_str(), 0600), 0);
+  ExpectRejected({"detect", "pipe.png", "--out", "o.yml"}, 1,
+                 "pipe.png: is a named pipe (FIFO), expected an image file", {"pipe.png"}, 20);
+  fs::remove(dir_ / "pipe.png");
+  ExpectRejected({"detect", "/dev/zero", "--out", "o.yml"}, 1,
+                 "/dev/zero: is a character device, expected an image file", {}, 20);
+
+  const std::string box = std::string(KPA_SAMPLE_DATA) + "/box.png";
+  const std::string png = Slurp(box);
+  std::ofstream(dir_ / "half.png", std::ios::binary) << png.substr(0, png.size() / 2);
+  ExpectRejected({"detect", "half.png", "--out", "o.yml"}, 1, "half.png: truncated PNG: chunk IDAT",
+                 {"half.png"});
+  fs::remove(dir_ / "half.png");
+  std::string flipped = png;
+  flipped[png.size() / 2] = char(flipped[png.size() / 2] ^ 0x10);
+  std::ofstream(dir_ / "flipped.png", std::ios::binary) << flipped;
+  ExpectRejected({"detect", "flipped.png", "--out", "o.yml"}, 1, "fails its CRC-32",
+                 {"flipped.png"});
+  fs::remove(dir_ / "flipped.png");
+  std::vector<unsigned char> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", cv::imread(box), jpeg));
+  std::ofstream(dir_ / "half.jpg", std::ios::binary)
+      .write(reinterpret_cast<const char*>(jpeg.data()), std::streamsize(jpeg.size() / 2));
+  ExpectRejected({"detect", "half.jpg", "--out", "o.yml"}, 1,
+                 "half.jpg: truncated JPEG: the file ends inside the data of scan 1", {"half.jpg"});
+  fs::remove(dir_ / "half.jpg");
+
+  // A PNG header claiming 20000x20000 over a few bytes of data: refused from the header.
+  std::string huge = "\x89PNG\r\n\x1a\n";
+  const auto chunk = [&](const std::string& type, const std::string& data) {
+    const auto be32 = [](uint32_t v) {
+      return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    };
+    const std::string body = type + data;
+    huge += be32(uint32_t(data.size())) + body +
+            be32(io::Crc32(reinterpret_cast<const unsigned char*>(body.data()), body.size()));
+  };
+  chunk("IHDR", std::string("\0\0\x4e\x20\0\0\x4e\x20\x08\x02\0\0\0", 13));
+  chunk("IDAT", std::string(32, 'x'));
+  chunk("IEND", "");
+  std::ofstream(dir_ / "huge.png", std::ios::binary) << huge;
+  ExpectRejected({"detect", "huge.png", "--out", "o.yml"}, 1,
+                 "huge.png: PNG of 20000x20000 pixels, larger than the largest image read here, "
+                 "1920x1080 (not decoded)",
+                 {"huge.png"});
+}
+
+// kpaccel calibrate: the board is bounded, a view given twice is refused, and the sample's
+// bent-board view (left02.jpg) is reported as an outlier and dropped.
+TEST_F(Cli, CalibrateChecksItsViews) {
+  std::vector<std::string> views;
+  for (int i : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14}) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "/left%02d.jpg", i);
+    views.push_back(std::string(KPA_SAMPLE_DATA) + buf);
+  }
+  const auto with = [&](std::vector<std::string> images, const std::vector<std::string>& flags) {
+    images.insert(images.begin(), "calibrate");
+    images.insert(images.end(), flags.begin(), flags.end());
+    return images;
+  };
+  ExpectRejected(with(views, {"--board", "200x6", "--out", "c.yml"}), 2,
+                 "board must have 2x2 to 159x159 inner corners (columns x rows), got 200x6");
+  ExpectRejected(with(views, {"--board", "9x1", "--out", "c.yml"}), 2,
+                 "board must have 2x2 to 159x159 inner corners (columns x rows), got 9x1");
+  ExpectRejected(with(views, {"--board", "99999999999x6", "--out", "c.yml"}), 2,
+                 "--board must be COLUMNSxROWS of inner corners, e.g. 9x6, got '99999999999x6'");
+  ExpectRejected(with(views, {"--square", "inf", "--out", "c.yml"}), 2, "--square");
+  std::vector<std::string> twice = views;
+  twice.push_back(views[3]);
+  ExpectRejected(with(twice, {"--out", "c.yml"}), 1,
+                 views[3] + " is the same file as " + views[3] + "; give each view once");
+  fs::copy_file(views[3], dir_ / "copy.jpg");
+  std::vector<std::string> copied = views;
+  copied.push_back("copy.jpg");
+  ExpectRejected(with(copied, {"--out", "c.yml"}), 1,
+                 "copy.jpg has the same pixels as " + views[3] + "; give each view once",
+                 {"copy.jpg"});
+  fs::remove(dir_ / "copy.jpg");
+
+  const Outcome o = Run(with(views, {"--out", "c.yml"}));
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_TRUE(o.err.empty()) << o.err;
+  EXPECT_NE(o.out.find("outlier " + views[1] + ": RMS reprojection error "), std::string::npos)
+      << o.out;
+  EXPECT_NE(o.out.find("over 3x the median"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("dropped, calibrated again without it"), std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("outlier " + views[0]), std::string::npos) << "one outlier only: " << o.out;
+  EXPECT_NE(o.out.find("12 views, 640x480"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("wrote c.yml"), std::string::npos) << o.out;
+  EXPECT_TRUE(fs::exists(dir_ / "c.yml"));
+
+  const Outcome help = Run({"calibrate", "--help"});
+  EXPECT_EQ(help.status, 0);
+  for (const char* says : {"named pipe", "truncated or corrupt", "larger than 1920x1080",
+                           "The same view given twice", "2..159 a side", "dropped"})
+    EXPECT_NE(help.out.find(says), std::string::npos) << says << "\n" << help.out;
 }
 
 }  // namespace

@@ -1,12 +1,17 @@
 // The depth commands end to end: kpaccel depth (two frames, known pose, statuses and exit codes,
 // video with poses), kpaccel calibrate, and kpaccel demo on every backend giving one
-// points.csv.
+// points.csv; and what their outputs guarantee: a full or failing disk, a failed run or a video
+// without depth leave earlier results byte-identical, an interrupted video keeps complete rows.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -28,6 +33,17 @@ std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
+// Every file of `dir` (dot files too) with its bytes.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename()] = Slurp(e.path());
+  return files;
+}
+
+int Lines(const std::string& s) {
+  return int(std::count(s.begin(), s.end(), '\n'));
+}
+
 class DepthCli : public testing::Test {
  protected:
   void SetUp() override {
@@ -40,9 +56,10 @@ class DepthCli : public testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs kpaccel with `args` in the test's folder; returns the exit status, output in out_.
-  int Run(const std::string& args) {
-    const std::string cmd =
-        "cd '" + dir_.string() + "' && '" KPA_BINARY "' " + args + " > out.txt 2> err.txt";
+  // `env` ("NAME=value") is set for the run.
+  int Run(const std::string& args, const std::string& env = "") {
+    const std::string cmd = "cd '" + dir_.string() + "' && " + env + " '" KPA_BINARY "' " + args +
+                            " > out.txt 2> err.txt";
     const int rc = std::system(cmd.c_str());
     out_ = Slurp(dir_ / "out.txt");
     err_ = Slurp(dir_ / "err.txt");
@@ -55,6 +72,28 @@ class DepthCli : public testing::Test {
     cv::imwrite((dir_ / "b.png").string(), f.image2);
     cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
     fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(f.camera.K)
+       << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+  }
+
+  // A video of `frames` frames of the box before the wall, the camera 0.05 m further right
+  // every other frame (positions 0, 0.05, 0, 0.05, ...), or never with `still`; and its camera.
+  void WriteVideo(int frames, bool still = false) {
+    const scene::Scene s = scene::BoxBeforeWall(2.0);
+    const scene::Camera cam;
+    cv::Mat at[2];
+    for (int i = 0; i < 2; ++i) {
+      scene::RenderOptions ro;
+      ro.noise_sigma = 2;
+      ro.seed = 10 + i;
+      at[i] = scene::Render(s, cam, scene::Pose::FromCenter(cv::Vec3d(0.05 * i, 0, 0)), ro).image;
+    }
+    cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
+                      cv::Size(640, 480), false);
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < frames; ++i) w.write(at[still ? 0 : i % 2]);
+    w.release();
+    cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
+    fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K)
        << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
   }
 
@@ -144,7 +183,8 @@ TEST_F(DepthCli, VideoWithPoses) {
   w.release();
   poses.close();
   cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
-  fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K);
+  fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K)
+     << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
   fs.release();
   ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --poses poses.txt --out o"), 0) << err_;
   const std::string rows = Slurp(dir_ / "o" / "pairs.csv");
@@ -161,6 +201,132 @@ TEST_F(DepthCli, VideoWithPoses) {
   EXPECT_NE(err_.find("3/3 pairs"), std::string::npos) << err_;
   // Estimated poses with a per-frame baseline work too.
   EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.05 --out e"), 0) << err_;
+}
+
+// A full disk or a failing one (KPACCEL_FAIL_OUTPUT: the writer's n-th write, fsync or rename
+// fails) at each of the four files: exit 1, one line naming the file, the four files of the
+// earlier run byte-identical, no temporary left.
+TEST_F(DepthCli, FullDiskLeavesTheFourFilesAsTheyWere) {
+  WriteCell(2.5, 0.1);
+  ASSERT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --out o"), 0) << err_;
+  const auto good = Snapshot(dir_ / "o");
+  ASSERT_EQ(good.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> faults = {
+      {"write:1", "o/points.csv: cannot write (No space left on device)"},
+      {"write:3", "o/depth.png: cannot write (No space left on device)"},
+      {"fsync:4", "o/summary.json: cannot write (Input/output error)"},
+      {"rename:1", "o/points.csv: cannot write (Input/output error)"}};
+  for (const auto& [fault, message] : faults) {
+    SCOPED_TRACE(fault);
+    EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.12 --out o",
+                  "KPACCEL_FAIL_OUTPUT=" + fault),
+              1);
+    EXPECT_EQ(err_, "kpaccel depth: " + message + "\n");
+    EXPECT_TRUE(out_.empty()) << out_;
+    EXPECT_TRUE(Snapshot(dir_ / "o") == good) << "a file changed or a temporary is left";
+  }
+}
+
+// A run that fails never replaces the results of an earlier one; into a new folder it still
+// writes its summary (StatusesAndExitCodes).
+TEST_F(DepthCli, FailedRunLeavesEarlierResultsAsTheyWere) {
+  WriteCell(2.5, 0.1);
+  ASSERT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --out o"), 0) << err_;
+  const auto good = Snapshot(dir_ / "o");
+  ASSERT_EQ(good.size(), 4u);
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0 --out o"), 3);
+  EXPECT_NE(err_.find("zero_baseline"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("o left as it was"), std::string::npos) << err_;
+  EXPECT_NE(out_.find("nothing written"), std::string::npos) << out_;
+  EXPECT_TRUE(Snapshot(dir_ / "o") == good);
+  EXPECT_EQ(Run("depth a.png missing.png --calib camera.yml --baseline 0.1 --out o"), 1);
+  EXPECT_TRUE(Snapshot(dir_ / "o") == good);
+  std::ofstream(dir_ / "broken.yml") << "not: [a camera";
+  EXPECT_EQ(Run("depth a.png b.png --calib broken.yml --baseline 0.1 --out o"), 1);
+  EXPECT_TRUE(Snapshot(dir_ / "o") == good);
+  // A successful run replaces them.
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.2 --out o"), 0) << err_;
+  EXPECT_NE(Slurp(dir_ / "o" / "summary.json").find("\"scale_m\": 0.2"), std::string::npos);
+}
+
+TEST_F(DepthCli, VideoWithoutDepthExitsNonZero) {
+  WriteVideo(4, /*still=*/true);
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.05 --out n"), 3);
+  EXPECT_NE(err_.find("kpaccel depth: video v.avi: 0 of 3 pairs gave depth ("), std::string::npos)
+      << err_;
+  EXPECT_NE(err_.find("n/pairs.csv written"), std::string::npos) << err_;
+  EXPECT_EQ(Lines(Slurp(dir_ / "n" / "pairs.csv")), 4);  // into a new folder: the reasons
+  // Over an earlier pairs.csv: left as it was.
+  std::ofstream(dir_ / "n" / "pairs.csv") << "earlier\n";
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.05 --out n"), 3);
+  EXPECT_NE(err_.find("n/pairs.csv left as it was"), std::string::npos) << err_;
+  EXPECT_EQ(Slurp(dir_ / "n" / "pairs.csv"), "earlier\n");
+  EXPECT_EQ(Snapshot(dir_ / "n").size(), 1u);
+}
+
+TEST_F(DepthCli, VideoOnAFullDiskLeavesPairsCsv) {
+  WriteVideo(3);
+  ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.05 --out o"), 0) << err_;
+  const auto good = Snapshot(dir_ / "o");
+  ASSERT_EQ(good.size(), 1u);
+  ASSERT_EQ(Lines(good.at("pairs.csv")), 3);
+  for (const std::string fault : {"write:1", "write:3", "fsync:1", "rename:1"}) {
+    SCOPED_TRACE(fault);
+    EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.06 --out o",
+                  "KPACCEL_FAIL_OUTPUT=" + fault),
+              1);
+    EXPECT_NE(err_.find("kpaccel depth: o/pairs.csv: cannot write ("), std::string::npos) << err_;
+    EXPECT_TRUE(Snapshot(dir_ / "o") == good);
+  }
+}
+
+// SIGINT once the first rows are done: the run ends by the signal, pairs.csv holds the header
+// and the complete rows computed so far, and no temporary is left.
+TEST_F(DepthCli, InterruptedVideoKeepsTheCompleteRows) {
+  WriteVideo(40);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (::chdir(dir_.c_str()) != 0) ::_exit(127);
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    ::execl(KPA_BINARY, KPA_BINARY, "depth", "--video", "v.avi", "--calib", "camera.yml",
+            "--baseline", "0.05", "--out", "o", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for a temporary in o/ with two complete rows.
+  bool started = false;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir_ / "o", ec))
+      if (e.path().filename().string()[0] == '.' && Lines(Slurp(e.path())) >= 3) started = true;
+    if (!started) ::usleep(50000);
+  }
+  ASSERT_TRUE(started) << "no rows within 60 s";
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  const auto files = Snapshot(dir_ / "o");
+  ASSERT_EQ(files.size(), 1u) << "a temporary is left";
+  const std::string csv = files.begin()->second;
+  EXPECT_EQ(files.begin()->first, "pairs.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("frame1,frame2,status,points", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 10) << line;
+    EXPECT_EQ(line.rfind(std::to_string(rows) + "," + std::to_string(rows + 1) + ",", 0), 0u)
+        << line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 2);
+  EXPECT_LT(rows, 39) << "the run was meant to be interrupted";
 }
 
 TEST_F(DepthCli, CalibrateWritesTheSampleLayout) {
@@ -182,6 +348,13 @@ TEST_F(DepthCli, CalibrateWritesTheSampleLayout) {
   EXPECT_EQ(K.size(), cv::Size(3, 3));
   EXPECT_EQ(D.total(), 5u);
   EXPECT_EQ(Run("calibrate" + images + " --board 9by6 --out cam.yml"), 2);
+  // A full disk: exit 1, one line naming the file, the camera file byte-identical.
+  const std::string good = Slurp(dir_ / "cam.yml");
+  EXPECT_EQ(Run("calibrate" + images + " --board 9x6 --square 0.03 --out cam.yml",
+                "KPACCEL_FAIL_OUTPUT=write:1"),
+            1);
+  EXPECT_EQ(err_, "kpaccel calibrate: cam.yml: cannot write (No space left on device)\n");
+  EXPECT_TRUE(Slurp(dir_ / "cam.yml") == good);
 }
 
 TEST_F(DepthCli, EveryBackendGivesTheSamePointsCsv) {

@@ -1,5 +1,5 @@
 // The golden model's parts, each against an independent computation: level images against the
-// cv::resize chain at the brief's level sizes, candidates against FastFeatureDetector (ORB's own
+// cv::resize chain at LevelExtent's sizes, candidates against FastFeatureDetector (ORB's own
 // call) + runByImageBorder, the selection against KeyPointsFilter::retainBest, the moments
 // against a direct integer sum, the angle-bin rule against float angles, and the descriptors
 // against a BRIEF evaluation written here from the published pattern table.

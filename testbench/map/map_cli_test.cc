@@ -1,6 +1,6 @@
 // kpaccel map build, map filter and localize end to end on frames of the synthetic sequence
-// written as PNG (and as a video), and their errors for bad inputs. One CTest test: the frames
-// are rendered once.
+// written as PNG (and as a video), their errors for bad inputs, and a full disk under each of
+// them. One CTest test: the frames are rendered once.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -104,9 +105,12 @@ class MapCli : public testing::Test {
   }
 
   // Runs kpaccel with `args` in the folder of the files; returns the exit status.
+  // `args` may start with the binary itself, after variables to set for it.
   static int Run(const std::string& args, std::string* out = nullptr, std::string* err = nullptr) {
+    const std::string command =
+        args.find(KPA_BINARY) != std::string::npos ? args : "'" KPA_BINARY "' " + args;
     const std::string cmd =
-        "cd '" + files->dir.string() + "' && '" KPA_BINARY "' " + args + " > out.txt 2> err.txt";
+        "cd '" + files->dir.string() + "' && " + command + " > out.txt 2> err.txt";
     const int rc = std::system(cmd.c_str());
     if (out) *out = Slurp(files->dir / "out.txt");
     if (err) *err = Slurp(files->dir / "err.txt");
@@ -208,6 +212,68 @@ TEST_F(MapCli, VideoInputAndVideoOverlay) {
   cv::VideoCapture r((files->dir / "overlay.avi").string());
   ASSERT_TRUE(r.isOpened());
   EXPECT_EQ(int(r.get(cv::CAP_PROP_FRAME_COUNT)), 30);
+}
+
+// Every file of `dir` (dot files too) with its bytes.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file()) files[e.path().filename()] = Slurp(e.path());
+  return files;
+}
+
+// A full disk or a failing one (KPACCEL_FAIL_OUTPUT: the writer's n-th write, fsync or rename
+// fails) under map build, map filter and localize: exit 1, one line naming the file, the earlier
+// map, trajectory and overlay byte-identical, no temporary left.
+TEST_F(MapCli, FullDiskLeavesMapsAndTrajectoriesAsTheyWere) {
+  ASSERT_TRUE(fs::exists(files->dir / "map.yml"));
+  std::string out, err;
+  ASSERT_EQ(Run("map filter map.yml --out kept.yml", &out, &err), 0) << err;
+  const auto before = Snapshot(files->dir);
+  ASSERT_EQ(Run("KPACCEL_FAIL_OUTPUT=write:1 '" KPA_BINARY "' map filter map.yml --out kept.yml",
+                &out, &err),
+            1);
+  EXPECT_EQ(err, "kpaccel map: kept.yml: cannot write (No space left on device)\n");
+  std::string kf;
+  for (int k : files->keyframes) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png ", k);
+    kf += name;
+  }
+  EXPECT_EQ(Run("KPACCEL_FAIL_OUTPUT=fsync:1 '" KPA_BINARY "' map build " + kf +
+                    "--calib camera.yml --baseline 0.5 --out map.yml",
+                &out, &err),
+            1);
+  EXPECT_NE(err.find("map.yml: cannot write (Input/output error)"), std::string::npos) << err;
+  // Localize: the CSV and the overlay frames are one set.
+  const std::string localize =
+      "localize --map map.yml --calib camera.yml f000.png f010.png f020.png --out full.csv "
+      "--overlay full_ov";
+  ASSERT_EQ(Run(localize, &out, &err), 0) << err;
+  const auto csv = Snapshot(files->dir), overlay = Snapshot(files->dir / "full_ov");
+  ASSERT_EQ(overlay.size(), 3u);
+  for (const std::string fault : {"write:1", "write:3", "write:6", "fsync:4", "rename:2"}) {
+    SCOPED_TRACE(fault);
+    EXPECT_EQ(Run("KPACCEL_FAIL_OUTPUT=" + fault + " '" KPA_BINARY "' " + localize + " --size 0.3",
+                  &out, &err),
+              1);
+    EXPECT_NE(err.find(": cannot write ("), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_TRUE(Snapshot(files->dir / "full_ov") == overlay) << "an overlay frame changed";
+    auto now = Snapshot(files->dir);
+    for (const char* capture : {"out.txt", "err.txt"}) now.erase(capture);
+    auto want = csv;
+    for (const char* capture : {"out.txt", "err.txt"}) want.erase(capture);
+    EXPECT_TRUE(now == want) << "a file changed or a temporary is left";
+  }
+  auto now = Snapshot(files->dir);
+  for (const auto& [name, bytes] : before) {
+    if (name == "out.txt" || name == "err.txt" || name == "full.csv") continue;
+    EXPECT_TRUE(now.count(name) && now[name] == bytes) << name << " changed";
+  }
+  std::error_code ec;
+  for (const char* name : {"kept.yml", "full.csv", "full_ov"})
+    fs::remove_all(files->dir / name, ec);
 }
 
 TEST_F(MapCli, BadInputsGiveClearErrors) {
