@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
 
 #include "sw/geometry/ransac.h"
 
@@ -51,6 +53,107 @@ Eigen::Matrix3d FitRotation(const std::vector<Eigen::Vector3d>& b1,
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
   return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+struct PlaneTest {
+  bool degenerate = false;
+  int on_plane = 0;      // inliers of the dominant plane's homography
+  double threshold = 0;  // the bound on transfer and Sampson errors, pixels
+  int off_plane = 0;     // inliers off that plane
+  int only[2] = {0, 0};  // points off the plane that one of its two poses explains, not the other
+  double needed = 0;     // the difference between only[0] and only[1] that decides
+};
+
+// Planar degeneracy, decided by comparing how well the models explain the inliers, as
+// ORB-SLAM's model selection does (R. Mur-Artal, J. M. M. Montiel and J. D. Tardos, T-RO 2015,
+// section IV-B), not by the share of points on one plane. The homography H of the dominant
+// plane (RANSAC, then the DLT on its inliers, at 3 robust standard deviations of the epipolar
+// residuals, at least 0.1 px) admits two relative poses (O. Faugeras and F. Lustman, "Motion
+// and structure from motion in a piecewise planar environment", 1988; MVG section 13.1), and
+// both explain every point of the plane: only the points off it can tell them apart. Each of
+// those is counted when one pose explains it (Sampson distance within three times the bound,
+// at most the RANSAC threshold: fitted to the plane alone, the poses are less precise off it)
+// and the other does not. On a plane these counts are two samples of one distribution, so the poses
+// are told apart when the counts differ by at least max(margin, 3 sqrt(sum)) (a sign test at
+// three standard deviations). A plane that holds half of the inliers or less is not
+// dominant: the points off it determine the pose. On the 8-point path, F is not determined
+// either when the poses are not told apart.
+PlaneTest TestPlane(const std::vector<Eigen::Vector2d>& x1, const std::vector<Eigen::Vector2d>& x2,
+                    const std::vector<bool>& inl, const Eigen::Matrix3d& F,
+                    const Eigen::Matrix3d& K, const geometry::RansacOptions& ro, double margin) {
+  PlaneTest pt;
+  std::vector<Eigen::Vector2d> h1, h2;
+  std::vector<double> se;
+  for (size_t i = 0; i < x1.size(); ++i)
+    if (inl[i]) {
+      h1.push_back(x1[i]);
+      h2.push_back(x2[i]);
+      se.push_back(std::abs(geometry::SampsonDistance(F, x1[i], x2[i])));
+    }
+  const int inliers = int(h1.size());
+  geometry::HomographyEstimator hest(h1, h2);
+  // A plane holding half of the points is found within 100 samples with probability
+  // 1 - (1 - 0.5^4)^100 > 0.998.
+  geometry::RansacOptions hro = ro;
+  hro.min_iterations = 10;
+  hro.max_iterations = 100;
+  hro.threshold = std::min(ro.threshold, std::max(0.1, 3 * 1.4826 * Percentile(se, 0.5)));
+  pt.threshold = hro.threshold;
+  Eigen::Matrix3d H;
+  std::vector<bool> hin;
+  geometry::RansacReport hr;
+  geometry::Ransac(hest, hro, &H, &hin, &hr);
+  if (!hr.success) return pt;
+  std::vector<Eigen::Vector2d> p1, p2;
+  for (int i = 0; i < inliers; ++i)
+    if (hin[i]) {
+      p1.push_back(h1[i]);
+      p2.push_back(h2[i]);
+    }
+  if (!geometry::HomographyDLT(p1.data(), p2.data(), int(p1.size()), &H)) return pt;
+  for (int i = 0; i < inliers; ++i) hin[i] = hest.Residual(H, i) < pt.threshold;
+  pt.on_plane = int(std::count(hin.begin(), hin.end(), true));
+  pt.off_plane = inliers - pt.on_plane;
+  if (2 * pt.on_plane <= inliers) return pt;
+
+  cv::Matx33d Hc, Kc;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      Hc(r, c) = H(r, c);
+      Kc(r, c) = K(r, c);
+    }
+  std::vector<cv::Mat> Rs, ts, ns;
+  const int solutions = cv::decomposeHomographyMat(Hc, Kc, Rs, ts, ns);
+  // The solutions come in pairs (R, t, n), (R, -t, -n) of one epipolar geometry.
+  std::vector<Eigen::Matrix3d> E;
+  for (int s = 0; s < solutions; ++s) {
+    geometry::Pose p;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) p.R(r, c) = Rs[s].at<double>(r, c);
+      p.t(r) = ts[s].at<double>(r);
+    }
+    if (!(p.t.norm() > 1e-9)) return pt;  // a rotation: the pure-rotation test's case
+    p.t.normalize();
+    const Eigen::Matrix3d e = geometry::EssentialFromPose(p);
+    bool repeat = false;
+    for (const Eigen::Matrix3d& o : E)
+      repeat = repeat || (e - o).norm() < 1e-6 || (e + o).norm() < 1e-6;
+    if (!repeat) E.push_back(e);
+  }
+  if (E.size() != 2) return pt;  // one pose: the plane determines it
+  const double explained = std::min(ro.threshold, 3 * pt.threshold);
+  const Eigen::Matrix3d F0 = geometry::FundamentalFromEssential(E[0], K);
+  const Eigen::Matrix3d F1 = geometry::FundamentalFromEssential(E[1], K);
+  for (int i = 0; i < inliers; ++i) {
+    if (hin[i]) continue;
+    const bool e0 = std::abs(geometry::SampsonDistance(F0, h1[i], h2[i])) < explained;
+    const bool e1 = std::abs(geometry::SampsonDistance(F1, h1[i], h2[i])) < explained;
+    pt.only[0] += e0 && !e1;
+    pt.only[1] += e1 && !e0;
+  }
+  pt.needed = std::max(margin, 3 * std::sqrt(double(pt.only[0] + pt.only[1])));
+  pt.degenerate = std::abs(pt.only[0] - pt.only[1]) < pt.needed;
+  return pt;
 }
 
 }  // namespace
@@ -120,6 +223,8 @@ std::string Options::Check() const {
   if (!(min_parallax_deg >= 0) || !(min_median_parallax_deg >= 0))
     return "parallax bounds must be >= 0 degrees";
   if (min_matches < 8) return "minimum matches must be >= 8";
+  if (!(planar_margin >= 0) || !std::isfinite(planar_margin))
+    return "planar margin must be >= 0 points, got " + Fmt(planar_margin);
   if (method == Method::kKnownPose && (!known_pose.R.allFinite() || !known_pose.t.allFinite() ||
                                        std::abs(known_pose.R.determinant() - 1) > 1e-6))
     return "known pose must have a rotation matrix R (det 1) and a finite t";
@@ -283,36 +388,17 @@ Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const match::Feat
                       " px): depth needs the camera to translate between the frames");
     }
   }
-  // Planar scene: one homography explains (nearly) all inliers to within the noise (3 robust
-  // standard deviations of the epipolar residuals, at least 0.1 px). The 8-point F is then not
-  // determined; an essential matrix is, but two relative poses (and two planes) explain the
-  // matches equally (MVG section 13.1 / Longuet-Higgins 1986), so either way the depth is not.
   if (options.method != Method::kKnownPose) {
-    std::vector<Eigen::Vector2d> h1, h2;
-    std::vector<double> se;
-    for (int i = 0; i < n; ++i)
-      if (inl[i]) {
-        h1.push_back(x1[i]);
-        h2.push_back(x2[i]);
-        se.push_back(std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])));
-      }
-    geometry::HomographyEstimator hest(h1, h2);
-    // A plane holding more than planar_ratio (0.9) of the points is found within 50 samples
-    // with probability 1 - (1 - 0.9^4)^50 > 1 - 1e-23.
-    geometry::RansacOptions hro = ro;
-    hro.min_iterations = 10;
-    hro.max_iterations = 50;
-    hro.threshold = std::min(ro.threshold, std::max(0.1, 3 * 1.4826 * Percentile(se, 0.5)));
-    Eigen::Matrix3d H;
-    std::vector<bool> hin;
-    geometry::RansacReport hr;
-    geometry::Ransac(hest, hro, &H, &hin, &hr);
-    const int hcount = int(std::count(hin.begin(), hin.end(), true));
-    if (hr.success && hcount > options.planar_ratio * inliers)
+    const PlaneTest pt = TestPlane(x1, x2, inl, model.F, K, ro, options.planar_margin);
+    if (pt.degenerate)
       return fail(Status::kPlanarDegenerate,
-                  "one homography explains " + std::to_string(hcount) + " of the " +
-                      std::to_string(inliers) + " inliers to " + Fmt(hro.threshold) +
-                      " px: the scene is (near-)planar, " +
+                  "one homography explains " + std::to_string(pt.on_plane) + " of the " +
+                      std::to_string(inliers) + " inliers to " + Fmt(pt.threshold) +
+                      " px, and its two relative poses explain the " +
+                      std::to_string(pt.off_plane) + " points off its plane alike (" +
+                      std::to_string(pt.only[0]) + " and " + std::to_string(pt.only[1]) +
+                      " that one explains and the other does not; a difference of " +
+                      Fmt(pt.needed, 1) + " decides): the scene is (near-)planar, " +
                       (options.method == Method::kFundamental
                            ? std::string("the 8-point fundamental matrix is not determined")
                            : std::string("two relative poses explain it equally")) +

@@ -72,7 +72,9 @@ struct Options {
   // Pure rotation when the 90th percentile of a rotation-only fit's transfer error is below
   // max(pure_rotation, 3x that of the epipolar model's Sampson distance), pixels.
   double pure_rotation = 0.3;
-  double planar_ratio = 0.9;  // homography inliers / pose inliers above: planar_degenerate
+  // Planar degenerate when the points off a dominant plane tell the two poses of its
+  // homography apart by fewer than max(planar_margin, 3 sqrt(n)) points (depth.cc).
+  double planar_margin = 10;
   std::string Check() const;  // empty when valid, else what is wrong
 };
 

@@ -159,6 +159,35 @@ TEST(DepthStatus, PlanarDegenerateOnBothPaths) {
   EXPECT_NEAR(k.median_depth, 2.0, 0.01);
 }
 
+// A box whose front face fills most of the view, before a wall seen only around it: one
+// plane holds most of the matches, but the points off it determine the pose, so the depth is
+// measured (within the depth table's bounds), not refused as planar.
+TEST(DepthStatus, DominantPlaneWithPointsOffItGivesDepth) {
+  CellFrames f;
+  f.distance = 1.0;
+  f.baseline = 0.1;
+  f.scene.AddBox(cv::Vec3d(0, 0, 1.15), cv::Vec3d(0.50, 0.38, 0.3), 760.0, 3, scene::kBoxLabel);
+  f.scene.AddWall(2.0, 0, 0, 4, 3, 380.0, 103, scene::kWallLabel);
+  f.pose1 = scene::Pose::FromCenter(cv::Vec3d(-0.05, 0, 0));
+  f.pose2 = scene::Pose::FromCenter(cv::Vec3d(0.05, 0, 0));
+  std::tie(f.image1, f.image2) = Views(f.scene, f.pose1, f.pose2);
+  const depth::Result r = Estimate(f.image1, f.image2, Cam(), WithBaseline(0.1));
+  ASSERT_EQ(r.status, Status::kOk) << r.message;
+  // The front face holds over 90% of the points, the wall some.
+  int box = 0, wall = 0;
+  for (const depth::Point& p : r.points) {
+    const scene::Hit h = scene::Trace(f.scene, f.camera, f.pose1, p.x1);
+    box += h.hit && h.label == scene::kBoxLabel;
+    wall += h.hit && h.label == scene::kWallLabel;
+  }
+  EXPECT_GT(box, 9 * wall);
+  EXPECT_GE(wall, 15);
+  const CellError e = BoxError(f, r);
+  EXPECT_GE(e.box_points, 50);
+  EXPECT_LE(e.median_rel_error, 0.01);
+  EXPECT_GT(r.pose.t.normalized().dot(Eigen::Vector3d(-1, 0, 0)), std::cos(1.0 * M_PI / 180));
+}
+
 TEST(DepthStatus, FramesOfDifferentSizes) {
   const CellFrames f = RenderCell(1.0, 0.1);
   cv::Mat small = f.image2(cv::Rect(0, 0, 600, 480)).clone();
