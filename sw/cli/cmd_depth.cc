@@ -22,6 +22,7 @@
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
+#include "sw/io/input_file.h"
 #include "sw/io/output_file.h"
 
 namespace kpa::cli {
@@ -226,6 +227,9 @@ int Report(const depth::Result& r, const std::string& out, bool written) {
 
 int RunVideo(const Args& args, Setup& s, const std::string& out) {
   const std::string path = args.String("video", "");
+  // Refused before OpenCV opens it: a named pipe would block the open.
+  const std::string bad = io::CheckInputFile(path, "a video file");
+  if (!bad.empty()) throw std::invalid_argument("video " + path + ": " + bad);
   cv::VideoCapture cap(path);
   if (!cap.isOpened()) throw std::runtime_error("video " + path + ": cannot open");
   std::vector<geometry::Pose> poses;

@@ -23,6 +23,7 @@
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
+#include "sw/io/input_file.h"
 #include "sw/io/output_file.h"
 #include "sw/map/localize.h"
 #include "sw/map/map.h"
@@ -58,7 +59,9 @@ CommandSpec LocalizeSpec() {
       "a valid frame, only against the map points visible from the predicted pose, each\n"
       "searched within 12 px of its projection (tracking); the pose comes from P3P or EPnP in\n"
       "RANSAC with refinement and is valid with at least --min-inliers inliers. After\n"
-      "--max-invalid invalid frames in a row it returns to global matching. With --flow N only\n"
+      "--max-invalid invalid frames in a row it returns to global matching. A tracked pose\n"
+      "with fewer than half the inliers of the last valid frame is not trusted (the camera may\n"
+      "have jumped): that frame is matched globally instead (mode global). With --flow N only\n"
       "every N-th frame is detected; the frames between follow the last inliers by pyramidal\n"
       "Lucas-Kanade optical flow.\n"
       "The CSV has one row a frame: frame, input, valid, mode, keypoints, candidates (map\n"
@@ -99,8 +102,8 @@ class Frames {
  public:
   explicit Frames(const std::vector<std::string>& inputs) : inputs_(inputs) {
     if (inputs.size() == 1 && IsVideo(inputs[0])) {
-      if (!std::filesystem::is_regular_file(inputs[0]))
-        throw std::invalid_argument(inputs[0] + ": no such video file");
+      const std::string bad = io::CheckInputFile(inputs[0], "a video file");
+      if (!bad.empty()) throw std::invalid_argument(inputs[0] + ": " + bad);
       video_.open(inputs[0]);
       if (!video_.isOpened())
         throw std::invalid_argument(inputs[0] + ": OpenCV cannot open it as a video");
@@ -160,10 +163,13 @@ std::string Quote(const std::string& s) {
   return out + '"';
 }
 
+// The milliseconds of every stage `name` of a frame (a frame re-localized after tracking
+// matches and solves twice).
 double Stage(const map::FrameResult& r, const std::string& name) {
+  double sum = 0;
   for (const auto& [n, ms] : r.ms)
-    if (n == name) return ms;
-  return 0;
+    if (n == name) sum += ms;
+  return sum;
 }
 
 double Median(std::vector<double> v) {

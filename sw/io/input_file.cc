@@ -44,6 +44,14 @@ class Fd {
 
 }  // namespace
 
+std::string CheckInputFile(const std::string& path, const std::string& expected) {
+  if (path.empty()) return "no such file (an empty name)";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return Errno(errno);
+  if (!S_ISREG(st.st_mode)) return "is " + KindOf(st.st_mode) + ", expected " + expected;
+  return {};
+}
+
 std::string ReadInputFile(const std::string& path, size_t max_bytes, const std::string& expected,
                           std::vector<unsigned char>* bytes) {
   bytes->clear();

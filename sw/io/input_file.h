@@ -17,6 +17,10 @@ namespace kpa::io {
 // file") in the messages. Returns the empty string when the bytes were read, else what is
 // wrong in one line without the file's name, e.g. "no such file", "is a named pipe (FIFO),
 // expected an image file", "cannot be read: Permission denied".
+// The stat() check of ReadInputFile alone, for a file another library opens (a video for
+// cv::VideoCapture): the empty string for a regular file, else what it is in one line.
+std::string CheckInputFile(const std::string& path, const std::string& expected);
+
 std::string ReadInputFile(const std::string& path, size_t max_bytes, const std::string& expected,
                           std::vector<unsigned char>* bytes);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -16,6 +17,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Ms(Clock::time_point a) {
   return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+}
+
+std::string Fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+std::vector<cv::Point2f> Measured(const match::Features& f, const std::vector<int>& kp) {
+  std::vector<cv::Point2f> m;
+  for (int i : kp) m.push_back(f.points[i]);
+  return m;
 }
 
 }  // namespace
@@ -70,6 +83,7 @@ std::string LocalizeOptions::Check() const {
   if (!(search_radius > 0)) return "search radius must be > 0 pixels";
   if (!(max_view_angle_deg > 0 && max_view_angle_deg <= 180))
     return "max view angle must be in (0, 180] degrees";
+  if (!(verify_ratio >= 0 && verify_ratio <= 1)) return "verify ratio must be in [0, 1]";
   return {};
 }
 
@@ -86,6 +100,7 @@ Localizer::Localizer(const Map& map, const LocalizeOptions& options)
 
 void Localizer::Reset() {
   has_pose_ = false;
+  last_inliers_ = 0;
   last_two_valid_ = false;
   invalid_run_ = 0;
   last_grey_.release();
@@ -162,34 +177,42 @@ void Localizer::TrackMatch(const match::Features& f, const std::vector<Eigen::Ve
   }
 }
 
-FrameResult Localizer::Solve(const Correspondences& c, const std::vector<cv::Point2f>& measured,
-                             FrameResult r, const cv::Mat& grey) {
+Localizer::Attempt Localizer::SolvePose(const Correspondences& c, FrameResult r) const {
   const auto t0 = Clock::now();
+  Attempt a;
   r.matches = c.size();
-  Pose pose;
-  std::vector<bool> inl;
   PnpReport pr;
   PnpOptions po = options_.pnp;
   po.ransac.seed = options_.pnp.ransac.seed + uint64_t(frame_);
-  const bool solved = SolvePnpRansac(c, K_, po, &pose, &inl, &pr);
+  const bool solved = SolvePnpRansac(c, K_, po, &r.pose, &a.inl, &pr);
   r.ms.emplace_back("pnp", Ms(t0));
   r.inliers = solved ? pr.inliers : 0;
   r.rms = pr.rms;
   r.valid = solved && pr.inliers >= options_.min_inliers;
-  ++frame_;
   if (!r.valid) {
+    r.pose = Pose();
     r.reason = !solved ? "no pose: " + std::to_string(c.size()) + " correspondences"
                        : std::to_string(pr.inliers) + " inliers, below the minimum of " +
                              std::to_string(options_.min_inliers);
+  }
+  a.r = std::move(r);
+  return a;
+}
+
+FrameResult Localizer::Commit(const Attempt& a, const Correspondences& c,
+                              const std::vector<cv::Point2f>& measured, const cv::Mat& grey) {
+  ++frame_;
+  const FrameResult& r = a.r;
+  if (!r.valid) {
     ++invalid_run_;
     last_two_valid_ = false;
     if (r.mode == Mode::kFlow || invalid_run_ >= options_.max_invalid) last_grey_.release();
     return r;
   }
-  r.pose = pose;
   last_two_valid_ = has_pose_ && invalid_run_ == 0;
   before_last_ = last_;
-  last_ = pose;
+  last_ = r.pose;
+  last_inliers_ = r.inliers;
   has_pose_ = true;
   invalid_run_ = 0;
   last_grey_ = grey;
@@ -198,7 +221,7 @@ FrameResult Localizer::Solve(const Correspondences& c, const std::vector<cv::Poi
   last_scale_.clear();
   if (!grey.empty()) {
     for (int i = 0; i < c.size(); ++i) {
-      if (!inl[i]) continue;
+      if (!a.inl[i]) continue;
       last_points_.push_back(measured[i]);
       last_X_.push_back(c.X[i]);
       last_scale_.push_back(c.scale[i]);
@@ -223,21 +246,42 @@ FrameResult Localizer::Process(const match::Features& f, const cv::Mat& grey) {
   const std::vector<Eigen::Vector2d> ideal = calib::IdealPoints(f.points, map_.camera);
   Correspondences c;
   std::vector<int> kp;
-  if (track) {
-    Pose predicted = last_;
-    if (last_two_valid_) {
-      const Eigen::Matrix3d Rd = last_.R * before_last_.R.transpose();
-      predicted.R = Rd * last_.R;
-      predicted.t = Rd * last_.t + (last_.t - Rd * before_last_.t);
-    }
-    TrackMatch(f, ideal, predicted, &c, &kp, &r);
-  } else {
+  if (!track) {
     GlobalMatch(f, ideal, &c, &kp, &r);
+    r.ms.emplace_back("match", Ms(t0));
+    return Commit(SolvePose(c, r), c, Measured(f, kp), grey);
   }
+  Pose predicted = last_;
+  if (last_two_valid_) {
+    const Eigen::Matrix3d Rd = last_.R * before_last_.R.transpose();
+    predicted.R = Rd * last_.R;
+    predicted.t = Rd * last_.t + (last_.t - Rd * before_last_.t);
+  }
+  TrackMatch(f, ideal, predicted, &c, &kp, &r);
   r.ms.emplace_back("match", Ms(t0));
-  std::vector<cv::Point2f> measured;
-  for (int i : kp) measured.push_back(f.points[i]);
-  return Solve(c, measured, r, grey);
+  Attempt tracked = SolvePose(c, r);
+  if (!tracked.r.valid || tracked.r.inliers >= options_.verify_ratio * last_inliers_)
+    return Commit(tracked, c, Measured(f, kp), grey);
+  // Far fewer inliers than the last frame had: the camera may have jumped away from the
+  // prediction, and the search windows matched what happened to lie in them. The frame is
+  // matched against the whole map instead.
+  const auto t1 = Clock::now();
+  FrameResult g;
+  g.keypoints = r.keypoints;
+  g.mode = Mode::kGlobal;
+  g.relocalized = true;
+  g.ms = tracked.r.ms;
+  Correspondences gc;
+  std::vector<int> gkp;
+  GlobalMatch(f, ideal, &gc, &gkp, &g);
+  g.ms.emplace_back("match", Ms(t1));
+  Attempt global = SolvePose(gc, g);
+  if (!global.r.valid)
+    global.r.reason = "tracking found " + std::to_string(tracked.r.inliers) +
+                      " inliers, fewer than " + Fmt(options_.verify_ratio) + " of the last " +
+                      "frame's " + std::to_string(last_inliers_) + ", and global matching " +
+                      global.r.reason;
+  return Commit(global, gc, Measured(f, gkp), grey);
 }
 
 FrameResult Localizer::ProcessFlow(const cv::Mat& grey) {
@@ -272,7 +316,7 @@ FrameResult Localizer::ProcessFlow(const cv::Mat& grey) {
   for (size_t i = 0; i < kept.size(); ++i) c.Add(X[i], ideal[i], scale[i]);
   r.candidates = int(last_points_.size());
   r.ms.emplace_back("flow", Ms(t0));
-  return Solve(c, kept, r, grey);
+  return Commit(SolvePose(c, r), c, kept, grey);
 }
 
 }  // namespace kpa::map

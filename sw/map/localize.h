@@ -2,7 +2,9 @@
 // map (global mode) or, once a pose is known, only against the map points visible from the
 // predicted pose, each searched near its projection (tracking mode); the pose is solved by P3P
 // (or EPnP) in RANSAC and refined, and is valid only with at least `min_inliers` inliers.
-// After `max_invalid` invalid frames in a row the localizer returns to global matching.
+// After `max_invalid` invalid frames in a row the localizer returns to global matching; a
+// tracked pose with far fewer inliers than the last frame's (a jump of the camera) is checked
+// by matching that frame globally.
 // Optionally the inliers of the last valid frame are followed by pyramidal optical flow on
 // frames without detection (flow mode).
 #pragma once
@@ -33,6 +35,9 @@ struct LocalizeOptions {
   double search_radius = 12;       // tracking: pixels around the predicted projection
   double max_view_angle_deg = 70;  // tracking: angle between a point's normal and the ray
   double image_margin = 4;         // tracking: projections this far outside are not visible
+  // Tracking: a pose with fewer inliers than this share of the last valid frame's is not
+  // trusted; the frame is matched against the whole map instead (FrameResult::relocalized).
+  double verify_ratio = 0.5;
   LocalizeOptions();
   std::string Check() const;
 };
@@ -41,10 +46,11 @@ struct FrameResult {
   bool valid = false;
   Pose pose;  // map -> camera; meaningful when valid
   Mode mode = Mode::kGlobal;
-  int keypoints = 0;    // of the frame (flow: points followed)
-  int candidates = 0;   // map points the frame was matched against
-  int comparisons = 0;  // descriptor comparisons
-  int matches = 0;      // 2D-3D correspondences given to PnP
+  bool relocalized = false;  // tracked with too few inliers, then matched globally (mode global)
+  int keypoints = 0;         // of the frame (flow: points followed)
+  int candidates = 0;        // map points the frame was matched against
+  int comparisons = 0;       // descriptor comparisons
+  int matches = 0;           // 2D-3D correspondences given to PnP
   int inliers = 0;
   double rms = 0;                                  // of the inliers, level pixels
   std::string reason;                              // why not valid
@@ -72,8 +78,14 @@ class Localizer {
   const Map& map() const { return map_; }
 
  private:
-  FrameResult Solve(const Correspondences& c, const std::vector<cv::Point2f>& measured,
-                    FrameResult r, const cv::Mat& grey);
+  // A pose from correspondences, the localizer unchanged; Commit makes it the last frame's.
+  struct Attempt {
+    FrameResult r;
+    std::vector<bool> inl;
+  };
+  Attempt SolvePose(const Correspondences& c, FrameResult r) const;
+  FrameResult Commit(const Attempt& a, const Correspondences& c,
+                     const std::vector<cv::Point2f>& measured, const cv::Mat& grey);
   void GlobalMatch(const match::Features& f, const std::vector<Eigen::Vector2d>& ideal,
                    Correspondences* c, std::vector<int>* kp, FrameResult* r) const;
   void TrackMatch(const match::Features& f, const std::vector<Eigen::Vector2d>& ideal,
@@ -85,6 +97,7 @@ class Localizer {
   Eigen::Matrix3d K_;
   bool has_pose_ = false;
   Pose last_, before_last_;
+  int last_inliers_ = 0;
   bool last_two_valid_ = false;
   int invalid_run_ = 0;
   int frame_ = 0;

@@ -268,6 +268,34 @@ TEST_F(Sequence, UnrelatedFrameIsInvalid) {
   EXPECT_TRUE(r.valid);
 }
 
+// The camera jumps ahead along its path (a dropped stretch of video, a cut): tracking
+// predicts the pose from the frames before the jump, so its search windows are in the wrong
+// place. The first frames after the jump are either accurate or invalid, never wrong.
+TEST_F(Sequence, SuddenJumpIsAccurateOrInvalid) {
+  const int n = int(data->images.size());
+  int jumps = 0;
+  for (const int jump : {4, 8, 16, 32, 64, 128}) {
+    Localizer loc(data->map, LocalizeOptions());
+    const int before = 60, after = before + jump;
+    for (int i = before - 3; i <= before; ++i) ASSERT_TRUE(loc.Process(data->features[i]).valid);
+    int valid = 0;
+    for (int i = after; i < std::min(n, after + 6); ++i) {
+      const FrameResult r = loc.Process(data->features[i], data->images[i]);
+      double t, a;
+      testbench::PoseError(r.pose, testbench::PoseInMap(data->seq, i, data->keyframes[0]), &t, &a);
+      std::printf("  jump %3d frame %3d %-8s %-5s %3d inliers, error %7.2f mm %.3f deg %s\n", jump,
+                  i, ModeName(r.mode), r.valid ? "valid" : "-", r.inliers, t * 1e3, a,
+                  r.reason.c_str());
+      if (!r.valid) continue;
+      ++valid;
+      EXPECT_LE(t, 0.01) << "jump " << jump << ", frame " << i;
+    }
+    EXPECT_GE(valid, 3) << "jump " << jump;
+    ++jumps;
+  }
+  EXPECT_EQ(jumps, 6);
+}
+
 TEST_F(Sequence, OpticalFlowBetweenDetections) {
   const RunFigures f = Localize(data->map, LocalizeOptions(), "detect every 3rd, flow:", 3);
   EXPECT_GE(f.valid, 0.98 * f.frames);
