@@ -2,7 +2,7 @@
 // reads and writes of the AXI4-Lite registers (byte offsets of kpa::regmap), and reads and
 // writes of the memory the device's AXI4 master sees, by device address. The mmio backend
 // implements it with a memory-mapped window (UIO, /dev/mem, or files standing for them); the
-// rtl backend will implement it with the Verilator model.
+// rtl backend with the Verilator model of the top (RtlBus).
 #pragma once
 
 #include <cstddef>

@@ -1,12 +1,14 @@
 #include "sw/driver/mapped_bus.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -53,6 +55,26 @@ std::vector<std::string> Split(const std::string& s, char sep) {
 }
 
 }  // namespace
+
+DeviceLock::DeviceLock(const std::string& path, const std::string& device, bool create) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | (create ? O_CREAT : 0), 0644);
+  if (fd_ < 0) throw std::runtime_error(SystemError(path));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (e == EWOULDBLOCK)
+      throw DeviceBusy("device " + device +
+                       " is busy: another process holds it (one frame sequence at a time on "
+                       "a device)");
+    errno = e;
+    throw std::runtime_error(SystemError(path + ": lock"));
+  }
+}
+
+DeviceLock::~DeviceLock() {
+  if (fd_ >= 0) ::close(fd_);  // drops the lock
+}
 
 MappedWindow::MappedWindow(const std::string& path, uint64_t offset, size_t bytes, bool create) {
   const int fd = ::open(path.c_str(), O_RDWR | O_SYNC | (create ? O_CREAT : 0), 0644);
@@ -126,18 +148,30 @@ std::unique_ptr<Bus> OpenBus(const std::string& device) {
   const std::vector<std::string> parts = Split(device, ':');
   if (parts[0] == "model" && (parts.size() == 2 || parts.size() == 3) && !parts[1].empty()) {
     const uint64_t bytes = parts.size() == 3 ? ParseNumber(parts[2], device) : (256ull << 20);
+    auto lock = std::make_unique<DeviceLock>(parts[1] + "/regs.bin", device, true);
     // Device addresses above 4 GiB, so that the high halves of the address registers matter.
-    return std::make_unique<ModelBus>(parts[1] + "/regs.bin", parts[1] + "/mem.bin", size_t(bytes),
-                                      0x100000000ull);
+    auto bus = std::make_unique<ModelBus>(parts[1] + "/regs.bin", parts[1] + "/mem.bin",
+                                          size_t(bytes), 0x100000000ull);
+    bus->Mapped().HoldLock(std::move(lock));
+    return bus;
   }
   if (parts[0] == "/dev/mem" && parts.size() == 4) {
     const uint64_t regs = ParseNumber(parts[1], device), mem = ParseNumber(parts[2], device);
     const uint64_t bytes = ParseNumber(parts[3], device);
-    return std::make_unique<MappedBus>(
+    // /dev/mem is one node for every device: the lock names the register window.
+    const std::string run = ::access("/run/lock", W_OK) == 0 ? "/run/lock" : "/tmp";
+    char name[64];
+    std::snprintf(name, sizeof name, "/kpaccel-mem-%llx.lock",
+                  static_cast<unsigned long long>(regs));
+    auto lock = std::make_unique<DeviceLock>(run + name, device, true);
+    auto bus = std::make_unique<MappedBus>(
         std::make_unique<MappedWindow>("/dev/mem", regs, regmap::kAddressBytes, false),
         std::make_unique<MappedWindow>("/dev/mem", mem, size_t(bytes), false), mem);
+    bus->HoldLock(std::move(lock));
+    return bus;
   }
   if (parts.size() == 1 && device.rfind("/dev/uio", 0) == 0) {
+    auto lock = std::make_unique<DeviceLock>(device, device, false);
     const std::string name = device.substr(5);  // uioN
     const std::string maps = "/sys/class/uio/" + name + "/maps/";
     const uint64_t page = uint64_t(::sysconf(_SC_PAGESIZE));
@@ -154,9 +188,11 @@ std::unique_ptr<Bus> OpenBus(const std::string& device) {
     const uint64_t mem_addr = ReadSysfsNumber(maps + "map1/addr");
     const uint64_t mem_bytes = ReadSysfsNumber(maps + "map1/size");
     // UIO selects map N by the mmap offset N * page size.
-    return std::make_unique<MappedBus>(
+    auto bus = std::make_unique<MappedBus>(
         std::make_unique<MappedWindow>(device, 0, size_t(regs_bytes), false),
         std::make_unique<MappedWindow>(device, page, size_t(mem_bytes), false), mem_addr);
+    bus->HoldLock(std::move(lock));
+    return bus;
   }
   throw std::invalid_argument("--device '" + device +
                               "' is not /dev/uioN, /dev/mem:REGS:MEM:BYTES or model:DIR[:BYTES]");

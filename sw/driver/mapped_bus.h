@@ -6,11 +6,34 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "sw/driver/bus.h"
 
 namespace kpa::driver {
+
+// The device is held by another process (or another open of it in this one).
+class DeviceBusy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// An exclusive lock on a device for as long as the object lives: flock(LOCK_EX | LOCK_NB) on
+// `path`, which is opened (created when `create`) and kept open. Taken without waiting: a
+// second holder gets DeviceBusy at once, naming `device`. The kernel drops the lock when the
+// descriptor closes, so a process that ends in any way (an exception, a signal, SIGKILL)
+// leaves the device free for the next one.
+class DeviceLock {
+ public:
+  DeviceLock(const std::string& path, const std::string& device, bool create);
+  ~DeviceLock();
+  DeviceLock(const DeviceLock&) = delete;
+  DeviceLock& operator=(const DeviceLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // A shared read/write mapping of `bytes` bytes at `offset` of `path`. With `create`, a regular
 // file is created (or grown, sparse) to offset + bytes first. Throws std::runtime_error naming
@@ -48,8 +71,11 @@ class MappedBus : public Bus {
   // Host pointer of device address `address` for `bytes` bytes; throws std::out_of_range.
   uint8_t* HostPointer(uint64_t address, size_t bytes) const;
   uint8_t* Registers() const { return regs_->data(); }
+  // Keeps `lock` until this bus is destroyed (after its mappings are gone).
+  void HoldLock(std::unique_ptr<DeviceLock> lock) { lock_ = std::move(lock); }
 
  private:
+  std::unique_ptr<DeviceLock> lock_;  // declared first: released last
   std::unique_ptr<MappedWindow> regs_, memory_;
   uint64_t memory_base_;
 };
@@ -63,8 +89,10 @@ class MappedBus : public Bus {
 //   model:DIR[:BYTES]             files DIR/regs.bin and DIR/mem.bin (BYTES, default 256 MiB,
 //                                 sparse) answered in this process by the C-sim register model
 //                                 (sw/driver/register_model.h)
-// Throws std::invalid_argument for a string of none of these forms, std::runtime_error when
-// the device cannot be opened.
+// The bus holds the device exclusively until it is destroyed (DeviceLock on the UIO node, on
+// DIR/regs.bin, or on /run/lock/kpaccel-mem-REGS.lock for /dev/mem), taken before anything
+// is read or written. Throws std::invalid_argument for a string of none of these forms,
+// DeviceBusy when another holder has the device, std::runtime_error when it cannot be opened.
 std::unique_ptr<Bus> OpenBus(const std::string& device);
 
 }  // namespace kpa::driver

@@ -1,9 +1,11 @@
 // The register-level driver through the golden, csim and mmio backends, bit for bit against
 // the golden model; the mmio backend on the file-backed C-sim register model (regs.bin and
 // mem.bin in a temporary folder). Frames are 97x131 crops of three sample images.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +62,13 @@ class TempDir {
   static inline int counter_ = 0;
   fs::path path_;
 };
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 std::vector<cv::Mat> Frames(int width = 97, int height = 131) {
   std::vector<cv::Mat> out;
@@ -210,8 +219,8 @@ TEST(Driver, TwoBufferSlotsAlternate) {
   EXPECT_EQ(plan.end, plan.frame + 2 * plan.slot_stride);
   const std::vector<cv::Mat> frames = Frames();
   auto out_addr = [&] {
-    return uint64_t(m.bus.Read32(regmap::kOutAddrLo)) |
-           uint64_t(m.bus.Read32(regmap::kOutAddrHi)) << 32;
+    return uint64_t(m.bus.Read32(regmap::kOutAddrLo)) | uint64_t(m.bus.Read32(regmap::kOutAddrHi))
+                                                            << 32;
   };
   dev.Submit(frames[0]);
   EXPECT_EQ(out_addr(), plan.out);
@@ -335,6 +344,127 @@ TEST(Driver, TimeoutWhenTheDeviceNeverSignalsDone) {
   EXPECT_EQ(m.bus.Model().FramesRun(), 0);
 }
 
+// The device is held for the whole frame sequence: a second open (another process, or this
+// one again) is refused at once with DeviceBusy, and the CLI exits 1 with nothing written.
+TEST(Driver, DeviceIsExclusive) {
+  TempDir dir;
+  const std::string device = "model:" + dir.path().string() + ":" + std::to_string(kMemBytes);
+  const fs::path image = dir.path() / "frame.png";
+  ASSERT_TRUE(cv::imwrite(image.string(), Frames()[2]));
+  const fs::path out = dir.path() / "m.yml", err = dir.path() / "err.txt";
+  {
+    std::unique_ptr<driver::Bus> held = driver::OpenBus(device);
+    try {
+      driver::OpenBus(device);
+      ADD_FAILURE() << "a held device was opened a second time";
+    } catch (const driver::DeviceBusy& e) {
+      EXPECT_NE(std::string(e.what()).find("is busy"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(driver::MakeBackend("mmio", {device}), driver::DeviceBusy);
+    const std::string cmd = std::string(KPACCEL_BINARY) + " detect " + image.string() +
+                            " --backend mmio --device " + device + " --out " + out.string() +
+                            " 2>" + err.string();
+    EXPECT_EQ(std::system(cmd.c_str()), 1 << 8);
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_NE(ReadFile(err).find("is busy"), std::string::npos) << ReadFile(err);
+  }
+  // Released with the bus: the next holder runs frames.
+  const Params p = Make(8, 64);
+  ExpectExact(driver::MakeBackend("mmio", {device})->Detect(Frames()[2], p),
+              golden::Run(Frames()[2], p), "after the holder closed the device");
+}
+
+// A run that timed out, or a holder killed while it held the device, leaves the device free
+// and usable: the next run gets the lock and the golden result.
+TEST(Driver, TimeoutOrKilledHolderLeavesTheDeviceUsable) {
+  TempDir dir;
+  const std::string device = "model:" + dir.path().string() + ":" + std::to_string(kMemBytes);
+  const Params p = Make(8, 64);
+  const golden::Result want = golden::Run(Frames()[1], p);
+  {
+    std::unique_ptr<driver::Bus> bus = driver::OpenBus(device);
+    auto* model = dynamic_cast<ModelBus*>(bus.get());
+    ASSERT_NE(model, nullptr);
+    model->Model().SetHang(true);
+    Device dev(*bus);
+    dev.Configure(97, 131, p);
+    dev.Submit(Frames()[1]);
+    EXPECT_THROW(dev.Wait(milliseconds(50)), driver::TimeoutError);
+  }
+  ExpectExact(driver::MakeBackend("mmio", {device})->Detect(Frames()[1], p), want,
+              "after a timeout");
+
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(ready[0]);
+    try {
+      std::unique_ptr<driver::Bus> bus = driver::OpenBus(device);
+      const char c = 1;
+      if (::write(ready[1], &c, 1) != 1) ::_exit(2);
+      for (;;) ::pause();  // holds the device until killed
+    } catch (...) {
+      ::_exit(3);
+    }
+  }
+  ::close(ready[1]);
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  ::close(ready[0]);
+  EXPECT_THROW(driver::OpenBus(device), driver::DeviceBusy);
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  ExpectExact(driver::MakeBackend("mmio", {device})->Detect(Frames()[1], p), want,
+              "after the holder was killed");
+}
+
+// Two kpaccel processes started together on one device, 20 rounds: each either writes the
+// golden result or exits 1 with "busy" and writes nothing; at least one wins every round.
+TEST(Driver, TwoProcessesRacingOnOneDevice) {
+  TempDir dir;
+  const std::string device = "model:" + dir.path().string() + ":" + std::to_string(kMemBytes);
+  const fs::path image = dir.path() / "frame.png";
+  ASSERT_TRUE(cv::imwrite(image.string(), Frames()[0]));
+  const std::string base = std::string(KPACCEL_BINARY) + " detect " + image.string() +
+                           " --levels 8 --bins 32 --threshold 12 --features 300";
+  const fs::path golden_out = dir.path() / "g.yml";
+  ASSERT_EQ(std::system((base + " --out " + golden_out.string() + " >/dev/null").c_str()), 0);
+  const std::string want = ReadFile(golden_out);
+  ASSERT_GT(want.size(), 100u);
+  int busy = 0;
+  for (int round = 0; round < 20; ++round) {
+    std::string script;
+    for (int w = 0; w < 2; ++w) {
+      const std::string stem = (dir.path() / ("w" + std::to_string(w))).string();
+      fs::remove(stem + ".yml");
+      script += "(" + base + " --backend mmio --device " + device + " --out " + stem +
+                ".yml >/dev/null 2>" + stem + ".err; echo $? >" + stem + ".rc) & ";
+    }
+    ASSERT_EQ(std::system(("sh -c '" + script + "wait'").c_str()), 0);
+    int wins = 0;
+    for (int w = 0; w < 2; ++w) {
+      const std::string stem = (dir.path() / ("w" + std::to_string(w))).string();
+      const std::string rc = ReadFile(stem + ".rc");
+      if (rc == "0\n") {
+        ++wins;
+        EXPECT_EQ(ReadFile(stem + ".yml"), want) << "round " << round << " process " << w;
+      } else {
+        EXPECT_EQ(rc, "1\n") << "round " << round << " process " << w;
+        EXPECT_NE(ReadFile(stem + ".err").find("is busy"), std::string::npos)
+            << "round " << round << ": " << ReadFile(stem + ".err");
+        EXPECT_FALSE(fs::exists(stem + ".yml")) << "round " << round;
+        ++busy;
+      }
+    }
+    EXPECT_GE(wins, 1) << "round " << round;
+  }
+  std::printf("  %d of 40 runs found the device busy\n", busy);
+}
+
 // The header in out_mem is checked against the status registers: a frame whose header was not
 // written (cleared by Start, left so) or disagrees is refused, with the reason.
 TEST(Driver, HeaderMustBeWrittenAndAgreeWithTheRegisters) {
@@ -445,13 +575,6 @@ TEST(Driver, NoAcceleratorBehindTheWindow) {
   EXPECT_EQ(driver::BackendNames(), (std::vector<std::string>{"golden", "csim"}));
   EXPECT_EQ(driver::BackendNames(true),
             (std::vector<std::string>{"golden", "csim", "mmio", "rtl"}));
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // kpaccel detect --backend mmio on the file-backed model writes the golden backend's file.
