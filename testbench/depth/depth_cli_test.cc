@@ -3,6 +3,7 @@
 // points.csv; and what their outputs guarantee: a full or failing disk, a failed run or a video
 // without depth leave earlier results byte-identical, an interrupted video keeps complete rows.
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -262,6 +263,17 @@ TEST_F(DepthCli, VideoWithoutDepthExitsNonZero) {
   EXPECT_NE(err_.find("n/pairs.csv left as it was"), std::string::npos) << err_;
   EXPECT_EQ(Slurp(dir_ / "n" / "pairs.csv"), "earlier\n");
   EXPECT_EQ(Snapshot(dir_ / "n").size(), 1u);
+}
+
+// A named pipe given as the video is refused at once (OpenCV's open would wait for a writer).
+TEST_F(DepthCli, VideoThatIsANamedPipeIsRefused) {
+  WriteCell(1.0, 0.1);
+  ASSERT_EQ(::mkfifo((dir_ / "pipe.avi").c_str(), 0600), 0);
+  EXPECT_EQ(Run("depth --video pipe.avi --calib camera.yml --baseline 0.05 --out p", "timeout 20"),
+            1);
+  EXPECT_NE(err_.find("pipe.avi: is a named pipe (FIFO), expected a video file"), std::string::npos)
+      << err_;
+  EXPECT_FALSE(fs::exists(dir_ / "p" / "pairs.csv"));
 }
 
 TEST_F(DepthCli, VideoOnAFullDiskLeavesPairsCsv) {

@@ -1,15 +1,19 @@
 // kpaccel map build, map filter and localize end to end on frames of the synthetic sequence
 // written as PNG (and as a video), their errors for bad inputs, and a full disk under each of
 // them. One CTest test: the frames are rendered once.
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -276,6 +280,123 @@ TEST_F(MapCli, FullDiskLeavesMapsAndTrajectoriesAsTheyWere) {
     fs::remove_all(files->dir / name, ec);
 }
 
+// Starts kpaccel with `args` in the folder of the files, output to /dev/null.
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  if (::chdir(files->dir.c_str()) != 0) ::_exit(127);
+  std::freopen("/dev/null", "w", stdout);
+  std::freopen("/dev/null", "w", stderr);
+  std::vector<char*> argv{const_cast<char*>(KPA_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(KPA_BINARY, argv.data());
+  ::_exit(127);
+}
+
+// Names of the dot files (the writer's temporaries) in `dir`.
+std::vector<std::string> Temporaries(const fs::path& dir) {
+  std::vector<std::string> t;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string()[0] == '.') t.push_back(e.path().filename().string());
+  return t;
+}
+
+// SIGINT at several moments of map build: either the build finished first (its map reads
+// back) or it was interrupted, and then the earlier map is byte-identical and no temporary is
+// left.
+TEST_F(MapCli, InterruptedBuildLeavesTheMapAsItWas) {
+  const std::string before = Slurp(files->dir / "map.yml");
+  ASSERT_FALSE(before.empty());
+  std::vector<std::string> args{"map", "build"};
+  for (int k : files->keyframes) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", k);
+    args.push_back(name);
+  }
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9f", files->baseline / 2);  // another map than map.yml
+  args.insert(args.end(), {"--calib", "camera.yml", "--baseline", b, "--out", "map.yml"});
+  int interrupted = 0;
+  for (const int delay_ms : {100, 250, 400, 550, 700, 850}) {
+    SCOPED_TRACE(delay_ms);
+    const pid_t pid = Spawn(args);
+    ASSERT_GT(pid, 0);
+    ::usleep(useconds_t(delay_ms) * 1000);
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(Temporaries(files->dir).empty());
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      EXPECT_GT(map::ReadMap((files->dir / "map.yml").string()).size(), 1000);
+      std::ofstream(files->dir / "map.yml", std::ios::binary) << before;  // as the others expect
+      continue;
+    }
+    ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
+    EXPECT_EQ(WTERMSIG(status), SIGINT);
+    EXPECT_TRUE(Slurp(files->dir / "map.yml") == before) << "the map changed";
+    ++interrupted;
+  }
+  std::printf("  %d of 6 builds interrupted, the others finished first\n", interrupted);
+  EXPECT_GE(interrupted, 1);
+}
+
+// SIGINT during localize: the trajectory keeps its complete rows, the overlay the frames
+// written, and no temporary is left.
+TEST_F(MapCli, InterruptedLocalizeKeepsTheCompleteRows) {
+  std::vector<std::string> args{"localize", "--map", "map.yml", "--calib", "camera.yml"};
+  for (int i = 0; i < 300; i += kStep) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", i);
+    args.push_back(name);
+  }
+  for (const char* a : {"--out", "sig.csv", "--overlay", "sig_ov"}) args.push_back(a);
+  std::error_code ec;
+  fs::remove_all(files->dir / "sig_ov", ec);
+  const pid_t pid = Spawn(args);
+  ASSERT_GT(pid, 0);
+  // Wait for the trajectory's temporary with two complete rows.
+  bool started = false;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    for (const std::string& t : Temporaries(files->dir))
+      if (t.find("sig.csv") != std::string::npos) {
+        const std::string text = Slurp(files->dir / t);
+        started = std::count(text.begin(), text.end(), '\n') >= 3;
+      }
+    if (!started) ::usleep(50000);
+  }
+  ASSERT_TRUE(started) << "no rows within 60 s";
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_TRUE(Temporaries(files->dir).empty());
+  EXPECT_TRUE(Temporaries(files->dir / "sig_ov").empty());
+  const std::string csv = Slurp(files->dir / "sig.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  const auto table = ReadCsv(files->dir / "sig.csv");
+  ASSERT_GE(table.size(), 3u);
+  EXPECT_LT(table.size(), 31u) << "the run was meant to be interrupted";
+  for (size_t r = 0; r < table.size(); ++r) {
+    EXPECT_EQ(table[r].size(), table[0].size()) << "row " << r;
+    if (r > 0) {
+      EXPECT_EQ(table[r][0], std::to_string(r - 1));
+    }
+  }
+  // Every overlay frame kept is a whole PNG; the frames of the rows are there.
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(files->dir / "sig_ov")) {
+    EXPECT_FALSE(cv::imread(e.path().string()).empty()) << e.path();
+    ++frames;
+  }
+  EXPECT_GE(frames, int(table.size()) - 1);
+  EXPECT_LE(frames, int(table.size()));
+  fs::remove_all(files->dir / "sig_ov", ec);
+  fs::remove(files->dir / "sig.csv", ec);
+}
+
 TEST_F(MapCli, BadInputsGiveClearErrors) {
   std::string out, err;
   const std::string frames = "f000.png f010.png ";
@@ -360,6 +481,16 @@ TEST_F(MapCli, BadInputsGiveClearErrors) {
   EXPECT_NE(err.find("--anchor must be x,y,z"), std::string::npos) << err;
   EXPECT_EQ(Run("map frobnicate", &out, &err), 2);
   EXPECT_NE(err.find("build, filter"), std::string::npos) << err;
+  // A named pipe given as the video: refused at once, not opened.
+  ASSERT_EQ(::mkfifo((files->dir / "pipe.avi").c_str(), 0600), 0);
+  EXPECT_EQ(Run("timeout 20 '" KPA_BINARY "' localize --map map.yml --calib camera.yml pipe.avi "
+                "--out t.csv",
+                &out, &err),
+            1);
+  EXPECT_NE(err.find("pipe.avi: is a named pipe (FIFO), expected a video file"), std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(files->dir / "t.csv"));
+  fs::remove(files->dir / "pipe.avi");
 }
 
 }  // namespace
