@@ -113,7 +113,21 @@ std::vector<double> ReadMatrix(const cv::FileStorage& fs, const std::string& pat
 
 }  // namespace
 
-Camera ReadCamera(const std::string& path) {
+Camera ScaleCamera(const Camera& camera, const cv::Size& size) {
+  Camera c = camera;
+  const double sx = double(size.width) / camera.width, sy = double(size.height) / camera.height;
+  c.width = size.width;
+  c.height = size.height;
+  c.K(0, 0) *= sx;
+  c.K(0, 1) *= sx;
+  c.K(0, 2) = (camera.K(0, 2) + 0.5) * sx - 0.5;
+  c.K(1, 1) *= sy;
+  c.K(1, 2) = (camera.K(1, 2) + 0.5) * sy - 0.5;
+  c.distortion = camera.distortion.clone();
+  return c;
+}
+
+Camera ReadCamera(const std::string& path, const cv::Size& max_size) {
   std::vector<unsigned char> bytes;
   const std::string read_error =
       io::ReadInputFile(path, kMaxCameraFileBytes, "a camera file", &bytes);
@@ -134,8 +148,9 @@ Camera ReadCamera(const std::string& path) {
   int rows = 0, cols = 0;
   std::vector<double> k, d;
   try {
-    c.width = ReadSize(fs, path, "image_width", kMinWidth, kMaxWidth);
-    c.height = ReadSize(fs, path, "image_height", kMinHeight, kMaxHeight);
+    c.width = ReadSize(fs, path, "image_width", kMinWidth, std::max(kMaxWidth, max_size.width));
+    c.height =
+        ReadSize(fs, path, "image_height", kMinHeight, std::max(kMaxHeight, max_size.height));
     k = ReadMatrix(fs, path, "camera_matrix", "", &rows, &cols);
     if (rows != 3 || cols != 3)
       Fail(path,
@@ -308,7 +323,7 @@ CalibrationResult Calibrate(const std::vector<std::string>& images,
   const cv::Size max_size(kMaxWidth, kMaxHeight);
   std::vector<std::string> rejected;
   std::vector<BoardView> views;
-  cv::Size size;
+  std::vector<cv::Size> sizes;  // of views[i]
   // The same file twice (under any name: stat() follows links), before anything is read.
   struct Seen {
     std::string path, normal;  // as given, and lexically normal ("a/./b" -> "a/b")
@@ -354,11 +369,6 @@ CalibrationResult Calibrate(const std::vector<std::string>& images,
         throw std::runtime_error(path + " has the same pixels as " + seen[i].path +
                                  "; give each view once");
     }
-    if (size.area() == 0) size = img.size();
-    if (img.size() != size)
-      throw std::runtime_error(path + " is " + std::to_string(img.cols) + "x" +
-                               std::to_string(img.rows) + ", the first image " +
-                               std::to_string(size.width) + "x" + std::to_string(size.height));
     std::vector<cv::Point2f> c;
     const bool found = cv::findChessboardCorners(
         img, options.board, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
@@ -369,8 +379,31 @@ CalibrationResult Calibrate(const std::vector<std::string>& images,
     cv::cornerSubPix(img, c, cv::Size(11, 11), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 0.01));
     views.push_back({path, c});
+    sizes.push_back(img.size());
   }
-  CalibrationResult res = CalibrateViews(views, size, options);
+  // The camera is the size most boards were found in (the earliest such size on a tie); the
+  // views of other sizes are another camera or another mode of it, listed and skipped.
+  cv::Size size;
+  int best = 0;
+  for (const cv::Size& s : sizes) {
+    const int n = int(std::count(sizes.begin(), sizes.end(), s));
+    if (n > best) {
+      best = n;
+      size = s;
+    }
+  }
+  std::vector<BoardView> kept;
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (sizes[i] == size) {
+      kept.push_back(views[i]);
+      continue;
+    }
+    rejected.push_back(views[i].name + " (" + std::to_string(sizes[i].width) + "x" +
+                       std::to_string(sizes[i].height) + ", the calibration is of the " +
+                       std::to_string(best) + " views of " + std::to_string(size.width) + "x" +
+                       std::to_string(size.height) + ")");
+  }
+  CalibrationResult res = CalibrateViews(kept, size, options);
   res.rejected = rejected;
   return res;
 }

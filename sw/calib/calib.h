@@ -34,7 +34,8 @@ constexpr double kMaxDistortionCoefficient = 1e3;
 // file (a named pipe, a device or a folder is refused without being opened) of at most 1 MiB;
 // it is read whole once and parsed from memory. Its entries:
 // - image_width, image_height: integers (not strings, not reals) within the frames the
-//   commands take, kMinWidth..kMaxWidth x kMinHeight..kMaxHeight (golden/constants.h);
+//   commands take, kMinWidth..kMaxWidth x kMinHeight..kMaxHeight (golden/constants.h), or up
+//   to `max_size` when a command scales larger frames down to those (depth --fit);
 // - camera_matrix: an opencv-matrix (rows, cols, dt, data) of 3x3 floating-point numbers
 //   (dt d or f: another element type would be converted, fx = 500 read as dt u becoming 255),
 //   all finite, [fx s cx; 0 fy cy; 0 0 1] with fx, fy > 0 and the principal point (cx, cy)
@@ -44,7 +45,13 @@ constexpr double kMaxDistortionCoefficient = 1e3;
 //   each within +-kMaxDistortionCoefficient.
 // Throws std::runtime_error with one line naming the file and the key and what is wrong:
 // "calibration camera.yml: camera_matrix: dt is 'u', must be d or f (floating point)".
-Camera ReadCamera(const std::string& path);
+Camera ReadCamera(const std::string& path,
+                  const cv::Size& max_size = cv::Size(kMaxWidth, kMaxHeight));
+
+// The camera of its images scaled to `size` (cv::resize of the whole image): fx, skew and cx
+// by sx = size.width / width, fy and cy by sy, about pixel centres (c' = (c + 0.5) s - 0.5, as
+// pixel i covers [i - 0.5, i + 0.5]); the distortion, in normalized coordinates, is unchanged.
+Camera ScaleCamera(const Camera& camera, const cv::Size& size);
 
 // A view is an outlier when its RMS reprojection error is above kOutlierFactor times the median
 // over all views and above kOutlierMinPixels: a board found with a corner misplaced, or a view
@@ -98,10 +105,11 @@ bool ParseBoard(const std::string& s, cv::Size* board);
 
 // Reads every image (kpa::io::ReadGreyImage, at most kMaxWidth x kMaxHeight: the camera is for
 // the frames the commands take), finds the board (sub-pixel corners) and calibrates
-// (CalibrateViews). Images that cannot be read, and those without a complete board, are listed
-// in `rejected` with the reason and skipped. Throws std::runtime_error when an image is given
-// twice (the same file under any name, or another file with the same pixels), when image sizes
-// differ, or when fewer than 3 images show the board.
+// (CalibrateViews). The camera is the image size most boards were found in (the earliest such
+// size on a tie). Images that cannot be read, those without a complete board and those of
+// another size are listed in `rejected` with the reason and skipped. Throws std::runtime_error
+// when an image is given twice (the same file under any name, or another file with the same
+// pixels), or when fewer than 3 images of the camera's size show the board.
 CalibrationResult Calibrate(const std::vector<std::string>& images,
                             const CalibrateOptions& options = {});
 

@@ -31,8 +31,9 @@ CommandSpec CalibrateSpec() {
       "in every image (refined to sub-pixel), prints the RMS reprojection error and the\n"
       "intrinsics, and writes them in the layout of OpenCV's calibration sample\n"
       "(image_width, image_height, camera_matrix, distortion_coefficients, ...), the file\n"
-      "`kpaccel depth --calib` reads. Images without a complete board are listed and skipped,\n"
-      "as are images that cannot be used: not a regular file (a named pipe or a device is\n"
+      "`kpaccel depth --calib` reads. The camera is the image size most boards are found in;\n"
+      "images of another size are listed and skipped, as are images without a complete board\n"
+      "and images that cannot be used: not a regular file (a named pipe or a device is\n"
       "refused without being opened), truncated or corrupt (a PNG with a bad chunk CRC or no\n"
       "IEND, a JPEG without its end marker), or larger than " +
       std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) +
@@ -53,8 +54,8 @@ CommandSpec CalibrateSpec() {
       {"out", "FILE.yml", "camera file to write (required)"},
   };
   spec.footer =
-      "Exit status: 0 written, 1 fewer than 3 usable views, a view given twice, images of\n"
-      "different sizes, or the file failed; 2 a wrong command line.\n"
+      "Exit status: 0 written, 1 fewer than 3 usable views, a view given twice, or the file\n"
+      "failed; 2 a wrong command line.\n"
       "example: kpaccel calibrate left*.jpg --board 9x6 --square 0.025 --out camera.yml";
   return spec;
 }

@@ -53,15 +53,27 @@ CommandSpec DepthSpec() {
       "camera 1, x right, y down, z forward), DIR/points.ply, DIR/depth.png (frame 2, points\n"
       "coloured by depth, colour bar in metres) and DIR/summary.json (status, counts at each\n"
       "stage, R, t, scale, medians, milliseconds per stage).\n"
-      "With --video FILE instead of two frames: every consecutive pair, one row a pair in\n"
-      "DIR/pairs.csv, progress on stderr. The camera file has the layout of OpenCV's\n"
+      "With --video FILE instead of two frames: the pairs of frames --stride N apart (frames\n"
+      "0 and N, N and 2N, ...; consecutive frames by default, which rarely have parallax),\n"
+      "one row a pair in DIR/pairs.csv, progress on stderr; with --points, each pair's points\n"
+      "in DIR/points_F1_F2.csv (F1, F2 the frame numbers, six digits; the columns of\n"
+      "points.csv) for the pairs that gave depth, written with pairs.csv. The camera file has the "
+      "layout of OpenCV's\n"
       "calibration sample (image_width, image_height, camera_matrix, distortion_coefficients).\n"
-      "With --pose and --baseline, t is rescaled to the baseline.";
+      "With --pose and --baseline, t is rescaled to the baseline.\n"
+      "With --fit on, frames larger than the accelerator's " +
+      std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) +
+      " (and a camera file for them)\n"
+      "are scaled down to the largest size of their aspect ratio that fits (cv::resize,\n"
+      "INTER_AREA), and the camera with them (fx, cx by the width's factor, fy, cy by the\n"
+      "height's, about pixel centres); pixels in the outputs are those of the scaled frames.";
   spec.flags = {
       {"calib", "FILE.yml", "camera file as `kpaccel calibrate` writes it (required)"},
       {"baseline", "METERS", "how far the camera moved between the frames (or --pose/--poses)"},
       {"pose", "FILE.yml", "known relative pose: YAML R (3x3), t (3x1, m), X2 = R X1 + t"},
       {"video", "FILE", "a video instead of two frames: every consecutive pair"},
+      {"stride", "N", "with --video: pair frames N apart, 1..10000 (default 1)"},
+      {"points", "on|off", "with --video: each pair's points, DIR/points_F1_F2.csv (default off)"},
       {"poses", "FILE", "with --video: camera-to-world pose a frame, KITTI's 12 numbers a line"},
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
       {"features", "N", "keypoints a frame, 1..65535 (default 2000)"},
@@ -73,6 +85,9 @@ CommandSpec DepthSpec() {
       {"one-to-one", "on|off", "one query a train keypoint, the closest (default on)"},
       {"subpixel", "on|off", "sub-pixel refinement of the matches (default on)"},
       {"undistort", "WHAT", "keypoints (default: the matched points) or images (before detection)"},
+      {"fit", "on|off",
+       "scale frames over " + std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) +
+           " down to fit, the camera with them (default off)"},
       {"out", "DIR", "output folder, created if missing (required)"},
   };
   spec.footer =
@@ -151,15 +166,29 @@ geometry::Pose Relative(const geometry::Pose& w1, const geometry::Pose& w2) {
 
 struct Setup {
   depth::Options options;
-  calib::Camera camera;
+  calib::Camera camera;       // of the frames as the pipeline sees them (after --fit)
+  cv::Size fit_from, fit_to;  // --fit: frames of fit_from are scaled to fit_to (else empty)
   std::unique_ptr<driver::Backend> backend;
   Params params;
   bool undistort_images = false;
   std::string backend_name;
 };
 
+// --fit: the largest size of the aspect ratio of w x h within kMaxWidth x kMaxHeight (w x h
+// itself when it fits).
+cv::Size FittedSize(int w, int h) {
+  if (w <= kMaxWidth && h <= kMaxHeight) return {w, h};
+  const double f = std::min(double(kMaxWidth) / w, double(kMaxHeight) / h);
+  return {std::min(kMaxWidth, int(std::lround(w * f))),
+          std::min(kMaxHeight, int(std::lround(h * f)))};
+}
+
 cv::Mat Prepare(const cv::Mat& grey, const Setup& s) {
-  return s.undistort_images ? calib::UndistortImage(grey, s.camera) : grey;
+  cv::Mat g = grey;
+  if (!s.fit_to.empty() && grey.size() == s.fit_from)
+    cv::resize(grey, g, s.fit_to, 0, 0, cv::INTER_AREA);
+  const bool camera_size = g.cols == s.camera.width && g.rows == s.camera.height;
+  return s.undistort_images && camera_size ? calib::UndistortImage(g, s.camera) : g;
 }
 
 depth::Result RunPair(const cv::Mat& a, const cv::Mat& b, const Setup& s) {
@@ -243,6 +272,8 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
   csv.Write(
       "frame1,frame2,status,points,median_depth_m,median_disparity_px,rotation_deg,tx_m,ty_m,"
       "tz_m,ms\n");
+  const int stride = args.Int("stride", 1);
+  const bool points = args.String("points", "off") == "on";
   cv::Mat prev, frame;
   int index = 0, pairs = 0, ok = 0, usable = 0;
   std::map<std::string, int> failed;  // status -> pairs
@@ -257,38 +288,52 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
   if (cap.read(frame)) prev = Prepare(grey_of(frame), s);
   while (cap.read(frame)) {
     ++index;
+    if (index % stride != 0) continue;  // frames between the pairs are only read
     const cv::Mat cur = Prepare(grey_of(frame), s);
+    const int first = index - stride;
     if (!poses.empty()) {
       if (index >= int(poses.size()))
         throw std::runtime_error("poses: " + std::to_string(poses.size()) +
                                  " lines, the video has more frames");
       s.options.method = depth::Method::kKnownPose;
-      s.options.known_pose = Relative(poses[index - 1], poses[index]);
+      s.options.known_pose = Relative(poses[first], poses[index]);
     }
     const depth::Result r = RunPair(prev, cur, s);
     double ms = 0;
     for (const auto& m : r.ms) ms += m.second;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%d,%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n", index - 1,
-                  index, depth::StatusName(r.status), r.counts.points, r.median_depth,
-                  r.median_disparity, r.rotation_deg, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), ms);
-    csv.Write(buf);
-    csv.KeepOnSignal();
+    std::snprintf(buf, sizeof buf, "%d,%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n", first, index,
+                  depth::StatusName(r.status), r.counts.points, r.median_depth, r.median_disparity,
+                  r.rotation_deg, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), ms);
     ++pairs;
     ok += r.status == depth::Status::kOk;
     const int code = depth::ExitCode(r.status);
-    if (code == 0 || code == 4)
+    if (code == 0 || code == 4) {
       ++usable;
-    else
+      if (points) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/points_%06d_%06d.csv", first, index);
+        io::OutputFile& pf = set.Add(out + name);
+        pf.Write(depth::CsvText(r));
+        pf.Close();
+        pf.KeepOnSignal();
+      }
+    } else {
       ++failed[depth::StatusName(r.status)];
+    }
+    csv.Write(buf);
+    csv.KeepOnSignal();
     const int width = 30;
-    const int done = total > 1 ? std::min(width, width * index / (total - 1)) : width;
+    const int expected = total > stride ? (total - 1) / stride : pairs;
+    const int done = expected > 0 ? std::min(width, width * pairs / expected) : width;
     std::fprintf(stderr, "\r[%s%s] %d/%d pairs, %d ok", std::string(done, '#').c_str(),
-                 std::string(width - done, ' ').c_str(), pairs, std::max(total - 1, pairs), ok);
+                 std::string(width - done, ' ').c_str(), pairs, std::max(expected, pairs), ok);
     prev = cur;
   }
   std::fprintf(stderr, "\n");
-  if (pairs == 0) throw std::runtime_error("video " + path + ": fewer than two frames");
+  if (pairs == 0)
+    throw std::runtime_error("video " + path + ": fewer than " + std::to_string(stride + 1) +
+                             " frames (one pair at --stride " + std::to_string(stride) + ")");
   if (usable == 0) {
     // A run without depth never replaces earlier results (see WriteResult).
     std::string why;
@@ -320,6 +365,15 @@ int RunDepth(const std::vector<std::string>& raw) {
   if (!video && args.positional().size() != 2)
     throw UsageError("give two frames FRAME1 FRAME2 (or --video FILE)");
   if (args.Has("poses") && !video) throw UsageError("--poses goes with --video; use --pose");
+  if ((args.Has("stride") || args.Has("points")) && !video)
+    throw UsageError("--stride and --points go with --video");
+  if (video) {
+    const int stride = args.Int("stride", 1);
+    if (stride < 1 || stride > 10000)
+      throw UsageError("--stride must be 1..10000 frames, got " + args.String("stride", ""));
+    const std::string p = args.String("points", "off");
+    if (p != "on" && p != "off") throw UsageError("--points must be on or off, got '" + p + "'");
+  }
   if (!args.Has("calib")) throw UsageError("--calib FILE.yml is required");
   if (!args.Has("out")) throw UsageError("--out DIR is required");
   if (!args.Has("baseline") && !args.Has("pose") && !args.Has("poses"))
@@ -371,8 +425,27 @@ int RunDepth(const std::vector<std::string>& raw) {
   const std::string out = args.String("out", "");
 
   // The calibration: a failure is a status of its own (written to summary.json).
+  const std::string fit = args.String("fit", "off");
+  if (fit != "on" && fit != "off") throw UsageError("--fit must be on or off, got '" + fit + "'");
+  const cv::Size frame_limit = fit == "on" ? cv::Size(io::kMaxImageWidth, io::kMaxImageHeight)
+                                           : cv::Size(kMaxWidth, kMaxHeight);
   try {
-    s.camera = calib::ReadCamera(args.String("calib", ""));
+    s.camera = calib::ReadCamera(args.String("calib", ""),
+                                 cv::Size(io::kMaxImageWidth, io::kMaxImageHeight));
+    const cv::Size fitted = FittedSize(s.camera.width, s.camera.height);
+    if (fitted != cv::Size(s.camera.width, s.camera.height) && fit == "off")
+      throw std::runtime_error("calibration " + args.String("calib", "") + ": for " +
+                               std::to_string(s.camera.width) + "x" +
+                               std::to_string(s.camera.height) + " frames, larger than " +
+                               std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) +
+                               " (--fit on scales larger frames down, the camera with them)");
+    if (fitted != cv::Size(s.camera.width, s.camera.height)) {
+      s.fit_from = cv::Size(s.camera.width, s.camera.height);
+      s.fit_to = fitted;
+      s.camera = calib::ScaleCamera(s.camera, fitted);
+      std::printf("fit: frames of %dx%d scaled to %dx%d, the camera with them\n", s.fit_from.width,
+                  s.fit_from.height, fitted.width, fitted.height);
+    }
   } catch (const std::runtime_error& e) {
     if (video) throw;
     cv::Mat blank;
@@ -389,10 +462,13 @@ int RunDepth(const std::vector<std::string>& raw) {
 
   cv::Mat a, b;
   try {
-    a = io::ReadGreyImage(args.positional()[0], cv::Size(kMaxWidth, kMaxHeight));
-    b = io::ReadGreyImage(args.positional()[1], cv::Size(kMaxWidth, kMaxHeight));
+    a = Prepare(io::ReadGreyImage(args.positional()[0], frame_limit), s);
+    b = Prepare(io::ReadGreyImage(args.positional()[1], frame_limit), s);
   } catch (const std::invalid_argument& e) {
-    const depth::Result r = StatusOnly(depth::Status::kBadInput, e.what());
+    std::string why = e.what();
+    if (fit == "off" && why.find("larger than") != std::string::npos)
+      why += " (--fit on scales larger frames down)";
+    const depth::Result r = StatusOnly(depth::Status::kBadInput, why);
     const bool written = WriteResult(out, b.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : b,
                                      r, s.backend_name);
     return Report(r, out, written);
@@ -404,7 +480,8 @@ int RunDepth(const std::vector<std::string>& raw) {
       return Report(r, out, WriteResult(out, b, r, s.backend_name));
     }
   }
-  const cv::Mat pa = Prepare(a, s), pb = a.size() == b.size() ? Prepare(b, s) : b;
+  const cv::Mat& pa = a;
+  const cv::Mat& pb = b;
   const depth::Result r = RunPair(pa, pb, s);
   return Report(r, out, WriteResult(out, pb, r, s.backend_name));
 }

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "sw/calib/calib.h"
 
@@ -97,7 +98,29 @@ TEST(Calib, TooFewBoardsIsAClearError) {
     Calibrate({Data("left01.jpg"), Data("graf1.png")}, CalibrateOptions{});
     ADD_FAILURE() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("graf1.png is"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("found in 1 image(s)"), std::string::npos) << e.what();
+  }
+}
+
+// The camera is the size most boards are found in: a view of another size (left04 scaled to
+// 800x600, its board still found) is listed and skipped, whether it comes first or last.
+TEST(Calib, ViewsOfAnotherSizeAreSkipped) {
+  cv::Mat big;
+  cv::resize(cv::imread(Data("left04.jpg")), big, cv::Size(800, 600), 0, 0, cv::INTER_AREA);
+  const std::string path = testing::TempDir() + "/left04_800x600.png";
+  ASSERT_TRUE(cv::imwrite(path, big));
+  const std::vector<std::string> three = {Data("left01.jpg"), Data("left03.jpg"),
+                                          Data("left05.jpg")};
+  const CalibrationResult alone = Calibrate(three, CalibrateOptions{});
+  for (const bool first : {true, false}) {
+    std::vector<std::string> views = three;
+    views.insert(first ? views.begin() : views.end(), path);
+    const CalibrationResult r = Calibrate(views, CalibrateOptions{});
+    EXPECT_EQ(r.camera.width, 640);
+    EXPECT_EQ(r.used.size(), 3u);
+    ASSERT_EQ(r.rejected.size(), 1u);
+    EXPECT_EQ(r.rejected[0], path + " (800x600, the calibration is of the 3 views of 640x480)");
+    EXPECT_EQ(r.camera.K, alone.camera.K);  // the same views, the same camera
   }
 }
 

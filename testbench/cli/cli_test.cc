@@ -462,6 +462,21 @@ TEST_F(Cli, CalibrateChecksItsViews) {
                  {"copy.jpg"});
   fs::remove(dir_ / "copy.jpg");
 
+  // A view of another size (left03 scaled to 800x600, its board still found) is listed and
+  // skipped: the camera is the size most boards are found in.
+  cv::Mat big;
+  cv::resize(cv::imread(views[2]), big, cv::Size(800, 600), 0, 0, cv::INTER_AREA);
+  ASSERT_TRUE(cv::imwrite((dir_ / "big.png").string(), big));
+  std::vector<std::string> sizes = views;
+  sizes.insert(sizes.begin(), "big.png");
+  const Outcome s = Run(with(sizes, {"--out", "s.yml"}));
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_NE(s.out.find("skipped big.png (800x600, the calibration is of the 13 views of 640x480)"),
+            std::string::npos)
+      << s.out;
+  EXPECT_NE(s.out.find("12 views, 640x480"), std::string::npos) << s.out;
+  fs::remove(dir_ / "big.png");
+
   const Outcome o = Run(with(views, {"--out", "c.yml"}));
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_TRUE(o.err.empty()) << o.err;

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "sw/driver/backend.h"
@@ -263,6 +264,127 @@ TEST_F(DepthCli, VideoWithoutDepthExitsNonZero) {
   EXPECT_NE(err_.find("n/pairs.csv left as it was"), std::string::npos) << err_;
   EXPECT_EQ(Slurp(dir_ / "n" / "pairs.csv"), "earlier\n");
   EXPECT_EQ(Snapshot(dir_ / "n").size(), 1u);
+}
+
+// --stride N pairs frames N apart: on a camera moving 0.02 m a frame, the pairs of --stride 3
+// are (0, 3) and (3, 6) and their median disparity is three times that of consecutive frames
+// (disparity is proportional to the baseline); --points on writes each pair's points.
+TEST_F(DepthCli, VideoStrideAndPoints) {
+  const scene::Scene s = scene::BoxBeforeWall(2.0);
+  const scene::Camera cam;
+  cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
+                    cv::Size(640, 480), false);
+  ASSERT_TRUE(w.isOpened());
+  std::ofstream poses(dir_ / "poses.txt");
+  for (int i = 0; i < 7; ++i) {
+    scene::RenderOptions ro;
+    ro.noise_sigma = 2;
+    ro.seed = 20 + i;
+    w.write(scene::Render(s, cam, scene::Pose::FromCenter(cv::Vec3d(0.02 * i, 0, 0)), ro).image);
+    poses << "1 0 0 " << 0.02 * i << " 0 1 0 0 0 0 1 0\n";
+  }
+  w.release();
+  poses.close();
+  cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
+  fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K)
+     << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+  fs.release();
+  // Rows of pairs.csv: frame1, frame2, status, points, median_depth_m, median_disparity_px, ...
+  auto rows = [&](const fs::path& csv) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream in(Slurp(csv));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      std::string c;
+      while (std::getline(ss, c, ',')) cells.push_back(c);
+      out.push_back(cells);
+    }
+    return out;
+  };
+  ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.02 --out one"), 0) << err_;
+  const auto one = rows(dir_ / "one" / "pairs.csv");
+  ASSERT_EQ(one.size(), 6u);
+  ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.06 --stride 3 --points on "
+                "--out three"),
+            0)
+      << err_;
+  const auto three = rows(dir_ / "three" / "pairs.csv");
+  ASSERT_EQ(three.size(), 2u);
+  EXPECT_EQ(three[0][0] + "," + three[0][1], "0,3");
+  EXPECT_EQ(three[1][0] + "," + three[1][1], "3,6");
+  EXPECT_NE(err_.find("2/2 pairs"), std::string::npos) << err_;
+  double d1 = 0, d3 = 0;
+  for (const auto& r : one) d1 += std::stod(r[5]) / one.size();
+  for (const auto& r : three) d3 += std::stod(r[5]) / three.size();
+  EXPECT_NEAR(d3 / d1, 3.0, 0.3) << d1 << " px, " << d3 << " px";
+  for (const auto& r : three) {
+    ASSERT_EQ(r[2], "ok");
+    char name[64];
+    std::snprintf(name, sizeof name, "points_%06d_%06d.csv", std::stoi(r[0]), std::stoi(r[1]));
+    const std::string pts = Slurp(dir_ / "three" / name);
+    EXPECT_EQ(pts.rfind("u1,v1,u2,v2,X,Y,Z,reprojection_px\n", 0), 0u) << name;
+    EXPECT_EQ(Lines(pts), std::stoi(r[3]) + 1) << name;  // a row a point, and the header
+  }
+  EXPECT_EQ(Snapshot(dir_ / "three").size(), 3u);  // pairs.csv and the two points files
+  // With poses, the pair's relative pose is that of frames 0 and 3, 3 and 6.
+  ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --poses poses.txt --stride 3 --out p"), 0)
+      << err_;
+  for (const auto& r : rows(dir_ / "p" / "pairs.csv")) {
+    EXPECT_EQ(r[2], "ok");
+    EXPECT_NEAR(std::stod(r[7]), -0.06, 1e-6);  // tx of X2 = R X1 + t: the camera moved +x
+  }
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.06 --stride 0 --out x"), 2);
+  EXPECT_NE(err_.find("--stride must be 1..10000"), std::string::npos) << err_;
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.06 --points yes --out x"), 2);
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.06 --stride 2 --out x"), 2);
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.06 --stride 7 --out x"), 1);
+  EXPECT_NE(err_.find("fewer than 8 frames"), std::string::npos) << err_;
+}
+
+// Frames larger than the accelerator's limit: refused with a hint, or with --fit on scaled
+// to 1920x1080 with the camera. The result equals a run on the frames scaled by hand
+// (cv::resize, INTER_AREA) with the camera scaled by hand: f by 0.75, c' = (c + 0.5) 0.75 - 0.5.
+TEST_F(DepthCli, FitScalesLargeFramesAndTheCamera) {
+  const scene::Scene sc = scene::BoxBeforeWall(2.5);
+  scene::Camera big;
+  big.width = 2560;
+  big.height = 1440;
+  big.K = cv::Matx33d(2000, 0, 1279.5, 0, 2000, 719.5, 0, 0, 1);
+  cv::Mat frames[2];
+  for (int i = 0; i < 2; ++i) {
+    scene::RenderOptions ro;
+    ro.noise_sigma = 2;
+    ro.seed = 30 + i;
+    frames[i] = scene::Render(sc, big, scene::Pose::FromCenter(cv::Vec3d(0.1 * i, 0, 0)), ro).image;
+    ASSERT_TRUE(cv::imwrite((dir_ / ("big" + std::to_string(i) + ".png")).string(), frames[i]));
+    cv::Mat small;
+    cv::resize(frames[i], small, cv::Size(1920, 1080), 0, 0, cv::INTER_AREA);
+    ASSERT_TRUE(cv::imwrite((dir_ / ("small" + std::to_string(i) + ".png")).string(), small));
+  }
+  auto camera = [&](const char* name, int w, int h, const cv::Matx33d& K) {
+    cv::FileStorage fs((dir_ / name).string(), cv::FileStorage::WRITE);
+    fs << "image_width" << w << "image_height" << h << "camera_matrix" << cv::Mat(K)
+       << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+  };
+  camera("big.yml", 2560, 1440, big.K);
+  camera("small.yml", 1920, 1080,
+         cv::Matx33d(1500, 0, (1279.5 + 0.5) * 0.75 - 0.5, 0, 1500, (719.5 + 0.5) * 0.75 - 0.5, 0,
+                     0, 1));
+  EXPECT_EQ(Run("depth big0.png big1.png --calib big.yml --baseline 0.1 --out n"), 1);
+  EXPECT_NE(Slurp(dir_ / "n" / "summary.json").find("--fit on scales larger frames down"),
+            std::string::npos)
+      << Slurp(dir_ / "n" / "summary.json");
+  ASSERT_EQ(Run("depth big0.png big1.png --calib big.yml --baseline 0.1 --fit on --out f"), 0)
+      << err_;
+  EXPECT_NE(out_.find("fit: frames of 2560x1440 scaled to 1920x1080"), std::string::npos) << out_;
+  ASSERT_EQ(Run("depth small0.png small1.png --calib small.yml --baseline 0.1 --out s"), 0) << err_;
+  const std::string fitted = Slurp(dir_ / "f" / "points.csv");
+  EXPECT_GT(Lines(fitted), 100);
+  EXPECT_TRUE(fitted == Slurp(dir_ / "s" / "points.csv"));
+  EXPECT_EQ(Run("depth big0.png big1.png --calib big.yml --baseline 0.1 --fit yes --out x"), 2);
 }
 
 // A named pipe given as the video is refused at once (OpenCV's open would wait for a writer).
