@@ -1,9 +1,13 @@
 // kpaccel localize --map map.yml --calib camera.yml INPUT... --out trajectory.csv: the pose of
-// every frame in the map, with an optional AR overlay.
+// every frame in the map, with an optional AR overlay. The trajectory is the CSV of every frame
+// (--format csv), or the camera-to-map poses of the valid frames in the TUM RGB-D or KITTI
+// odometry layout (--format tum, --format kitti) for trajectory evaluation tools.
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -68,12 +72,30 @@ CommandSpec LocalizeSpec() {
       "points matched against), matches, inliers, rms_px, the pose map->camera as tx, ty, tz\n"
       "and quaternion qw, qx, qy, qz, the camera centre cx, cy, cz (metres, map frame), the\n"
       "milliseconds of detect, match (or flow), pnp and total, and the reason when invalid.\n"
+      "--format tum or kitti writes, in place of the CSV, one line a VALID frame with the\n"
+      "camera-to-map pose: the camera centre C = -R^T t (metres, map frame) and the rotation\n"
+      "R^T, the inverse of the map->camera pose X_cam = R X_map + t. Invalid frames are left\n"
+      "out, never written as poses.\n"
+      "  tum: a first line starting with '#', then 'timestamp tx ty tz qx qy qz qw' (TUM RGB-D:\n"
+      "  t = C, q = R^T as a unit quaternion). Timestamps are seconds: a video's own\n"
+      "  (CAP_PROP_POS_MSEC) as long as it gives them (non-negative and increasing); image\n"
+      "  files, and a video from the first frame without one on, frame index / --fps\n"
+      "  (default 30), the index counted from 0 over all frames, valid or not: the line of\n"
+      "  frame i is the one with timestamp i / F.\n"
+      "  kitti: 12 numbers a line separated by single spaces, the 3x4 matrix [R^T | C]\n"
+      "  row-major (KITTI odometry poses), no header. KITTI's own files have a line for every\n"
+      "  frame; here invalid frames are left out, so OUT.frames (OUT with .frames appended,\n"
+      "  traj.txt.frames) is written with it: the frame index (from 0) of each line of OUT,\n"
+      "  one a line in the same order.\n"
       "--overlay writes DIR/frame_NNNNNN.png (the folder is created), or an MJPG video when\n"
       "it names a video file.";
   spec.flags = {
       {"map", "map.yml", "the map (required)"},
       {"calib", "camera.yml", "the camera (required; must be the map's camera)"},
-      {"out", "trajectory.csv", "the CSV to write (required)"},
+      {"out", "trajectory.csv", "the trajectory to write (required)"},
+      {"format", "csv|tum|kitti",
+       "csv: a row a frame; tum, kitti: the valid frames' poses (default csv)"},
+      {"fps", "F", "tum: frames a second of frame-index timestamps, > 0 (default 30)"},
       {"overlay", "DIR|FILE.avi", "draw a cube and axes at the map's centre on every frame"},
       {"anchor", "x,y,z", "the overlay's corner in map metres (default the points' median)"},
       {"size", "m", "the overlay cube's edge, metres (default a tenth of the scene depth)"},
@@ -90,10 +112,12 @@ CommandSpec LocalizeSpec() {
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
   };
   spec.footer =
-      "Exit status: 0 written (invalid frames are rows with valid 0), 1 an input or output\n"
-      "failed (unreadable frame, corrupt map, calibration not the map's), 2 a wrong command\n"
-      "line.\n"
-      "example: kpaccel localize --map map.yml --calib camera.yml f*.png --out traj.csv";
+      "Exit status: 0 written (invalid frames are CSV rows with valid 0, and left out of tum\n"
+      "and kitti), 1 an input or output failed (unreadable frame, corrupt map, calibration\n"
+      "not the map's), 2 a wrong command line.\n"
+      "example: kpaccel localize --map map.yml --calib camera.yml f*.png --out traj.csv\n"
+      "         kpaccel localize --map map.yml --calib camera.yml f*.png --out traj.txt \\\n"
+      "             --format tum --fps 25";
   return spec;
 }
 
@@ -116,11 +140,16 @@ class Frames {
     }
   }
   int total() const { return total_; }  // -1 when a video does not say
+  bool video() const { return video_.isOpened(); }
+  // The video's position of the frame just read (CAP_PROP_POS_MSEC), milliseconds; -1 for
+  // image files.
+  double msec() const { return msec_; }
   // False at the end; throws std::invalid_argument for an unreadable frame.
   bool Next(cv::Mat* grey, std::string* name) {
     if (video_.isOpened()) {
       cv::Mat f;
       if (!video_.read(f) || f.empty()) return false;
+      msec_ = video_.get(cv::CAP_PROP_POS_MSEC);
       if (f.channels() == 3)
         cv::cvtColor(f, *grey, cv::COLOR_BGR2GRAY);
       else
@@ -138,7 +167,55 @@ class Frames {
   std::vector<std::string> inputs_;
   cv::VideoCapture video_;
   int total_ = 0, index_ = 0;
+  double msec_ = -1;
 };
+
+enum class Format { kCsv, kTum, kKitti };
+
+// The signals the output writer acts on (SIGINT, SIGTERM, SIGHUP), held back while in scope:
+// the KITTI poses and their frame indices are marked complete together, never one without the
+// other.
+class HoldSignals {
+ public:
+  HoldSignals() {
+    sigset_t s;
+    sigemptyset(&s);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&s, sig);
+    pthread_sigmask(SIG_BLOCK, &s, &old_);
+  }
+  ~HoldSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  HoldSignals(const HoldSignals&) = delete;
+  HoldSignals& operator=(const HoldSignals&) = delete;
+
+ private:
+  sigset_t old_;
+};
+
+// One TUM RGB-D line of a map->camera pose: "timestamp tx ty tz qx qy qz qw" of the inverse,
+// camera->map, pose (t the camera centre, q the rotation R^T).
+std::string TumLine(double timestamp, const map::Pose& pose) {
+  const Eigen::Quaterniond q(Eigen::Matrix3d(pose.R.transpose()));
+  const Eigen::Vector3d c = pose.Center();
+  char line[256];
+  std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", timestamp, c.x(),
+                c.y(), c.z(), q.x(), q.y(), q.z(), q.w());
+  return line;
+}
+
+// One KITTI odometry line: the camera->map matrix [R^T | C] row-major, 12 numbers.
+std::string KittiLine(const map::Pose& pose) {
+  const Eigen::Matrix3d Rt = pose.R.transpose();
+  const Eigen::Vector3d c = pose.Center();
+  std::string line;
+  char num[32];
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 4; ++k) {
+      std::snprintf(num, sizeof num, "%.9e", k < 3 ? Rt(r, k) : c(r));
+      line += (line.empty() ? "" : " ") + std::string(num);
+    }
+  }
+  return line + '\n';
+}
 
 void Progress(int done, int total, int valid) {
   static int last = -1;
@@ -189,6 +266,20 @@ int RunLocalize(const std::vector<std::string>& raw) {
   }
   for (const char* f : {"map", "calib", "out"})
     if (!args.Has(f)) throw UsageError(std::string("--") + f + " is required");
+  const std::string format_name = args.String("format", "csv");
+  Format format;
+  if (format_name == "csv")
+    format = Format::kCsv;
+  else if (format_name == "tum")
+    format = Format::kTum;
+  else if (format_name == "kitti")
+    format = Format::kKitti;
+  else
+    throw UsageError("--format must be csv, tum or kitti, got '" + format_name + "'");
+  if (args.Has("fps") && format != Format::kTum)
+    throw UsageError("--fps sets the timestamps of --format tum only");
+  const double fps = args.Double("fps", 30);
+  if (!(fps > 0)) throw UsageError("--fps must be > 0, got " + args.String("fps", ""));
   map::LocalizeOptions o;
   const std::string mode = args.String("mode", "auto");
   if (mode != "auto" && mode != "global")
@@ -228,9 +319,10 @@ int RunLocalize(const std::vector<std::string>& raw) {
   map::Localizer loc(m, o);
   Frames frames(args.positional());
 
-  // The trajectory and the overlay are one set (sw/io/output_file.h): written at temporary
-  // names and renamed together at the end, so a failed run leaves the earlier ones as they were.
-  // On SIGINT or SIGTERM the CSV keeps its complete rows and the overlay its complete frames.
+  // The trajectory (with kitti its .frames file) and the overlay are one set
+  // (sw/io/output_file.h): written at temporary names and renamed together at the end, so a
+  // failed run leaves the earlier ones as they were. On SIGINT or SIGTERM the trajectory keeps
+  // its complete rows and the overlay its complete frames.
   io::OutputSet set;
   const std::string overlay = args.String("overlay", "");
   const bool overlay_video = !overlay.empty() && IsVideo(overlay);
@@ -248,10 +340,21 @@ int RunLocalize(const std::vector<std::string>& raw) {
   object.size = args.Double("size", object.size);
   if (!(object.size > 0)) throw UsageError("--size must be > 0 metres");
 
-  io::OutputFile& csv = set.Add(out);
-  csv.Write(
-      "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,"
-      "qy,qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n");
+  io::OutputFile& trajectory = set.Add(out);
+  io::OutputFile* frame_list = nullptr;  // kitti: OUT.frames, the frame of each line of OUT
+  if (format == Format::kCsv)
+    trajectory.Write(
+        "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,"
+        "qy,qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n");
+  else if (format == Format::kTum)
+    trajectory.Write(
+        "# kpaccel localize: camera-to-map poses of the valid frames (TUM RGB-D), timestamp "
+        "tx ty tz qx qy qz qw; seconds, metres, map frame\n");
+  else
+    frame_list = &set.Add(out + ".frames");
+  // TUM timestamps: the video's own while it gives them, else frame index / fps.
+  bool video_time = frames.video();
+  double last_stamp = -1;
   io::OutputFile* video = nullptr;
   if (overlay_video) video = &set.Add(overlay, std::filesystem::path(overlay).extension());
   int n = 0, valid = 0, global = 0, tracking = 0, flowed = 0;
@@ -281,18 +384,40 @@ int RunLocalize(const std::vector<std::string>& raw) {
     global += r.mode == map::Mode::kGlobal;
     tracking += r.mode == map::Mode::kTracking;
     flowed += r.mode == map::Mode::kFlow;
-    const Eigen::Quaterniond q(r.pose.R);
-    const Eigen::Vector3d c = r.pose.Center();
-    char row[512];
-    std::snprintf(row, sizeof row,
-                  "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
-                  "%.6f,%.3f,%.3f,%.3f,%.3f,",
-                  int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
-                  r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
-                  q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
-                  Stage(r, "pnp"), total);
-    csv.Write(std::to_string(n) + ',' + Quote(name) + ',' + row + Quote(r.reason) + '\n');
-    csv.KeepOnSignal();
+    double stamp = n / fps;
+    if (video_time) {
+      const double s = frames.msec() / 1000;
+      if (std::isfinite(s) && s >= 0 && s > last_stamp)
+        stamp = s;
+      else
+        video_time = false;
+    }
+    last_stamp = stamp;
+    if (format == Format::kCsv) {
+      const Eigen::Quaterniond q(r.pose.R);
+      const Eigen::Vector3d c = r.pose.Center();
+      char row[512];
+      std::snprintf(row, sizeof row,
+                    "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
+                    "%.6f,%.3f,%.3f,%.3f,%.3f,",
+                    int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
+                    r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
+                    q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
+                    Stage(r, "pnp"), total);
+      trajectory.Write(std::to_string(n) + ',' + Quote(name) + ',' + row + Quote(r.reason) + '\n');
+      trajectory.KeepOnSignal();
+    } else if (format == Format::kTum) {
+      if (r.valid) trajectory.Write(TumLine(stamp, r.pose));
+      trajectory.KeepOnSignal();
+    } else {
+      if (r.valid) {
+        trajectory.Write(KittiLine(r.pose));
+        frame_list->Write(std::to_string(n) + '\n');
+      }
+      const HoldSignals hold;
+      trajectory.KeepOnSignal();
+      frame_list->KeepOnSignal();
+    }
     if (!overlay.empty()) {
       char text[160];
       std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
@@ -334,6 +459,7 @@ int RunLocalize(const std::vector<std::string>& raw) {
       "%.1f ms a frame (backend %s)\nwrote %s\n",
       n, valid, 100.0 * valid / n, global, tracking, flowed, m.size(), Median(ms_total),
       backend->Name().c_str(), out.c_str());
+  if (frame_list) std::printf("wrote %s\n", frame_list->path().c_str());
   if (!overlay.empty()) std::printf("wrote the overlay to %s\n", overlay.c_str());
   return 0;
 }

@@ -1,5 +1,6 @@
 // kpaccel map build IMAGES... --calib camera.yml --baseline B --out map.yml: a localization map
 // from keyframes. kpaccel map filter MAP --out OUT: the map without duplicate points.
+// kpaccel map export MAP --ply OUT.ply [--cameras on]: the map as a point cloud for viewers.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,7 +15,9 @@
 #include "sw/cli/commands.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
+#include "sw/io/output_file.h"
 #include "sw/map/build.h"
+#include "sw/map/export.h"
 #include "sw/map/filter.h"
 #include "sw/map/map.h"
 
@@ -85,6 +88,36 @@ CommandSpec FilterSpec() {
       {"max-distance", "m", "3D bound, metres, > 0 (default 0.01)"},
   };
   spec.footer = "Exit status: 0 written, 1 MAP or FILE.yml failed, 2 a wrong command line.";
+  return spec;
+}
+
+CommandSpec ExportSpec() {
+  CommandSpec spec;
+  spec.name = "map export";
+  spec.positional = "MAP";
+  spec.min_positional = spec.max_positional = 1;
+  spec.description =
+      "Writes the map's points as an ASCII PLY (format ascii 1.0) for point-cloud viewers\n"
+      "(MeshLab, CloudCompare, Open3D): one vertex a point, x y z in metres in the map frame\n"
+      "(the first keyframe's camera: x right, y down, z forward) with 6 decimals, its colour\n"
+      "(uchar red green blue) and its observation count (uint observations). The colour\n"
+      "goes by the observation count n, with M the map's largest count and\n"
+      "t = (n - 2) / (M - 2) clamped to 0..1: blue (0 0 255) at t = 0, a point seen by 2\n"
+      "keyframes; green (0 255 0) at t = 0.5; red (255 0 0) at t = 1, the points seen by M\n"
+      "keyframes; linear in between (blue to green, then green to red). With --cameras on every\n"
+      "keyframe's camera is added as a frustum: 5 vertices (its centre C = -R^T t, then the\n"
+      "image corners (0,0), (w,0), (w,h), (0,h) through the camera matrix, distortion left\n"
+      "out, at a depth of a tenth of the median depth of the points in their reference\n"
+      "keyframes) in magenta (255 0 255) with observations 0, after the points, and 8 edges\n"
+      "(element edge, int vertex1 vertex2: the centre to each corner, the corners around the\n"
+      "image). The header comments give the counts, the ramp and the frustum depth.";
+  spec.flags = {
+      {"ply", "OUT.ply", "the PLY file to write (required)"},
+      {"cameras", "on|off", "add the keyframes' cameras as frusta (default off)"},
+  };
+  spec.footer =
+      "Exit status: 0 written, 1 MAP or OUT.ply failed, 2 a wrong command line.\n"
+      "example: kpaccel map export map.yml --ply map.ply --cameras on";
   return spec;
 }
 
@@ -169,14 +202,45 @@ int MapFilter(const std::vector<std::string>& raw) {
   return 0;
 }
 
+int MapExport(const std::vector<std::string>& raw) {
+  const CommandSpec spec = ExportSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  const std::string on = args.String("cameras", "off");
+  if (on != "on" && on != "off") throw UsageError("--cameras must be on or off, got '" + on + "'");
+  const bool cameras = on == "on";
+  if (!args.Has("ply")) throw UsageError("--ply OUT.ply is required");
+  const std::string out = args.String("ply", "");
+  if (!EndsWith(out, ".ply")) throw UsageError("--ply must name a .ply file, got '" + out + "'");
+  const std::filesystem::path folder = std::filesystem::path(out).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
+  const map::Map m = map::ReadMap(args.positional()[0]);
+  map::PlyReport r;
+  const std::string text = map::PlyText(m, cameras, &r);
+  // Through an OutputFile (sw/io/output_file.h): OUT.ply is the whole new file or left as it was.
+  io::WriteOutputFile(out, text);
+  std::printf("wrote %s (%d points, %d cameras)\n", out.c_str(), r.points, r.cameras);
+  return 0;
+}
+
 }  // namespace
 
 int RunMap(const std::vector<std::string>& args) {
   const std::string usage =
       "usage: kpaccel map build IMAGES... --calib camera.yml --baseline B --out map.yml\n"
       "       kpaccel map filter MAP --out FILE.yml\n"
-      "`kpaccel map build --help`, `kpaccel map filter --help` tell more.\n";
-  if (args.empty()) throw UsageError("needs a subcommand: build or filter");
+      "       kpaccel map export MAP --ply OUT.ply [--cameras on]\n\n"
+      "subcommands:\n"
+      "  build   a localization map from keyframe images\n"
+      "  filter  the map without duplicate points\n"
+      "  export  the map's points (and cameras) as a PLY point cloud for viewers\n\n"
+      "`kpaccel map build --help`, `kpaccel map filter --help`, `kpaccel map export --help`\n"
+      "tell more.\n";
+  if (args.empty()) throw UsageError("needs a subcommand: build, filter or export");
   if (args[0] == "--help" || args[0] == "-h") {
     std::fputs(usage.c_str(), stdout);
     return 0;
@@ -184,7 +248,8 @@ int RunMap(const std::vector<std::string>& args) {
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "build") return MapBuild(rest);
   if (args[0] == "filter") return MapFilter(rest);
-  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: build, filter");
+  if (args[0] == "export") return MapExport(rest);
+  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: build, filter, export");
 }
 
 }  // namespace kpa::cli

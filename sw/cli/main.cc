@@ -21,9 +21,9 @@ struct Command {
 const Command kCommands[] = {
     {"detect", "keypoints and descriptors of one image, written as OpenCV YAML", RunDetect},
     {"depth", "metric depth of the keypoints matched between two frames (or a video)", RunDepth},
-    {"calibrate", "camera intrinsics from chessboard views, written as OpenCV YAML",
-     RunCalibrate},
-    {"map", "build a localization map from keyframes (build) or merge duplicates (filter)", RunMap},
+    {"calibrate", "camera intrinsics from chessboard views, written as OpenCV YAML", RunCalibrate},
+    {"map", "build a localization map (build), merge duplicates (filter), export a PLY (export)",
+     RunMap},
     {"localize", "camera pose of every frame in a map, with an AR overlay", RunLocalize},
     {"demo", "depth of the built-in synthetic scene, against its exact ground truth", RunDemo},
 };

@@ -1,6 +1,6 @@
-// kpaccel map build, map filter and localize end to end on frames of the synthetic sequence
-// written as PNG (and as a video), their errors for bad inputs, and a full disk under each of
-// them. One CTest test: the frames are rendered once.
+// kpaccel map build, map filter, map export and localize (CSV, TUM and KITTI trajectories) end
+// to end on frames of the synthetic sequence written as PNG (and as a video), their errors for
+// bad inputs, and a full disk under each of them. One CTest test: the frames are rendered once.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -46,6 +47,81 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {
     rows.push_back(cells);
   }
   return rows;
+}
+
+// The fields of a line split at single spaces (two spaces in a row give an empty field).
+std::vector<std::string> SplitSpaces(const std::string& line) {
+  std::vector<std::string> f;
+  size_t from = 0;
+  while (true) {
+    const size_t at = line.find(' ', from);
+    f.push_back(line.substr(from, at == std::string::npos ? std::string::npos : at - from));
+    if (at == std::string::npos) return f;
+    from = at + 1;
+  }
+}
+
+std::vector<std::string> Lines(const fs::path& p) {
+  std::vector<std::string> lines;
+  std::ifstream f(p);
+  std::string line;
+  while (std::getline(f, line)) lines.push_back(line);
+  return lines;
+}
+
+// An ASCII PLY as the test reads it back: the header's comments, its elements in order with
+// their counts and property lines ("double x"), and the rows of every element.
+struct Ply {
+  std::vector<std::string> comments;
+  std::vector<std::string> elements;
+  std::map<std::string, int> count;
+  std::map<std::string, std::vector<std::string>> properties;
+  std::map<std::string, std::vector<std::vector<std::string>>> rows;
+};
+
+Ply ReadPly(const fs::path& p) {
+  Ply ply;
+  const std::vector<std::string> lines = Lines(p);
+  EXPECT_GE(lines.size(), 3u);
+  if (lines.size() < 3) return ply;
+  EXPECT_EQ(lines[0], "ply");
+  EXPECT_EQ(lines[1], "format ascii 1.0");
+  size_t i = 2;
+  for (; i < lines.size() && lines[i] != "end_header"; ++i) {
+    const std::vector<std::string> f = SplitSpaces(lines[i]);
+    if (f[0] == "comment") {
+      ply.comments.push_back(lines[i].substr(8));
+    } else if (f[0] == "element") {
+      EXPECT_EQ(f.size(), 3u) << lines[i];
+      ply.elements.push_back(f[1]);
+      ply.count[f[1]] = std::stoi(f[2]);
+    } else {
+      EXPECT_EQ(f[0], "property") << lines[i];
+      EXPECT_FALSE(ply.elements.empty()) << lines[i];
+      if (!ply.elements.empty()) ply.properties[ply.elements.back()].push_back(lines[i].substr(9));
+    }
+  }
+  EXPECT_LT(i, lines.size()) << "no end_header";
+  ++i;
+  for (const std::string& e : ply.elements)
+    for (int k = 0; k < ply.count[e] && i < lines.size(); ++k, ++i) {
+      ply.rows[e].push_back(SplitSpaces(lines[i]));
+      EXPECT_EQ(ply.rows[e].back().size(), ply.properties[e].size()) << lines[i];
+    }
+  EXPECT_EQ(i, lines.size()) << "lines after the last element";
+  return ply;
+}
+
+// The documented ramp of map export (kpaccel map export --help), written out again here:
+// t = (n - 2) / (max - 2) clamped to 0..1; blue at 0, green at 0.5, red at 1, linear between.
+cv::Vec3i RampColour(int n, int max) {
+  const double t = max > 2 ? std::min(1.0, std::max(0.0, double(n - 2) / (max - 2))) : 0;
+  if (t <= 0.5) {
+    const int g = int(std::lround(510 * t));
+    return {0, g, 255 - g};
+  }
+  const int r = int(std::lround(510 * t - 255));
+  return {r, 255 - r, 0};
 }
 
 constexpr int kStep = 10;  // localize every 10th frame of the 300
@@ -341,6 +417,49 @@ TEST_F(MapCli, InterruptedBuildLeavesTheMapAsItWas) {
   EXPECT_GE(interrupted, 1);
 }
 
+// SIGINT during localize --format kitti: the poses and their frame list keep the same complete
+// lines, and no temporary is left.
+TEST_F(MapCli, InterruptedKittiKeepsPosesAndFramesTogether) {
+  std::vector<std::string> args{"localize", "--map", "map.yml", "--calib",  "camera.yml",
+                                "--format", "kitti", "--out",   "sig.kitti"};
+  for (int i = 0; i < 300; i += kStep) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", i);
+    args.push_back(name);
+  }
+  const pid_t pid = Spawn(args);
+  ASSERT_GT(pid, 0);
+  bool started = false;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    for (const std::string& t : Temporaries(files->dir))
+      if (t.find("sig.kitti.frames") != std::string::npos) {
+        const std::string text = Slurp(files->dir / t);
+        started = std::count(text.begin(), text.end(), '\n') >= 2;
+      }
+    if (!started) ::usleep(50000);
+  }
+  ASSERT_TRUE(started) << "no lines within 60 s";
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_TRUE(Temporaries(files->dir).empty());
+  const std::vector<std::string> poses = Lines(files->dir / "sig.kitti");
+  const std::vector<std::string> frames = Lines(files->dir / "sig.kitti.frames");
+  EXPECT_GE(frames.size(), 2u);
+  EXPECT_LT(frames.size(), 30u) << "the run was meant to be interrupted";
+  EXPECT_EQ(poses.size(), frames.size());
+  for (const std::string& p : poses) EXPECT_EQ(SplitSpaces(p).size(), 12u) << p;
+  for (size_t j = 1; j < frames.size(); ++j)
+    EXPECT_GT(std::stoi(frames[j]), std::stoi(frames[j - 1]));
+  const std::string text = Slurp(files->dir / "sig.kitti");
+  EXPECT_TRUE(!text.empty() && text.back() == '\n');
+  std::error_code ec;
+  fs::remove(files->dir / "sig.kitti", ec);
+  fs::remove(files->dir / "sig.kitti.frames", ec);
+}
+
 // SIGINT during localize: the trajectory keeps its complete rows, the overlay the frames
 // written, and no temporary is left.
 TEST_F(MapCli, InterruptedLocalizeKeepsTheCompleteRows) {
@@ -391,8 +510,10 @@ TEST_F(MapCli, InterruptedLocalizeKeepsTheCompleteRows) {
     EXPECT_FALSE(cv::imread(e.path().string()).empty()) << e.path();
     ++frames;
   }
-  EXPECT_GE(frames, int(table.size()) - 1);
-  EXPECT_LE(frames, int(table.size()));
+  // The overlay frame of a row is written after the row: the last row may lack it.
+  const int rows = int(table.size()) - 1;
+  EXPECT_GE(frames, rows - 1);
+  EXPECT_LE(frames, rows);
   fs::remove_all(files->dir / "sig_ov", ec);
   fs::remove(files->dir / "sig.csv", ec);
 }
@@ -491,6 +612,391 @@ TEST_F(MapCli, BadInputsGiveClearErrors) {
       << err;
   EXPECT_FALSE(fs::exists(files->dir / "t.csv"));
   fs::remove(files->dir / "pipe.avi");
+}
+
+// map export --ply: the points of the map with their observation counts and ramp colours, the
+// keyframes' frusta with --cameras, wrong command lines and bad maps, and a full disk.
+TEST_F(MapCli, ExportPlyHoldsThePointsAndTheCameras) {
+  ASSERT_TRUE(fs::exists(files->dir / "map.yml"));
+  const map::Map m = map::ReadMap((files->dir / "map.yml").string());
+  int max_obs = 0, min_obs = 1 << 30;
+  for (int n : m.observations) max_obs = std::max(max_obs, n), min_obs = std::min(min_obs, n);
+  std::printf("  map: %d points, %d keyframes, %d..%d observations a point\n", m.size(),
+              int(m.keyframes.size()), min_obs, max_obs);
+  ASSERT_GT(max_obs, 2) << "the ramp needs points seen more than twice";
+  const std::vector<std::string> point_properties = {
+      "double x",    "double y",   "double z",         "uchar red",
+      "uchar green", "uchar blue", "uint observations"};
+  std::string out, err;
+
+  // Points only.
+  ASSERT_EQ(Run("map export map.yml --ply map.ply", &out, &err), 0) << err;
+  EXPECT_EQ(out, "wrote map.ply (" + std::to_string(m.size()) + " points, 0 cameras)\n");
+  {
+    const Ply ply = ReadPly(files->dir / "map.ply");
+    ASSERT_EQ(ply.elements, std::vector<std::string>{"vertex"});
+    EXPECT_EQ(ply.count.at("vertex"), m.size());
+    EXPECT_EQ(ply.properties.at("vertex"), point_properties);
+    ASSERT_FALSE(ply.comments.empty());
+    EXPECT_EQ(ply.comments[0], "generated by kpaccel map export");
+    bool counted = false;
+    for (const std::string& c : ply.comments)
+      counted |= c.find(std::to_string(m.size()) + " map points") != std::string::npos;
+    EXPECT_TRUE(counted) << "no comment with the point count";
+    const auto& rows = ply.rows.at("vertex");
+    ASSERT_EQ(int(rows.size()), m.size());
+    std::map<int, int> checked;  // observation count -> points of it checked
+    for (int i = 0; i < m.size(); ++i) {
+      const auto& f = rows[i];
+      ASSERT_EQ(f.size(), 7u) << "vertex " << i;
+      for (int k = 0; k < 3; ++k)
+        ASSERT_NEAR(std::stod(f[k]), m.points[i](k), 5.1e-7)
+            << "vertex " << i << " coordinate " << k;
+      ASSERT_EQ(std::stoi(f[6]), m.observations[i]) << "vertex " << i;
+      const cv::Vec3i want = RampColour(m.observations[i], max_obs);
+      ASSERT_EQ(cv::Vec3i(std::stoi(f[3]), std::stoi(f[4]), std::stoi(f[5])), want)
+          << "vertex " << i << " with " << m.observations[i] << " observations";
+      ++checked[m.observations[i]];
+    }
+    // The ends of the ramp, written out: 2 observations blue, the most red.
+    for (int i = 0; i < m.size(); ++i) {
+      const std::string rgb = rows[i][3] + " " + rows[i][4] + " " + rows[i][5];
+      if (m.observations[i] == 2) {
+        EXPECT_EQ(rgb, "0 0 255") << "vertex " << i;
+      }
+      if (m.observations[i] == max_obs) {
+        EXPECT_EQ(rgb, "255 0 0") << "vertex " << i;
+      }
+      if (max_obs % 2 == 0 && m.observations[i] == (max_obs + 2) / 2) {
+        EXPECT_EQ(rgb, "0 255 0") << "vertex " << i;
+      }
+    }
+    EXPECT_GT(checked[2], 0);
+    EXPECT_GT(checked[max_obs], 0);
+  }
+
+  // With the cameras: 5 vertices (centre, four image corners) and 8 edges a keyframe.
+  ASSERT_EQ(Run("map export map.yml --cameras on --ply cams.ply", &out, &err), 0) << err;
+  const int K = int(m.keyframes.size()), N = m.size();
+  EXPECT_EQ(out, "wrote cams.ply (" + std::to_string(N) + " points, " + std::to_string(K) +
+                     " cameras)\n");
+  {
+    const Ply ply = ReadPly(files->dir / "cams.ply");
+    ASSERT_EQ(ply.elements, (std::vector<std::string>{"vertex", "edge"}));
+    EXPECT_EQ(ply.count.at("vertex"), N + 5 * K);
+    EXPECT_EQ(ply.count.at("edge"), 8 * K);
+    EXPECT_EQ(ply.properties.at("vertex"), point_properties);
+    EXPECT_EQ(ply.properties.at("edge"), (std::vector<std::string>{"int vertex1", "int vertex2"}));
+    const auto& v = ply.rows.at("vertex");
+    const auto& e = ply.rows.at("edge");
+    ASSERT_EQ(int(v.size()), N + 5 * K);
+    ASSERT_EQ(int(e.size()), 8 * K);
+    // The points come first, as without --cameras.
+    for (int i = 0; i < N; ++i) ASSERT_EQ(std::stoi(v[i][6]), m.observations[i]) << i;
+    // The documented frustum depth: a tenth of the points' median depth in their reference
+    // keyframes.
+    std::vector<double> z;
+    for (int i = 0; i < N; ++i)
+      z.push_back(m.keyframes[m.reference[i]].pose.Apply(m.points[i]).z());
+    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+    const double depth = z[z.size() / 2] / 10;
+    EXPECT_GT(depth, 0.1);
+    const cv::Matx33d& Km = m.camera.K;
+    const double w = m.camera.width, h = m.camera.height;
+    const double corner[4][2] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
+    double worst_centre = 0;
+    for (int k = 0; k < K; ++k) {
+      SCOPED_TRACE("keyframe " + std::to_string(k));
+      const map::Pose& pose = m.keyframes[k].pose;
+      const int c = N + 5 * k;
+      for (int j = 0; j < 5; ++j) {
+        EXPECT_EQ(v[c + j][3] + " " + v[c + j][4] + " " + v[c + j][5], "255 0 255");
+        EXPECT_EQ(v[c + j][6], "0");
+      }
+      const Eigen::Vector3d C(std::stod(v[c][0]), std::stod(v[c][1]), std::stod(v[c][2]));
+      EXPECT_LT((C - (-pose.R.transpose() * pose.t)).norm(), 1e-6);
+      worst_centre = std::max(
+          worst_centre,
+          (C - PoseInMap(files->seq, files->keyframes[k], files->keyframes[0]).Center()).norm());
+      for (int j = 0; j < 4; ++j) {
+        const Eigen::Vector3d X(std::stod(v[c + 1 + j][0]), std::stod(v[c + 1 + j][1]),
+                                std::stod(v[c + 1 + j][2]));
+        const Eigen::Vector3d Xc = pose.Apply(X);
+        EXPECT_NEAR(Xc.z(), depth, 2e-6) << "corner " << j;
+        const double u = (Km(0, 0) * Xc.x() + Km(0, 1) * Xc.y()) / Xc.z() + Km(0, 2);
+        const double vv = Km(1, 1) * Xc.y() / Xc.z() + Km(1, 2);
+        EXPECT_NEAR(u, corner[j][0], 0.02) << "corner " << j;
+        EXPECT_NEAR(vv, corner[j][1], 0.02) << "corner " << j;
+      }
+      const int want[8][2] = {{c, c + 1},     {c, c + 2},     {c, c + 3},     {c, c + 4},
+                              {c + 1, c + 2}, {c + 2, c + 3}, {c + 3, c + 4}, {c + 4, c + 1}};
+      for (int j = 0; j < 8; ++j) {
+        EXPECT_EQ(std::stoi(e[8 * k + j][0]), want[j][0]) << "edge " << j;
+        EXPECT_EQ(std::stoi(e[8 * k + j][1]), want[j][1]) << "edge " << j;
+      }
+    }
+    std::printf(
+        "  PLY: %d points, %d frusta at %.3f m; worst keyframe centre %.2f mm from the "
+        "ground truth\n",
+        N, K, depth, worst_centre * 1e3);
+    EXPECT_LT(worst_centre, 0.01);
+  }
+
+  // Help texts.
+  ASSERT_EQ(Run("map --help", &out, &err), 0);
+  EXPECT_NE(out.find("kpaccel map export MAP --ply OUT.ply [--cameras on]"), std::string::npos);
+  ASSERT_EQ(Run("map export --help", &out, &err), 0);
+  for (const char* s : {"blue (0 0 255)", "green (0 255 0)", "red (255 0 0)", "magenta (255 0 255)",
+                        "--cameras", "--ply OUT.ply"})
+    EXPECT_NE(out.find(s), std::string::npos) << s;
+
+  // Wrong command lines (exit 2), missing and corrupt maps and a missing folder (exit 1); none
+  // writes a file.
+  std::ofstream(files->dir / "export_corrupt.yml") << [&] {
+    std::string text = Slurp(files->dir / "map.yml");
+    size_t d = text.find("data: [", text.find("points:")) + 8;
+    while (!std::isdigit(static_cast<unsigned char>(text[d]))) ++d;
+    d += 2;
+    text[d] = text[d] == '3' ? '4' : '3';
+    return text;
+  }();
+  const struct {
+    const char* args;
+    int status;
+    const char* message;
+  } bad[] = {
+      {"map export", 2, "kpaccel map: missing MAP; usage: kpaccel map export MAP [options]\n"},
+      {"map export map.yml", 2, "kpaccel map: --ply OUT.ply is required\n"},
+      {"map export map.yml --ply", 2, "kpaccel map: --ply needs a value (OUT.ply)\n"},
+      {"map export map.yml --ply bad.ply --points 3", 2,
+       "kpaccel map: unknown option '--points'; options: --ply, --cameras, --help\n"},
+      {"map export map.yml --ply bad.txt", 2,
+       "kpaccel map: --ply must name a .ply file, got 'bad.txt'\n"},
+      {"map export map.yml --ply bad.ply --cameras on --cameras on", 2,
+       "kpaccel map: --cameras is given twice\n"},
+      {"map export map.yml --ply bad.ply --cameras=yes", 2,
+       "kpaccel map: --cameras must be on or off, got 'yes'\n"},
+      {"map export map.yml other.yml --ply bad.ply", 2,
+       "kpaccel map: unexpected argument 'other.yml'; usage: kpaccel map export MAP [options]\n"},
+      {"map export nomap.yml --ply bad.ply", 1, "kpaccel map: nomap.yml: no such map file\n"},
+      {"map export map.yml --ply nofolder/bad.ply", 1,
+       "kpaccel map: nofolder/bad.ply: folder 'nofolder' does not exist\n"},
+  };
+  for (const auto& b : bad) {
+    SCOPED_TRACE(b.args);
+    EXPECT_EQ(Run(b.args, &out, &err), b.status);
+    EXPECT_EQ(err, b.message);
+    EXPECT_EQ(out, "");
+  }
+  EXPECT_EQ(Run("map export export_corrupt.yml --ply bad.ply", &out, &err), 1);
+  EXPECT_EQ(err.rfind("kpaccel map: export_corrupt.yml: checksum mismatch", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(files->dir / "bad.ply"));
+  EXPECT_FALSE(fs::exists(files->dir / "bad.txt"));
+
+  // A full or failing disk: the earlier PLY byte-identical, exit 1, one line, no temporary.
+  const auto before = Snapshot(files->dir);
+  for (const std::string fault : {"write:1", "fsync:1", "rename:1"}) {
+    SCOPED_TRACE(fault);
+    EXPECT_EQ(Run("KPACCEL_FAIL_OUTPUT=" + fault +
+                      " '" KPA_BINARY "' map export map.yml --ply map.ply --cameras on",
+                  &out, &err),
+              1);
+    if (fault == "write:1") {
+      EXPECT_EQ(err, "kpaccel map: map.ply: cannot write (No space left on device)\n");
+    } else {
+      EXPECT_EQ(err.rfind("kpaccel map: map.ply: cannot write (", 0), 0u) << err;
+    }
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_EQ(out, "") << "reported written before the commit";
+    auto now = Snapshot(files->dir), want = before;
+    for (const char* capture : {"out.txt", "err.txt"}) now.erase(capture), want.erase(capture);
+    EXPECT_TRUE(now == want) << "a file changed or a temporary is left";
+  }
+  std::error_code ec;
+  for (const char* name : {"map.ply", "cams.ply", "export_corrupt.yml"})
+    fs::remove(files->dir / name, ec);
+}
+
+// A CSV trajectory row of a valid frame, as the test reads it.
+struct CsvPose {
+  int frame;
+  Eigen::Quaterniond q;  // map -> camera
+  Eigen::Vector3d t, c;  // map -> camera translation; camera centre
+};
+
+std::vector<CsvPose> ValidCsvPoses(const fs::path& csv) {
+  std::vector<CsvPose> poses;
+  const auto table = ReadCsv(csv);
+  EXPECT_GE(table.size(), 2u);
+  for (size_t r = 1; r < table.size(); ++r) {
+    if (table[r][2] != "1") continue;
+    auto d = [&](int col) { return std::stod(table[r][col]); };
+    CsvPose p;
+    p.frame = std::stoi(table[r][0]);
+    p.t = {d(9), d(10), d(11)};
+    p.q = Eigen::Quaterniond(d(12), d(13), d(14), d(15)).normalized();
+    p.c = {d(16), d(17), d(18)};
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// localize --format tum and --format kitti on the frames of the CSV test, line for line against
+// the CSV of the same frames (the localizer is deterministic: seeded RANSAC): the camera-to-map
+// pose of every valid frame and of no invalid one, timestamps, the KITTI frame list; the default
+// CSV is --format csv; a bad --format or --fps is a usage error.
+TEST_F(MapCli, LocalizeWritesTumAndKittiTrajectories) {
+  const std::string localize = "localize --map map.yml --calib camera.yml " + Frames();
+  std::string out, err;
+  ASSERT_EQ(Run(localize + "--out fmt.csv", &out, &err), 0) << err;
+  ASSERT_EQ(Run(localize + "--out fmt_csv.csv --format csv", &out, &err), 0) << err;
+  ASSERT_EQ(Run(localize + "--out fmt.tum --format tum", &out, &err), 0) << err;
+  ASSERT_EQ(Run(localize + "--out fmt.kitti --format kitti", &out, &err), 0) << err;
+  EXPECT_NE(out.find("wrote fmt.kitti\nwrote fmt.kitti.frames\n"), std::string::npos) << out;
+
+  // --format csv is the default: the same rows but for the milliseconds (columns 19..22).
+  {
+    auto a = ReadCsv(files->dir / "fmt.csv"), b = ReadCsv(files->dir / "fmt_csv.csv");
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t r = 0; r < a.size(); ++r) {
+      if (r > 0)
+        for (auto* t : {&a[r], &b[r]})
+          if (t->size() > 22) t->erase(t->begin() + 19, t->begin() + 23);
+      EXPECT_EQ(a[r], b[r]) << "row " << r;
+    }
+  }
+  const std::vector<CsvPose> csv = ValidCsvPoses(files->dir / "fmt.csv");
+  ASSERT_GE(csv.size(), 29u);
+
+  // TUM: a '#' line, then "timestamp tx ty tz qx qy qz qw" of the valid frames, the
+  // camera-to-map pose: t the camera centre, q the inverse rotation; timestamp frame / 30.
+  const std::vector<std::string> tum = Lines(files->dir / "fmt.tum");
+  ASSERT_GE(tum.size(), 1u);
+  EXPECT_EQ(tum[0][0], '#');
+  ASSERT_EQ(tum.size() - 1, csv.size());
+  std::vector<double> errors;
+  for (size_t j = 0; j < csv.size(); ++j) {
+    SCOPED_TRACE("TUM line " + std::to_string(j + 1));
+    const std::vector<std::string> f = SplitSpaces(tum[j + 1]);
+    ASSERT_EQ(f.size(), 8u) << tum[j + 1];
+    std::vector<double> d;
+    for (const std::string& s : f) d.push_back(std::stod(s));
+    EXPECT_NEAR(d[0], csv[j].frame / 30.0, 1e-6);
+    const Eigen::Vector3d t(d[1], d[2], d[3]);
+    EXPECT_LT((t - csv[j].c).norm(), 1e-6);
+    const Eigen::Quaterniond q(d[7], d[4], d[5], d[6]);  // w, x, y, z
+    EXPECT_NEAR(q.norm(), 1, 1e-6);
+    const Eigen::Matrix3d R_tum = q.normalized().toRotationMatrix();
+    const Eigen::Matrix3d R_csv = csv[j].q.toRotationMatrix();
+    EXPECT_LT((R_tum - R_csv.transpose()).cwiseAbs().maxCoeff(), 1e-6);
+    // The pose maps camera to map: the camera centre is t, and R_tum^T (0 - t) is the CSV's t.
+    EXPECT_LT((-R_tum.transpose() * t - csv[j].t).norm(), 1e-5);
+    const int frame = int(std::lround(d[0] * 30)) * kStep;
+    errors.push_back((t - PoseInMap(files->seq, frame, files->keyframes[0]).Center()).norm());
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  std::printf("  TUM trajectory: %zu poses, median camera-centre error %.2f mm\n", errors.size(),
+              median * 1e3);
+  EXPECT_LE(median, 0.01);
+
+  // KITTI: 12 numbers a line, [R^T | C] row-major; fmt.kitti.frames the frame of each line.
+  const std::vector<std::string> kitti = Lines(files->dir / "fmt.kitti");
+  const std::vector<std::string> frames = Lines(files->dir / "fmt.kitti.frames");
+  ASSERT_EQ(kitti.size(), csv.size());
+  ASSERT_EQ(frames.size(), csv.size());
+  for (size_t j = 0; j < csv.size(); ++j) {
+    SCOPED_TRACE("KITTI line " + std::to_string(j + 1));
+    EXPECT_EQ(frames[j], std::to_string(csv[j].frame));
+    const std::vector<std::string> f = SplitSpaces(kitti[j]);
+    ASSERT_EQ(f.size(), 12u) << kitti[j];
+    Eigen::Matrix<double, 3, 4> P;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) P(r, c) = std::stod(f[4 * r + c]);
+    EXPECT_LT((P.col(3) - csv[j].c).norm(), 1e-6);
+    EXPECT_LT((P.leftCols<3>() - csv[j].q.toRotationMatrix().transpose()).cwiseAbs().maxCoeff(),
+              1e-6);
+  }
+
+  // An invalid frame is no line: a frame of an unrelated scene, then frame 0.
+  cv::imwrite((files->dir / "unrelated.png").string(), RenderUnrelatedFrame());
+  const std::string two = "localize --map map.yml --calib camera.yml unrelated.png f000.png ";
+  ASSERT_EQ(Run(two + "--out inv.csv", &out, &err), 0) << err;
+  const auto inv = ReadCsv(files->dir / "inv.csv");
+  ASSERT_EQ(inv.size(), 3u);
+  ASSERT_EQ(inv[1][2], "0");
+  ASSERT_EQ(inv[2][2], "1");
+  ASSERT_EQ(Run(two + "--out inv.tum --format tum --fps 25", &out, &err), 0) << err;
+  const std::vector<std::string> inv_tum = Lines(files->dir / "inv.tum");
+  ASSERT_EQ(inv_tum.size(), 2u);
+  EXPECT_EQ(SplitSpaces(inv_tum[1])[0], "0.040000");  // frame 1 at 25 frames a second
+  ASSERT_EQ(Run(two + "--out inv.kitti --format kitti", &out, &err), 0) << err;
+  EXPECT_EQ(Lines(files->dir / "inv.kitti").size(), 1u);
+  EXPECT_EQ(Slurp(files->dir / "inv.kitti.frames"), "1\n");
+  // A full or failing disk under kitti: the poses and their frame list are one set, both left
+  // as they were, no temporary.
+  {
+    const auto before = Snapshot(files->dir);
+    for (const std::string fault : {"write:1", "write:2", "fsync:2", "rename:2"}) {
+      SCOPED_TRACE(fault);
+      EXPECT_EQ(Run("KPACCEL_FAIL_OUTPUT=" + fault + " '" KPA_BINARY "' " + two +
+                        "--out inv.kitti --format kitti",
+                    &out, &err),
+                1);
+      EXPECT_NE(err.find(": cannot write ("), std::string::npos) << err;
+      auto now = Snapshot(files->dir), want = before;
+      for (const char* capture : {"out.txt", "err.txt"}) now.erase(capture), want.erase(capture);
+      EXPECT_TRUE(now == want) << "a file changed or a temporary is left";
+    }
+  }
+
+  // A video: the timestamps are the video's (10 frames a second), whatever --fps says.
+  {
+    cv::VideoWriter w((files->dir / "fmt.avi").string(),
+                      cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(640, 480), false);
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 50; i += kStep) {
+      char name[32];
+      std::snprintf(name, sizeof name, "f%03d.png", i);
+      w.write(cv::imread((files->dir / name).string(), cv::IMREAD_GRAYSCALE));
+    }
+  }
+  ASSERT_EQ(Run("localize --map map.yml --calib camera.yml fmt.avi --out video.tum --format tum "
+                "--fps 25",
+                &out, &err),
+            0)
+      << err;
+  const std::vector<std::string> video = Lines(files->dir / "video.tum");
+  ASSERT_EQ(video.size(), 6u);
+  for (int j = 0; j < 5; ++j) EXPECT_NEAR(std::stod(SplitSpaces(video[j + 1])[0]), 0.1 * j, 1e-6);
+
+  // Wrong command lines: exit 2, nothing written.
+  const struct {
+    std::string args, message;
+  } bad[] = {
+      {"--format tum2", "kpaccel localize: --format must be csv, tum or kitti, got 'tum2'\n"},
+      {"--format CSV", "kpaccel localize: --format must be csv, tum or kitti, got 'CSV'\n"},
+      {"--format tum --fps 0", "kpaccel localize: --fps must be > 0, got 0\n"},
+      {"--format tum --fps x", "kpaccel localize: --fps must be a number, got 'x'\n"},
+      {"--format kitti --fps 25",
+       "kpaccel localize: --fps sets the timestamps of --format tum only\n"},
+      {"--fps 25", "kpaccel localize: --fps sets the timestamps of --format tum only\n"},
+  };
+  for (const auto& b : bad) {
+    SCOPED_TRACE(b.args);
+    EXPECT_EQ(Run("localize --map map.yml --calib camera.yml f000.png --out nofmt.txt " + b.args,
+                  &out, &err),
+              2);
+    EXPECT_EQ(err, b.message);
+    EXPECT_FALSE(fs::exists(files->dir / "nofmt.txt"));
+    EXPECT_FALSE(fs::exists(files->dir / "nofmt.txt.frames"));
+  }
+  std::error_code ec;
+  for (const char* name :
+       {"fmt.csv", "fmt_csv.csv", "fmt.tum", "fmt.kitti", "fmt.kitti.frames", "inv.csv", "inv.tum",
+        "inv.kitti", "inv.kitti.frames", "fmt.avi", "video.tum", "unrelated.png"})
+    fs::remove(files->dir / name, ec);
 }
 
 }  // namespace
