@@ -18,5 +18,6 @@ int RunDepth(const std::vector<std::string>& args);
 int RunCalibrate(const std::vector<std::string>& args);
 int RunMap(const std::vector<std::string>& args);
 int RunLocalize(const std::vector<std::string>& args);
+int RunScene(const std::vector<std::string>& args);
 
 }  // namespace kpa::cli

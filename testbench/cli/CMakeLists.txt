@@ -10,3 +10,8 @@ add_executable(detect_file_test detect_file_test.cc)
 target_link_libraries(detect_file_test PRIVATE kpa_io kpa_driver kpa_golden kpa_testutil
                       GTest::gtest_main kpa_warnings)
 gtest_discover_tests(detect_file_test DISCOVERY_TIMEOUT 60)
+
+# The README's "Try it without a camera" lines, run as written (scripts/readme-commands).
+add_test(NAME readme_try_it COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/readme-commands
+         ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE_DIR:kpaccel>)
+set_tests_properties(readme_try_it PROPERTIES TIMEOUT 600)

@@ -1,6 +1,6 @@
 // Localization speed: matching + PnP (RANSAC and refinement) per frame against a 1,000-point
 // map, global and tracking, on one core. Frames and map from the synthetic sequence
-// (testbench/map/sequence.h); the detection is done beforehand and not timed.
+// (sw/scene/sequence.h); the detection is done beforehand and not timed.
 //   build-map/testbench/map/map_bench
 #include <algorithm>
 #include <memory>

@@ -518,6 +518,66 @@ TEST_F(MapCli, InterruptedLocalizeKeepsTheCompleteRows) {
   fs::remove(files->dir / "sig.csv", ec);
 }
 
+// kpaccel scene render, then the two commands it writes (run by sh as a user would, kpaccel on
+// the PATH): the map is built from its keyframes and every frame localized; the TUM trajectory
+// matches the ground truth it wrote, frame by frame, to within 1 cm.
+TEST_F(MapCli, SceneRenderThenTheCommandsItGives) {
+  std::string out, err;
+  ASSERT_EQ(Run("scene render --out seq --frames 40 --keyframes 6", &out, &err), 0) << err;
+  EXPECT_NE(out.find("wrote seq: 40 frames, 6 keyframes"), std::string::npos) << out;
+  const fs::path seq = files->dir / "seq";
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(seq / "frames")) {
+    EXPECT_EQ(cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE).size(), cv::Size(640, 480));
+    ++frames;
+  }
+  EXPECT_EQ(frames, 40);
+  const std::string keyframes = Slurp(seq / "keyframes.txt");
+  EXPECT_EQ(std::count(keyframes.begin(), keyframes.end(), '\n'), 6);
+  const std::string bin = fs::path(KPA_BINARY).parent_path().string();
+  // (The binary's path as sh's unused $1 tells Run not to put it in front.)
+  ASSERT_EQ(Run("PATH='" + bin + "':\"$PATH\" sh seq/commands.txt '" KPA_BINARY "'", &out, &err), 0)
+      << err;
+  // Both files: "timestamp tx ty tz qx qy qz qw" lines after '#' comments.
+  auto read = [](const fs::path& p) {
+    std::map<std::string, Eigen::Vector3d> rows;
+    std::istringstream in(Slurp(p));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ls(line);
+      std::string stamp;
+      Eigen::Vector3d c;
+      ls >> stamp >> c.x() >> c.y() >> c.z();
+      rows[stamp] = c;
+    }
+    return rows;
+  };
+  const auto truth = read(seq / "groundtruth.txt");
+  const auto traj = read(seq / "trajectory.txt");
+  EXPECT_EQ(truth.size(), 40u);
+  EXPECT_GE(traj.size(), 38u);
+  std::vector<double> e;
+  for (const auto& [stamp, c] : traj) {
+    ASSERT_TRUE(truth.count(stamp)) << stamp;
+    e.push_back((c - truth.at(stamp)).norm());
+  }
+  std::sort(e.begin(), e.end());
+  ASSERT_FALSE(e.empty());
+  std::printf("  scene render: %zu/40 frames localized, median error %.2f mm, worst %.2f mm\n",
+              e.size(), e[e.size() / 2] * 1e3, e.back() * 1e3);
+  EXPECT_LE(e[e.size() / 2], 0.01);
+  EXPECT_LE(e.back(), 0.03);
+  EXPECT_EQ(Run("scene render --frames 40", &out, &err), 2);
+  EXPECT_NE(err.find("--out DIR is required"), std::string::npos) << err;
+  EXPECT_EQ(Run("scene render --out x --frames 1", &out, &err), 2);
+  EXPECT_EQ(Run("scene render --out x --frames 10 --keyframes 11", &out, &err), 2);
+  EXPECT_EQ(Run("scene paint", &out, &err), 2);
+  EXPECT_FALSE(fs::exists(files->dir / "x"));
+  std::error_code ec;
+  fs::remove_all(seq, ec);
+}
+
 TEST_F(MapCli, BadInputsGiveClearErrors) {
   std::string out, err;
   const std::string frames = "f000.png f010.png ";

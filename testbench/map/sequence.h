@@ -1,58 +1,23 @@
-// The synthetic sequence of the localization tests, the benchmark and the trajectory plot:
-// three textured boxes about 3 m in front of a camera that moves on an arc around them (40
-// degrees of azimuth, with a vertical bob), a textured wall behind, 300 frames of 640x480 at
-// fx = 951 rendered by kpa::scene with exact poses. Keyframes are evenly spaced frames.
-// Library kpa_map_sequence.
+// The synthetic sequence (sw/scene/sequence.h) as the localization tests, the benchmark and
+// the trajectory plot use it, with their helpers: the calibration of its camera and the error
+// of an estimated pose. Library kpa_map_sequence.
 #pragma once
-
-#include <cstdint>
-#include <vector>
-
-#include <Eigen/Core>
-#include <opencv2/core.hpp>
 
 #include "sw/calib/calib.h"
 #include "sw/map/map.h"
-#include "sw/scene/scene.h"
+#include "sw/scene/sequence.h"
 
 namespace kpa::testbench {
 
-struct SequenceOptions {
-  int frames = 300;
-  int width = 640, height = 480;
-  double fx = 951;
-  double radius = 3.0;       // metres from the camera to the pivot (the middle box)
-  double sweep_deg = 40;     // azimuth covered, centred on the pivot's axis
-  double bob = 0.15;         // metres of vertical motion (one sine period over the sequence)
-  double noise_sigma = 1.0;  // sensor noise, grey levels
-  cv::Vec<double, 5> distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);  // k1, k2, p1, p2, k3
-  uint64_t seed = 11;
-};
-
-struct Sequence {
-  scene::Scene scene;
-  scene::Camera camera;
-  std::vector<scene::Pose> poses;  // world -> camera of every frame
-};
-
-// The scene and the poses (no rendering).
-Sequence MakeSequence(const SequenceOptions& options = {});
-
-// Renders frame i (seeded per frame).
-cv::Mat RenderFrame(const Sequence& s, int i, const SequenceOptions& options = {});
-
-// A scene that shares nothing with the sequence's (other textures, other layout) seen from the
-// sequence's first pose.
-cv::Mat RenderUnrelatedFrame(const SequenceOptions& options = {});
-
-// `count` frame indices spread evenly over [0, frames - 1], first and last included.
-std::vector<int> KeyframeIndices(int frames, int count);
+using scene::KeyframeIndices;
+using scene::MakeSequence;
+using scene::PoseInMap;
+using scene::RenderFrame;
+using scene::RenderUnrelatedFrame;
+using scene::Sequence;
+using scene::SequenceOptions;
 
 calib::Camera CalibCamera(const scene::Camera& c);
-
-// The pose of frame i in the coordinates of the map, whose origin is the camera of frame
-// `origin` (the first keyframe): X_cam_i = R X_map + t.
-map::Pose PoseInMap(const Sequence& s, int i, int origin);
 
 // Errors of an estimated pose against the true one: camera centre distance (metres) and the
 // angle of R_est * R_true^T (degrees).

@@ -1,4 +1,4 @@
-// Localization on the 300-frame synthetic sequence (testbench/map/sequence.h): the map built
+// Localization on the 300-frame synthetic sequence (sw/scene/sequence.h): the map built
 // from 12 of its keyframes with the golden backend, then every frame localized. Registered as
 // one CTest test: the frames are rendered and detected once for all the cases here.
 #include <algorithm>
