@@ -18,6 +18,7 @@
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/progress.h"
 #include "sw/depth/depth.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
@@ -285,6 +286,7 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
       g = f;
     return g.clone();
   };
+  Progress progress("pairs", total > stride ? (total - 1) / stride : 0, 0);
   if (cap.read(frame)) prev = Prepare(grey_of(frame), s);
   while (cap.read(frame)) {
     ++index;
@@ -323,14 +325,10 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
     }
     csv.Write(buf);
     csv.KeepOnSignal();
-    const int width = 30;
-    const int expected = total > stride ? (total - 1) / stride : pairs;
-    const int done = expected > 0 ? std::min(width, width * pairs / expected) : width;
-    std::fprintf(stderr, "\r[%s%s] %d/%d pairs, %d ok", std::string(done, '#').c_str(),
-                 std::string(width - done, ' ').c_str(), pairs, std::max(expected, pairs), ok);
+    progress.Update(pairs, std::to_string(ok) + " ok");
     prev = cur;
   }
-  std::fprintf(stderr, "\n");
+  progress.Finish();
   if (pairs == 0)
     throw std::runtime_error("video " + path + ": fewer than " + std::to_string(stride + 1) +
                              " frames (one pair at --stride " + std::to_string(stride) + ")");

@@ -24,6 +24,7 @@
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/progress.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
@@ -217,22 +218,6 @@ std::string KittiLine(const map::Pose& pose) {
   return line + '\n';
 }
 
-void Progress(int done, int total, int valid) {
-  static int last = -1;
-  if (total < 20) return;
-  const int pct = 100 * done / total;
-  if (pct == last) return;
-  last = pct;
-  if (isatty(2)) {
-    const int w = 30, fill = w * done / total;
-    std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d valid", std::string(fill, '#').c_str(),
-                 std::string(w - fill, ' ').c_str(), done, total, valid);
-    if (done == total) std::fputc('\n', stderr);
-  } else if (pct % 10 == 0) {
-    std::fprintf(stderr, "%d/%d frames, %d valid\n", done, total, valid);
-  }
-}
-
 // A CSV field in double quotes, its quotes doubled (RFC 4180).
 std::string Quote(const std::string& s) {
   std::string out = "\"";
@@ -361,6 +346,7 @@ int RunLocalize(const std::vector<std::string>& raw) {
   std::vector<double> ms_total;
   cv::Mat grey;
   std::string name;
+  Progress progress("frames", frames.total());
   while (frames.Next(&grey, &name)) {
     if (grey.cols != m.camera.width || grey.rows != m.camera.height)
       throw std::invalid_argument(name + ": " + std::to_string(grey.cols) + "x" +
@@ -442,8 +428,9 @@ int RunLocalize(const std::vector<std::string>& raw) {
       }
     }
     ++n;
-    Progress(n, frames.total(), valid);
+    progress.Update(n, std::to_string(valid) + " valid");
   }
+  progress.Finish();
   if (n == 0) throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
   if (video) {
     // cv::VideoWriter writes the file itself: it is checked by reading it back.

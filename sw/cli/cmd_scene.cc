@@ -11,6 +11,7 @@
 
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/progress.h"
 #include "sw/depth/output.h"
 #include "sw/io/output_file.h"
 #include "sw/scene/sequence.h"
@@ -86,6 +87,7 @@ int SceneRender(const std::vector<std::string>& raw) {
   std::string truth =
       "# kpaccel scene render: the exact trajectory, camera to map (the first\n"
       "# keyframe's camera), metres; timestamp tx ty tz qx qy qz qw\n";
+  Progress progress("frames rendered", o.frames);
   for (int i = 0; i < o.frames; ++i) {
     const std::string name = out + "/" + frame_name(i);
     set.Put(name, depth::EncodePng(name, scene::RenderFrame(seq, i, o)));
@@ -95,10 +97,9 @@ int SceneRender(const std::vector<std::string>& raw) {
     truth += Fixed(i / 30.0, 6) + " " + Fixed(c.x(), 9) + " " + Fixed(c.y(), 9) + " " +
              Fixed(c.z(), 9) + " " + Fixed(q.x(), 9) + " " + Fixed(q.y(), 9) + " " +
              Fixed(q.z(), 9) + " " + Fixed(q.w(), 9) + "\n";
-    if ((i + 1) % 10 == 0 || i + 1 == o.frames)
-      std::fprintf(stderr, "\rrendered %d/%d frames", i + 1, o.frames);
+    progress.Update(i + 1);
   }
-  std::fprintf(stderr, "\n");
+  progress.Finish();
   set.Put(out + "/groundtruth.txt", truth);
   std::string keyframes;
   for (int k : keys) keyframes += out + "/" + frame_name(k) + "\n";

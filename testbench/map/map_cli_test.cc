@@ -578,6 +578,49 @@ TEST_F(MapCli, SceneRenderThenTheCommandsItGives) {
   fs::remove_all(seq, ec);
 }
 
+// Progress of localize: in a log (stderr a file), a line every KPACCEL_PROGRESS_SECONDS (here
+// 0: every frame) with the count, the rate and the time left, and a last line with the time
+// taken; on a terminal (a pty from script(1)), one line redrawn in place.
+TEST_F(MapCli, ProgressInALogAndOnATerminal) {
+  std::string out, err;
+  ASSERT_EQ(Run("KPACCEL_PROGRESS_SECONDS=0 '" KPA_BINARY "' localize --map map.yml --calib "
+                "camera.yml " +
+                    Frames() + "--out p.csv",
+                &out, &err),
+            0)
+      << err;
+  std::istringstream in(err);
+  std::string line;
+  int lines = 0, with_time_left = 0;
+  std::string last;
+  while (std::getline(in, line)) {
+    ++lines;
+    last = line;
+    EXPECT_EQ(line.find('\r'), std::string::npos) << line;
+    EXPECT_NE(line.find("/30 frames, "), std::string::npos) << line;
+    EXPECT_NE(line.find(" a second, "), std::string::npos) << line;
+    with_time_left += line.find(" left, ") != std::string::npos;
+  }
+  EXPECT_EQ(lines, 31);  // a line a frame, and the last one
+  EXPECT_EQ(with_time_left, 29);
+  EXPECT_EQ(last.rfind("30/30 frames, ", 0), 0u) << last;
+  EXPECT_NE(last.find(" valid"), std::string::npos) << last;
+  // The default interval (5 s) writes the last line at least, never a line a frame.
+  ASSERT_EQ(
+      Run("localize --map map.yml --calib camera.yml " + Frames() + "--out p.csv", &out, &err), 0);
+  EXPECT_LT(std::count(err.begin(), err.end(), '\n'), 10);
+  EXPECT_NE(err.find("30/30 frames, "), std::string::npos) << err;
+  // On a terminal: redrawn with carriage returns, a bar, one newline at the end.
+  ASSERT_EQ(Run("script -qec \"'" KPA_BINARY "' localize --map map.yml --calib camera.yml " +
+                    Frames() + "--out p.csv\" /dev/null",
+                &out, &err),
+            0)
+      << err;
+  EXPECT_NE(out.find("\r["), std::string::npos);
+  EXPECT_NE(out.find("] 30/30 frames, "), std::string::npos);
+  fs::remove(files->dir / "p.csv");
+}
+
 TEST_F(MapCli, BadInputsGiveClearErrors) {
   std::string out, err;
   const std::string frames = "f000.png f010.png ";
