@@ -10,6 +10,11 @@
 
 namespace kpa::cli {
 
+// The keypoints a frame every command asks the backend for unless --features says otherwise
+// (detect, depth, map build, localize; demo's fixed scene uses 2000). The library's own default
+// (Params::features, 500) is cv::ORB's, for the golden contract.
+constexpr int kDefaultFeatures = 1000;
+
 // An error in what the user typed: main prints "kpaccel <command>: <message>" and exits 2.
 class UsageError : public std::runtime_error {
  public:

@@ -77,7 +77,8 @@ CommandSpec DepthSpec() {
       {"points", "on|off", "with --video: each pair's points, DIR/points_F1_F2.csv (default off)"},
       {"poses", "FILE", "with --video: camera-to-world pose a frame, KITTI's 12 numbers a line"},
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
-      {"features", "N", "keypoints a frame, 1..65535 (default 2000)"},
+      {"features", "N",
+       "keypoints a frame, 1..65535 (default " + std::to_string(kDefaultFeatures) + ")"},
       {"method", "NAME", "relative pose: essential (5-point, default) or fundamental (8-point)"},
       {"triangulation", "NAME", "optimal (Hartley-Sturm, default) or linear (DLT)"},
       {"cross-check", "on|off", "keep a match only when it is mutual (default on)"},
@@ -407,7 +408,7 @@ int RunDepth(const std::vector<std::string>& raw) {
   if (und != "keypoints" && und != "images")
     throw UsageError("--undistort must be keypoints or images");
   s.undistort_images = und == "images";
-  s.params.features = args.Int("features", 2000);
+  s.params.features = args.Int("features", kDefaultFeatures);
   const std::string bad = s.params.Check();
   if (!bad.empty()) throw UsageError(bad);
   s.backend_name = args.String("backend", "golden");

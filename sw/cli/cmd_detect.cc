@@ -43,7 +43,7 @@ CommandSpec DetectSpec() {
            std::to_string(defaults.levels) + ")"},
       {"features", "N",
        "keypoints wanted over all levels, 1.." + std::to_string(kMaxFeatures) + " (default " +
-           std::to_string(defaults.features) + ")"},
+           std::to_string(kDefaultFeatures) + ")"},
       {"threshold", "t",
        "FAST threshold in grey levels, " + std::to_string(kMinThreshold) + ".." +
            std::to_string(kMaxThreshold) + " (default " + std::to_string(defaults.threshold) + ")"},
@@ -80,7 +80,7 @@ int RunDetect(const std::vector<std::string>& raw) {
   const std::string image_path = args.positional()[0];
   Params params;
   params.levels = args.Int("levels", params.levels);
-  params.features = args.Int("features", params.features);
+  params.features = args.Int("features", kDefaultFeatures);
   params.threshold = args.Int("threshold", params.threshold);
   params.bins = args.Int("bins", params.bins);
   const std::string bad = params.Check();

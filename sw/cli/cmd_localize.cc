@@ -109,7 +109,7 @@ CommandSpec LocalizeSpec() {
        "invalid frames in a row before global matching (default " + std::to_string(d.max_invalid) +
            ")"},
       {"flow", "N", "detect every N-th frame, optical flow between (default 1: every frame)"},
-      {"features", "N", "keypoints a frame (default 1000)"},
+      {"features", "N", "keypoints a frame (default " + std::to_string(kDefaultFeatures) + ")"},
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
   };
   spec.footer =
@@ -280,7 +280,7 @@ int RunLocalize(const std::vector<std::string>& raw) {
   const int flow = args.Int("flow", 1);
   if (flow < 1) throw UsageError("--flow must be >= 1, got " + std::to_string(flow));
   Params params;
-  params.features = args.Int("features", 1000);
+  params.features = args.Int("features", kDefaultFeatures);
   const std::string bad_params = params.Check();
   if (!bad_params.empty()) throw UsageError(bad_params);
   std::unique_ptr<driver::Backend> backend;

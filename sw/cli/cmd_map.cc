@@ -60,7 +60,7 @@ CommandSpec BuildSpec() {
       {"calib", "camera.yml", "the camera (OpenCV calibration YAML; required)"},
       {"baseline", "B", "metres between the first two keyframes' cameras (required, > 0)"},
       {"out", "map.yml", "the map file to write (required)"},
-      {"features", "N", "keypoints a frame (default 1000)"},
+      {"features", "N", "keypoints a frame (default " + std::to_string(kDefaultFeatures) + ")"},
       {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
   };
   spec.footer =
@@ -136,7 +136,7 @@ int MapBuild(const std::vector<std::string>& raw) {
     throw UsageError("--baseline must be > 0 metres, got " + args.String("baseline", ""));
   const std::string out = RequireYamlOut(args);
   Params params;
-  params.features = args.Int("features", 1000);
+  params.features = args.Int("features", kDefaultFeatures);
   const std::string bad = params.Check();
   if (!bad.empty()) throw UsageError(bad);
   std::unique_ptr<driver::Backend> backend;
