@@ -19,5 +19,6 @@ int RunCalibrate(const std::vector<std::string>& args);
 int RunMap(const std::vector<std::string>& args);
 int RunLocalize(const std::vector<std::string>& args);
 int RunScene(const std::vector<std::string>& args);
+int RunDraw(const std::vector<std::string>& args);
 
 }  // namespace kpa::cli

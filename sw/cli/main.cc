@@ -25,6 +25,8 @@ const Command kCommands[] = {
     {"map", "build a localization map (build), merge duplicates (filter), export a PLY (export)",
      RunMap},
     {"localize", "camera pose of every frame in a map, with an AR overlay", RunLocalize},
+    {"draw", "a detect file's keypoints or a depth run's matches as PNG (keypoints, matches)",
+     RunDraw},
     {"scene", "render the synthetic sequence: frames, camera, exact trajectory (render)", RunScene},
     {"demo", "depth of the built-in synthetic scene, against its exact ground truth", RunDemo},
 };

@@ -204,6 +204,52 @@ TEST_F(Cli, DetectWritesTheGoldenResult) {
   EXPECT_EQ(Slurp(dir_ / "graf1.yml"), Slurp(dir_ / "again.yml"));
 }
 
+// Pixels of a drawing that are not grey (the frame is grey: only the drawing has colour), and
+// those of one colour.
+int Coloured(const cv::Mat& bgr, const cv::Vec3b* only = nullptr) {
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      n += only ? p == *only : (p[0] != p[1] || p[1] != p[2]);
+    }
+  return n;
+}
+
+// draw keypoints: a detect file's keypoints on its frame, circles coloured by level.
+TEST_F(Cli, DrawKeypointsOfADetectFile) {
+  ASSERT_EQ(Run({"detect", Graf1(), "--levels", "8", "--out", "g.yml"}).status, 0);
+  const Outcome o = Run({"draw", "keypoints", Graf1(), "g.yml", "--out", "k.png"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  const driver::Detection d = io::ReadDetection((dir_ / "g.yml").string());
+  EXPECT_NE(o.out.find("wrote k.png (" + std::to_string(d.keypoints.size()) + " keypoints)"),
+            std::string::npos)
+      << o.out;
+  const cv::Mat k = cv::imread((dir_ / "k.png").string(), cv::IMREAD_COLOR);
+  const cv::Mat g = testutil::SampleGrey("graf1.png");
+  ASSERT_EQ(k.size(), g.size());
+  const cv::Vec3b red(0, 0, 255), magenta(255, 0, 255);
+  EXPECT_GT(Coloured(k, &red), 1000);    // level 0's circles
+  EXPECT_GT(Coloured(k, &magenta), 10);  // level 7's
+  EXPECT_GT(Coloured(k), 20000);
+  // Away from the drawing, the frame's own grey levels.
+  cv::Mat grey;
+  cv::cvtColor(k, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(grey == g), g.total() / 2);
+  // A frame of another size, a file that is not a detect file, a wrong output name: nothing
+  // written.
+  cv::imwrite((dir_ / "small.png").string(), cv::Mat(100, 120, CV_8UC1, cv::Scalar(7)));
+  const std::vector<std::string> files = {"g.yml", "k.png", "small.png"};
+  ExpectRejected({"draw", "keypoints", "small.png", "g.yml", "--out", "x.png"}, 1,
+                 "small.png is 120x100, g.yml was detected in a 800x640 frame", files);
+  ExpectRejected({"draw", "keypoints", Graf1(), "small.png", "--out", "x.png"}, 1, "small.png",
+                 files);
+  ExpectRejected({"draw", "keypoints", Graf1(), "g.yml", "--out", "x.jpg"}, 2,
+                 "--out must name a .png file, got 'x.jpg'", files);
+  ExpectRejected({"draw", "lines"}, 2,
+                 "unknown subcommand 'lines'; subcommands: keypoints, matches", files);
+}
+
 TEST_F(Cli, DetectRejectsBadFiles) {
   ExpectRejected({"detect", "missing.png", "--out", "o.yml"}, 1, "missing.png: no such file");
   fs::create_directory(dir_ / "folder.png");

@@ -131,6 +131,31 @@ TEST_F(DepthCli, TwoFramesWriteTheFourFiles) {
             std::string::npos);
 }
 
+// draw matches: a depth run's point pairs across its two frames, coloured by depth.
+TEST_F(DepthCli, DrawMatchesOfADepthRun) {
+  WriteCell(2.5, 0.1);
+  ASSERT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --out o"), 0) << err_;
+  const int points = Lines(Slurp(dir_ / "o" / "points.csv")) - 1;
+  ASSERT_GT(points, 100);
+  ASSERT_EQ(Run("draw matches a.png b.png o/points.csv --out m.png"), 0) << err_;
+  EXPECT_NE(out_.find("wrote m.png (" + std::to_string(points) + " point pairs, depth "),
+            std::string::npos)
+      << out_;
+  const cv::Mat m = cv::imread((dir_ / "m.png").string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(m.size(), cv::Size(1280, 480));
+  int coloured = 0;
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x) {
+      const cv::Vec3b p = m.at<cv::Vec3b>(y, x);
+      coloured += p[0] != p[1] || p[1] != p[2];
+    }
+  EXPECT_GT(coloured, 20 * points);
+  std::ofstream(dir_ / "bad.csv") << "u1,v1,u2,v2,X,Y,Z,reprojection_px\n1,2,3\n";
+  EXPECT_EQ(Run("draw matches a.png b.png bad.csv --out x.png"), 1);
+  EXPECT_NE(err_.find("bad.csv: row 2 is not 7 numbers"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
 TEST_F(DepthCli, KnownPoseFile) {
   WriteCell(2.5, 0.1);
   {
