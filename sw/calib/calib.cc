@@ -74,21 +74,26 @@ int ReadSize(const cv::FileStorage& fs, const std::string& path, const char* key
 }
 
 // The numbers of an opencv-matrix node (rows, cols, dt, data), row by row, each checked: dt
-// d or f, as many numbers as rows x cols, every one a finite number.
+// d or f, as many numbers as rows x cols, every one a finite number. In a ROS camera_info file
+// (`ros`) a matrix is rows, cols and data without dt: its numbers are taken as they are (each
+// still an integer or real, and finite).
 std::vector<double> ReadMatrix(const cv::FileStorage& fs, const std::string& path,
                                const std::string& key, const std::string& if_missing, int* rows,
-                               int* cols) {
+                               int* cols, bool ros = false) {
   const cv::FileNode n = fs[key];
   if (n.empty() || n.isNone()) Fail(path, key + " missing" + if_missing);
-  if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["dt"].isString() ||
+  if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || (!ros && !n["dt"].isString()) ||
       !n["data"].isSeq())
-    Fail(path, key + " must be an opencv-matrix (rows, cols, dt, data), got " + Describe(n));
+    Fail(path, key +
+                   (ros ? " must be a matrix (rows, cols, data), got "
+                        : " must be an opencv-matrix (rows, cols, dt, data), got ") +
+                   Describe(n));
   *rows = int(n["rows"]);
   *cols = int(n["cols"]);
   if (*rows < 0 || *cols < 0 || *rows > 64 || *cols > 64)
     Fail(path, key + ": " + std::to_string(*rows) + "x" + std::to_string(*cols) +
                    " is no size for this matrix");
-  const std::string dt = std::string(n["dt"]);
+  const std::string dt = ros ? std::string("d") : std::string(n["dt"]);
   if (dt != "d" && dt != "f")
     Fail(path, key + ": dt is '" + dt +
                    "', must be d or f (floating point; other element types are converted, "
@@ -133,10 +138,16 @@ Camera ReadCamera(const std::string& path, const cv::Size& max_size) {
       io::ReadInputFile(path, kMaxCameraFileBytes, "a camera file", &bytes);
   if (!read_error.empty()) Fail(path, read_error);
   if (bytes.empty()) Fail(path, "is empty (0 bytes), expected a camera file");
+  // A ROS camera_info file (camera_calibration's ost.yaml, camera_info_manager) is plain
+  // YAML without OpenCV's "%YAML:1.0" directive, which cv::FileStorage needs to tell YAML.
+  std::string text(bytes.begin(), bytes.end());
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  const bool directive = first != std::string::npos && (text.compare(first, 5, "%YAML") == 0 ||
+                                                        text[first] == '<' || text[first] == '{');
+  if (!directive) text = "%YAML:1.0\n---\n" + text;
   cv::FileStorage fs;
   try {
-    fs.open(std::string(bytes.begin(), bytes.end()),
-            cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception&) {
     Fail(path, "not a readable OpenCV YAML/XML file");
   }
@@ -151,12 +162,30 @@ Camera ReadCamera(const std::string& path, const cv::Size& max_size) {
     c.width = ReadSize(fs, path, "image_width", kMinWidth, std::max(kMaxWidth, max_size.width));
     c.height =
         ReadSize(fs, path, "image_height", kMinHeight, std::max(kMaxHeight, max_size.height));
-    k = ReadMatrix(fs, path, "camera_matrix", "", &rows, &cols);
+    // ROS's layout: distortion_model names the coefficients' model; camera_matrix and
+    // distortion_coefficients are rows, cols, data in OpenCV's order for plumb_bob (k1 k2 p1
+    // p2 k3) and rational_polynomial (k1 k2 p1 p2 k3 k4 k5 k6).
+    const cv::FileNode model = fs["distortion_model"];
+    const bool ros = !model.empty() && !model.isNone();
+    if (ros) {
+      if (!model.isString())
+        Fail(path, "distortion_model must be a string, got " + Describe(model));
+      const std::string m = std::string(model);
+      if (m != "plumb_bob" && m != "rational_polynomial")
+        Fail(path, "distortion_model '" + m +
+                       "' is not one this camera model has (plumb_bob, rational_polynomial)");
+    }
+    k = ReadMatrix(fs, path, "camera_matrix", "", &rows, &cols, ros);
     if (rows != 3 || cols != 3)
       Fail(path,
            "camera_matrix must be 3x3, got " + std::to_string(rows) + "x" + std::to_string(cols));
     d = ReadMatrix(fs, path, "distortion_coefficients",
-                   " (a camera without distortion has five zeros)", &rows, &cols);
+                   " (a camera without distortion has five zeros)", &rows, &cols, ros);
+    if (ros && std::string(model) == "plumb_bob" && d.size() != 5)
+      Fail(path, "distortion_coefficients: plumb_bob has 5, got " + std::to_string(d.size()));
+    if (ros && std::string(model) == "rational_polynomial" && d.size() != 8)
+      Fail(path,
+           "distortion_coefficients: rational_polynomial has 8, got " + std::to_string(d.size()));
     if (rows != 1 && cols != 1)
       Fail(path, "distortion_coefficients must be one row or one column, got " +
                      std::to_string(rows) + "x" + std::to_string(cols));

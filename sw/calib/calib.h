@@ -43,6 +43,10 @@ constexpr double kMaxDistortionCoefficient = 1e3;
 // - distortion_coefficients: present (a camera without distortion has five zeros), an
 //   opencv-matrix of one row or one column of 4, 5, 8, 12 or 14 finite floating-point numbers,
 //   each within +-kMaxDistortionCoefficient.
+// A ROS camera_info YAML file (camera_calibration's ost.yaml: plain YAML, image_width,
+// image_height, camera_matrix and distortion_coefficients as rows, cols, data without dt,
+// distortion_model plumb_bob with 5 or rational_polynomial with 8 coefficients, in OpenCV's
+// order) is read the same way, with the same checks; its other keys are ignored.
 // Throws std::runtime_error with one line naming the file and the key and what is wrong:
 // "calibration camera.yml: camera_matrix: dt is 'u', must be d or f (floating point)".
 Camera ReadCamera(const std::string& path,

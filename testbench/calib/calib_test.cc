@@ -239,6 +239,43 @@ TEST_F(CameraFile, GoodFilesLoad) {
   }
 }
 
+// A ROS camera_info file as camera_calibration writes it (ost.yaml: plain YAML, no OpenCV
+// directive, matrices without dt, distortion_model) reads as the same camera as the OpenCV
+// file with those numbers; its models and counts are checked.
+const std::string kRosCamera =
+    "image_width: 640\nimage_height: 480\ncamera_name: narrow_stereo\ncamera_matrix:\n"
+    "  rows: 3\n  cols: 3\n  data: [500.0, 0.0, 320.0, 0.0, 500.0, 240.0, 0.0, 0.0, 1.0]\n"
+    "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+    "  data: [-0.1, 0.01, 0.0, 0.0, 0.0]\nrectification_matrix:\n  rows: 3\n  cols: 3\n"
+    "  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]\nprojection_matrix:\n  rows: 3\n"
+    "  cols: 4\n  data: [500.0, 0.0, 320.0, 0.0, 0.0, 500.0, 240.0, 0.0, 0.0, 0.0, 1.0, 0.0]\n";
+
+TEST_F(CameraFile, RosCameraInfoLoads) {
+  const Camera want = ReadCamera(Write("good.yml", kGoodCamera));
+  const Camera ros = ReadCamera(Write("ost.yaml", kRosCamera));
+  EXPECT_EQ(ros.width, want.width);
+  EXPECT_EQ(ros.height, want.height);
+  EXPECT_EQ(ros.K, want.K);
+  ASSERT_EQ(ros.distortion.total(), 5u);
+  EXPECT_EQ(cv::norm(ros.distortion, want.distortion.reshape(1, 1)), 0);
+  // rational_polynomial: 8 coefficients, OpenCV's order.
+  const std::string rational = Replace(
+      Replace(Replace(kRosCamera, "plumb_bob", "rational_polynomial"), "cols: 5", "cols: 8"),
+      "[-0.1, 0.01, 0.0, 0.0, 0.0]", "[-0.1, 0.01, 0.0, 0.0, 0.0, 0.2, 0.0, 0.0]");
+  EXPECT_EQ(ReadCamera(Write("rational.yaml", rational)).distortion.at<double>(5), 0.2);
+  EXPECT_NE(Message(Write("fisheye.yaml", Replace(kRosCamera, "plumb_bob", "equidistant")))
+                .find("distortion_model 'equidistant' is not one this camera model has"),
+            std::string::npos);
+  EXPECT_NE(Message(Write("four.yaml", Replace(Replace(kRosCamera, "cols: 5", "cols: 4"),
+                                               "0.0, 0.0, 0.0]\nrect", "0.0, 0.0]\nrect")))
+                .find("plumb_bob has 5, got 4"),
+            std::string::npos);
+  EXPECT_NE(
+      Message(Write("fx.yaml", Replace(kRosCamera, "[500.0, 0.0, 320.0", "[-5.0, 0.0, 320.0")))
+          .find("fx and fy must be > 0"),
+      std::string::npos);
+}
+
 TEST_F(CameraFile, EachBadEntryIsRefusedNamingItsKey) {
   struct Case {
     const char* name;
