@@ -30,7 +30,7 @@ add_test(NAME kpa_gen_tables_self_test COMMAND kpa_gen_tables --self-test)
 
 add_library(kpa_hls kpa_top.cc ${KPA_TABLES_HEADER})
 add_dependencies(kpa_hls kpa_tables)
-target_link_libraries(kpa_hls PUBLIC kpa_root PRIVATE kpa_warnings)
+target_link_libraries(kpa_hls PUBLIC kpa_root PRIVATE $<BUILD_INTERFACE:kpa_warnings>)
 # The kernels carry HLS pragmas the native compiler does not know and loop labels that only
 # HLS reports use.
 target_compile_options(kpa_hls PUBLIC -Wno-unknown-pragmas -Wno-unused-label)

@@ -28,7 +28,9 @@ set(KPA_RTL_CAND_DEPTH 65536 CACHE INTERNAL "CandDepth of the Verilator model")
 # Verilator's C++ model of <module> (class <class>), verilated with --assert -Wall and ARGS,
 # compiled with -O2 (OPT_FAST), with VCD tracing if TRACE. Its include folders are system ones
 # for the targets that link it, so that Verilator's headers are not held to the project's
-# warning flags. Every model of rtl/ and testbench/rtl/ is made by it.
+# warning flags, and build-tree ones only: the installed model (kpa_rtl_accel, which the
+# installed kpa_driver links) carries Verilator's runtime and needs no header of its own.
+# Every model of rtl/ and testbench/rtl/ is made by it.
 function(kpa_verilated_model target)
   cmake_parse_arguments(PARSE_ARGV 1 _m "TRACE" "TOP;PREFIX" "SOURCES;ARGS")
   if(NOT _m_TOP OR NOT _m_PREFIX OR NOT _m_SOURCES OR _m_UNPARSED_ARGUMENTS)
@@ -48,7 +50,9 @@ function(kpa_verilated_model target)
     VERILATOR_ARGS --assert -Wall ${_m_ARGS}
     OPT_FAST -O2)
   get_target_property(_inc ${target} INCLUDE_DIRECTORIES)
-  set_target_properties(${target} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+  list(TRANSFORM _inc REPLACE "^(.+)$" "$<BUILD_INTERFACE:\\1>")
+  set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_inc}"
+                        INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
 endfunction()
 
 # The model of the front end.

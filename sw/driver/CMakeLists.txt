@@ -27,7 +27,8 @@ add_custom_target(kpa_regmap DEPENDS ${KPA_REGMAP_HEADER} ${KPA_REGMAP_SV})
 add_library(kpa_driver_core csim_backend.cc device.cc mapped_bus.cc register_model.cc
                             mmio_backend.cc records.cc ${KPA_REGMAP_HEADER})
 add_dependencies(kpa_driver_core kpa_regmap)
-target_link_libraries(kpa_driver_core PRIVATE kpa_hls kpa_warnings PUBLIC kpa_golden kpa_root)
+target_link_libraries(kpa_driver_core PRIVATE kpa_hls $<BUILD_INTERFACE:kpa_warnings>
+                      PUBLIC kpa_golden kpa_root)
 
 # The rtl backend (rtl_bus.cc, rtl_backend.cc) runs Device over a Verilator model of the RTL top
 # kpa_accel (rtl/accel.cmake), and the registry (backend.cc) names it: kpa_driver over the
@@ -37,7 +38,8 @@ target_link_libraries(kpa_driver_core PRIVATE kpa_hls kpa_warnings PUBLIC kpa_go
 function(kpa_driver_library name model)
   add_library(${name} backend.cc rtl_bus.cc rtl_backend.cc ${KPA_REGMAP_HEADER})
   add_dependencies(${name} kpa_regmap)
-  target_link_libraries(${name} PRIVATE kpa_hls ${model} kpa_warnings PUBLIC kpa_driver_core)
+  target_link_libraries(${name} PRIVATE kpa_hls ${model} $<BUILD_INTERFACE:kpa_warnings>
+                        PUBLIC kpa_driver_core)
 endfunction()
 kpa_driver_library(kpa_driver kpa_rtl_accel)
 kpa_driver_library(kpa_driver_l4 kpa_rtl_accel_l4)

@@ -2,4 +2,4 @@
 # and refinement, linear and optimal triangulation.
 add_library(kpa_geometry two_view.cc triangulation.cc)
 target_link_libraries(kpa_geometry PUBLIC kpa_root Eigen3::Eigen ${OpenCV_LIBS}
-                      PRIVATE kpa_warnings)
+                      PRIVATE $<BUILD_INTERFACE:kpa_warnings>)

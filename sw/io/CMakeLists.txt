@@ -4,4 +4,5 @@
 # way outputs are written (output_file.h: unique temporaries, checked writes, fsync, rename,
 # sets committed together, temporaries removed on errors and signals).
 add_library(kpa_io image.cc image_header.cc input_file.cc detection_yaml.cc output_file.cc)
-target_link_libraries(kpa_io PUBLIC kpa_driver_core kpa_root ${OpenCV_LIBS} PRIVATE kpa_warnings)
+target_link_libraries(kpa_io PUBLIC kpa_driver_core kpa_root ${OpenCV_LIBS}
+                      PRIVATE $<BUILD_INTERFACE:kpa_warnings>)

@@ -8,4 +8,5 @@ endif()
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc calib3d video)
 add_library(kpa_map map.cc pnp.cc build.cc filter.cc localize.cc overlay.cc export.cc)
 target_link_libraries(kpa_map PUBLIC kpa_depth kpa_match kpa_geometry kpa_calib kpa_golden
-                      kpa_root Eigen3::Eigen ${OpenCV_LIBS} PRIVATE Ceres::ceres kpa_warnings)
+                      kpa_root Eigen3::Eigen ${OpenCV_LIBS}
+                      PRIVATE Ceres::ceres $<BUILD_INTERFACE:kpa_warnings>)

@@ -2,7 +2,8 @@
 # pairs.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core video)
 add_library(kpa_match features.cc match.cc subpixel.cc)
-target_link_libraries(kpa_match PUBLIC kpa_root ${OpenCV_LIBS} PRIVATE kpa_warnings)
+target_link_libraries(kpa_match PUBLIC kpa_root ${OpenCV_LIBS}
+                      PRIVATE $<BUILD_INTERFACE:kpa_warnings>)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-mpopcnt KPA_HAVE_MPOPCNT)
 if(KPA_HAVE_MPOPCNT)

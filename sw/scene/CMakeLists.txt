@@ -3,4 +3,5 @@
 # sequence.h: the camera path around three boxes that `kpaccel scene render` writes and the
 # localization tests use.
 add_library(kpa_scene scene.cc sequence.cc)
-target_link_libraries(kpa_scene PUBLIC kpa_root Eigen3::Eigen ${OpenCV_LIBS} PRIVATE kpa_warnings)
+target_link_libraries(kpa_scene PUBLIC kpa_root Eigen3::Eigen ${OpenCV_LIBS}
+                      PRIVATE $<BUILD_INTERFACE:kpa_warnings>)
