@@ -378,6 +378,29 @@ std::vector<std::string> Temporaries(const fs::path& dir) {
   return t;
 }
 
+// Starts kpaccel with `args`, waits until a temporary whose name holds `name` has `lines`
+// complete lines, sends SIGINT and expects the process to die of it.
+void InterruptWhenTemporaryHas(const std::vector<std::string>& args, const std::string& name,
+                               int lines) {
+  const pid_t pid = Spawn(args);
+  ASSERT_GT(pid, 0);
+  bool started = false;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    for (const std::string& t : Temporaries(files->dir))
+      if (t.find(name) != std::string::npos) {
+        const std::string text = Slurp(files->dir / t);
+        started = std::count(text.begin(), text.end(), '\n') >= lines;
+      }
+    if (!started) ::usleep(50000);
+  }
+  ASSERT_TRUE(started) << "no " << lines << " lines in " << name << " within 60 s";
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+}
+
 // SIGINT at several moments of map build: either the build finished first (its map reads
 // back) or it was interrupted, and then the earlier map is byte-identical and no temporary is
 // left.
@@ -427,23 +450,7 @@ TEST_F(MapCli, InterruptedKittiKeepsPosesAndFramesTogether) {
     std::snprintf(name, sizeof name, "f%03d.png", i);
     args.push_back(name);
   }
-  const pid_t pid = Spawn(args);
-  ASSERT_GT(pid, 0);
-  bool started = false;
-  for (int i = 0; i < 1200 && !started; ++i) {
-    for (const std::string& t : Temporaries(files->dir))
-      if (t.find("sig.kitti.frames") != std::string::npos) {
-        const std::string text = Slurp(files->dir / t);
-        started = std::count(text.begin(), text.end(), '\n') >= 2;
-      }
-    if (!started) ::usleep(50000);
-  }
-  ASSERT_TRUE(started) << "no lines within 60 s";
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
-  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  ASSERT_NO_FATAL_FAILURE(InterruptWhenTemporaryHas(args, "sig.kitti.frames", 2));
   EXPECT_TRUE(Temporaries(files->dir).empty());
   const std::vector<std::string> poses = Lines(files->dir / "sig.kitti");
   const std::vector<std::string> frames = Lines(files->dir / "sig.kitti.frames");
@@ -472,24 +479,7 @@ TEST_F(MapCli, InterruptedLocalizeKeepsTheCompleteRows) {
   for (const char* a : {"--out", "sig.csv", "--overlay", "sig_ov"}) args.push_back(a);
   std::error_code ec;
   fs::remove_all(files->dir / "sig_ov", ec);
-  const pid_t pid = Spawn(args);
-  ASSERT_GT(pid, 0);
-  // Wait for the trajectory's temporary with two complete rows.
-  bool started = false;
-  for (int i = 0; i < 1200 && !started; ++i) {
-    for (const std::string& t : Temporaries(files->dir))
-      if (t.find("sig.csv") != std::string::npos) {
-        const std::string text = Slurp(files->dir / t);
-        started = std::count(text.begin(), text.end(), '\n') >= 3;
-      }
-    if (!started) ::usleep(50000);
-  }
-  ASSERT_TRUE(started) << "no rows within 60 s";
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << status;
-  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  ASSERT_NO_FATAL_FAILURE(InterruptWhenTemporaryHas(args, "sig.csv", 3));
   EXPECT_TRUE(Temporaries(files->dir).empty());
   EXPECT_TRUE(Temporaries(files->dir / "sig_ov").empty());
   const std::string csv = Slurp(files->dir / "sig.csv");
