@@ -18,8 +18,10 @@
 // A build of fewer level units than the map's 8 (MaxLevels, read as MAX_LEVELS) keeps the map:
 // the per-level registers of the levels it lacks answer OKAY, read 0 and ignore writes.
 //
-// One write and one read in flight: AW and W are taken independently, the write is done when
-// both are held and no B is pending. A read takes its address into a register with AR, is
+// One write and one read in flight: AW and W are taken independently; the write address is
+// decoded into flip-flops the cycle after AW is taken (one select a register), and the write is
+// done when both are held, the decode is in and no B is pending, so no address decode runs in
+// series with the registers' enables. A read takes its address into a register with AR, is
 // decoded the cycle after (that is when CTRL's read clears AP_DONE and AP_READY and CYCLES_LO's
 // latches CYCLES_HI) and answers the cycle after that: no address decode runs from the AR
 // pins, so the read mux is register to register.
@@ -157,13 +159,19 @@ module kpa_regs
   logic [3:0]  wstrb_q;
   logic [1:0]  bresp_q;
   logic        wr_do;
-  logic        wr_known;   // the write address is a register of the map
+  // The decode of awaddr_q, registered: valid from the cycle after AW is taken (aw_dec_q) while
+  // aw_held_q holds the address.
+  logic                 aw_dec_q;
+  logic                 wr_known_q;   // the write address is a register of the map
+  logic [NumCfg-1:0]    wsel_cfg_q;
+  logic [MaxLevels-1:0] wsel_lw_q, wsel_lh_q, wsel_lf_q;
+  logic                 wsel_ctrl_q, wsel_gie_q, wsel_ier_q, wsel_isr_q;
 
   assign awready_o = !aw_held_q;
   assign wready_o  = !w_held_q;
   assign bvalid_o  = bvalid_q;
   assign bresp_o   = bresp_q;
-  assign wr_do     = aw_held_q && w_held_q && !bvalid_q;
+  assign wr_do     = aw_held_q && aw_dec_q && w_held_q && !bvalid_q;
 
   function automatic logic known(logic [9:0] a);
     known = (cfg_of(a) != CfgNone) || in_array(a, LevelWidthOffset) ||
@@ -177,7 +185,26 @@ module kpa_regs
             a == CyclesHiOffset;
   endfunction
 
-  assign wr_known = known(awaddr_q);
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) aw_dec_q <= 1'b0;
+    else         aw_dec_q <= aw_held_q;
+  end
+  always_ff @(posedge clk_i) begin
+    wr_known_q  <= known(awaddr_q);
+    for (int i = 0; i < NumCfg; i++) wsel_cfg_q[i] <= cfg_of(awaddr_q) == cfg_e'(i);
+    for (int k = 0; k < MaxLevels; k++) begin
+      wsel_lw_q[k] <= in_level(awaddr_q, LevelWidthOffset) &&
+                      elem(awaddr_q, LevelWidthOffset) == k;
+      wsel_lh_q[k] <= in_level(awaddr_q, LevelHeightOffset) &&
+                      elem(awaddr_q, LevelHeightOffset) == k;
+      wsel_lf_q[k] <= in_level(awaddr_q, LevelFeaturesOffset) &&
+                      elem(awaddr_q, LevelFeaturesOffset) == k;
+    end
+    wsel_ctrl_q <= awaddr_q == CtrlOffset;
+    wsel_gie_q  <= awaddr_q == GieOffset;
+    wsel_ier_q  <= awaddr_q == IerOffset;
+    wsel_isr_q  <= awaddr_q == IsrOffset;
+  end
 
   // ------------------------------------------------------------------------------------------
   // CTRL, interrupts.
@@ -243,27 +270,22 @@ module kpa_regs
         aw_held_q <= 1'b0;
         w_held_q  <= 1'b0;
         bvalid_q  <= 1'b1;
-        bresp_q   <= wr_known ? RespOkay : RespSlvErr;
-        if (cfg_of(awaddr_q) != CfgNone) begin
-          cfg_q[cfg_of(awaddr_q)] <= merge(cfg_q[cfg_of(awaddr_q)], wdata_q, wstrb_q);
+        bresp_q   <= wr_known_q ? RespOkay : RespSlvErr;
+        for (int i = 0; i < NumCfg; i++)
+          if (wsel_cfg_q[i]) cfg_q[i] <= merge(cfg_q[i], wdata_q, wstrb_q);
+        for (int k = 0; k < MaxLevels; k++) begin
+          if (wsel_lw_q[k]) lw_q[k] <= merge(lw_q[k], wdata_q, wstrb_q);
+          if (wsel_lh_q[k]) lh_q[k] <= merge(lh_q[k], wdata_q, wstrb_q);
+          if (wsel_lf_q[k]) lf_q[k] <= merge(lf_q[k], wdata_q, wstrb_q);
         end
-        if (in_level(awaddr_q, LevelWidthOffset))
-          lw_q[elem(awaddr_q, LevelWidthOffset)] <=
-              merge(lw_q[elem(awaddr_q, LevelWidthOffset)], wdata_q, wstrb_q);
-        if (in_level(awaddr_q, LevelHeightOffset))
-          lh_q[elem(awaddr_q, LevelHeightOffset)] <=
-              merge(lh_q[elem(awaddr_q, LevelHeightOffset)], wdata_q, wstrb_q);
-        if (in_level(awaddr_q, LevelFeaturesOffset))
-          lf_q[elem(awaddr_q, LevelFeaturesOffset)] <=
-              merge(lf_q[elem(awaddr_q, LevelFeaturesOffset)], wdata_q, wstrb_q);
-        if (awaddr_q == CtrlOffset && wstrb_q[0]) begin
+        if (wsel_ctrl_q && wstrb_q[0]) begin
           // A start written while one is being accepted is a new request.
           ap_start_q     <= wdata_q[CtrlApStartBit];
           auto_restart_q <= wdata_q[CtrlAutoRestartBit];
         end
-        if (awaddr_q == GieOffset && wstrb_q[0]) gie_q <= wdata_q[GieEnableBit];
-        if (awaddr_q == IerOffset && wstrb_q[0]) ier_q <= {wdata_q[IerReadyBit], wdata_q[IerDoneBit]};
-        if (awaddr_q == IsrOffset && wstrb_q[0]) begin
+        if (wsel_gie_q && wstrb_q[0]) gie_q <= wdata_q[GieEnableBit];
+        if (wsel_ier_q && wstrb_q[0]) ier_q <= {wdata_q[IerReadyBit], wdata_q[IerDoneBit]};
+        if (wsel_isr_q && wstrb_q[0]) begin
           // Toggle; an event of this cycle sets the bit after the toggle.
           isr_q[0] <= (isr_q[0] ^ wdata_q[IsrDoneBit]) | (done_i && ier_q[0]);
           isr_q[1] <= (isr_q[1] ^ wdata_q[IsrReadyBit]) | (accept && ier_q[1]);
