@@ -107,6 +107,9 @@ module kpa_accel #(
   localparam int unsigned FastWindow = 7;              // kpa::kFastWindow
   localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (42)
   localparam int unsigned HeaderWords = 2;             // hls::kHeaderWords
+  // A level or blur stream's byte offset in its buffer (LEVEL_ADDR, BLUR_ADDR), plus the
+  // buffer's address modulo 8: below the area of MaxLevels full frames (the levels shrink) + 8.
+  localparam int unsigned OffWidth   = $clog2(MaxLevels * MaxWidth * MaxHeight + 8);
 
   // Largest size of level k, as kpa_detect sizes its level units.
   function automatic int unsigned level_max(int unsigned extent, int unsigned k);
@@ -283,7 +286,7 @@ module kpa_accel #(
   logic [21:0] area_q;
   logic [12:0] w3_q;              // 3 w_k + 3: offset of the first blurred pixel
   logic [31:0] sum_q;             // sum of the areas of the levels below chk_k_q
-  logic [63:0] lvl_tmp_q, blur_tmp_q, blur_ptr0;
+  logic [OffWidth-1:0] lvl_tmp_q, blur_tmp_q, blur_ptr0;  // level k's first offsets
   logic [31:0] off_q [MaxLevels];
   logic [21:0] lvl_area_q [MaxLevels];
   logic [5:0]  drain_q;
@@ -377,8 +380,8 @@ module kpa_accel #(
         StOffset: begin
           off_q[chk_lvl]      <= sum_q;
           lvl_area_q[chk_lvl] <= area_q;
-          lvl_tmp_q           <= c_level_addr_q + 64'(sum_q);
-          blur_tmp_q          <= c_blur_addr_q + 64'(sum_q);
+          lvl_tmp_q           <= OffWidth'(c_level_addr_q[2:0]) + OffWidth'(sum_q);
+          blur_tmp_q          <= OffWidth'(c_blur_addr_q[2:0]) + OffWidth'(sum_q);
           sum_q               <= sum_q + 32'(area_q);
           state_q             <= StBlurPtr;
         end
@@ -626,10 +629,10 @@ module kpa_accel #(
   // Level and blur streams to memory.
   // ------------------------------------------------------------------------------------------
   logic [NumStreams-1:0]    s_valid, s_flush;
-  logic [NumStreams*64-1:0] s_addr;
+  logic [NumStreams*OffWidth-1:0] s_off;
   logic [NumStreams*8-1:0]  s_data;
   logic [NumStreams-1:0]    s_done_q, s_flush_q;
-  logic [63:0]              ptr_q [NumStreams];
+  logic [OffWidth-1:0]      ptr_q [NumStreams];
   logic [21:0]              lcnt_q [MaxLevels];
   logic [MaxLevels-1:0]     b_valid;
   logic [CoordWidth-1:0]    b_x [MaxLevels];
@@ -639,7 +642,7 @@ module kpa_accel #(
 
   // An aborted frame: every stream not complete is flushed once the units ran dry.
   assign force_flush = (state_q == StDrain) && (drain_q == 6'(DrainCycles));
-  assign blur_ptr0   = blur_tmp_q + 64'(w3_q);
+  assign blur_ptr0   = blur_tmp_q + OffWidth'(w3_q);
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_stream
     localparam int unsigned LvlWidth = level_max(MaxWidth, k);
@@ -668,7 +671,7 @@ module kpa_accel #(
     // Unblurred level: contiguous bytes from LEVEL_ADDR + offset_k, at most w_k * h_k.
     assign lv = det_lvl_valid[k] && !s_done_q[k] && (state_q == StPass1 || state_q == StDrain);
     assign s_valid[k]          = lv;
-    assign s_addr[64*k +: 64]  = ptr_q[k];
+    assign s_off[OffWidth*k +: OffWidth] = ptr_q[k];
     assign s_data[8*k +: 8]    = det_lvl_pix[8*k +: 8];
     assign s_flush[k]          = s_flush_q[k] || (force_flush && !s_done_q[k] && lvl_on_q[k]);
 
@@ -690,7 +693,7 @@ module kpa_accel #(
       b_yl_q <= h - 11'd4;
     end
     assign s_valid[MaxLevels+k]          = bv;
-    assign s_addr[64*(MaxLevels+k) +: 64] = ptr_q[MaxLevels+k];
+    assign s_off[OffWidth*(MaxLevels+k) +: OffWidth] = ptr_q[MaxLevels+k];
     assign s_data[8*(MaxLevels+k) +: 8]   = b_pix[k];
     assign s_flush[MaxLevels+k] = s_flush_q[MaxLevels+k] ||
                                   (force_flush && !s_done_q[MaxLevels+k] && lvl_on_q[k]);
@@ -724,7 +727,7 @@ module kpa_accel #(
           end
         end
         if (bv) begin
-          ptr_q[MaxLevels+k] <= ptr_q[MaxLevels+k] + (b_last_col ? 64'd7 : 64'd1);
+          ptr_q[MaxLevels+k] <= ptr_q[MaxLevels+k] + (b_last_col ? OffWidth'(7) : OffWidth'(1));
           if (b_last) begin
             s_done_q[MaxLevels+k]  <= 1'b1;
             s_flush_q[MaxLevels+k] <= 1'b1;
@@ -1065,12 +1068,13 @@ module kpa_accel #(
   // back-pressure and at most 6 words a record every few hundred cycles: 32/8.
   kpa_mem_writer #(
     .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .CmdDepth(16),
-    .WordDataDepth(32), .WordCmdDepth(8)
+    .WordDataDepth(32), .WordCmdDepth(8), .OffWidth(OffWidth), .BasePorts(MaxLevels)
   ) u_writer (
     .clk_i,
     .rst_ni,
     .byte_valid_i(s_valid),
-    .byte_addr_i (s_addr),
+    .byte_off_i  (s_off),
+    .byte_base_i ({c_blur_addr_q, c_level_addr_q}),
     .byte_data_i (s_data),
     .byte_flush_i(s_flush),
     .word_valid_i(word_valid),

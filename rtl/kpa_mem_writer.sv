@@ -1,7 +1,9 @@
 // kpa_mem_writer: the write half of the kpa_accel memory master (AXI4, 64-bit data, INCR
 // bursts, AWSIZE 3, no IDs, responses in order).
 //
-// NumBytePorts byte streams (the level and blur images), each addressed byte by byte: a packer
+// NumBytePorts byte streams (the level and blur images), each addressed byte by byte with an
+// OffWidth-bit offset in its buffer, whose 8-aligned byte address (byte_base_i, one for every
+// BasePorts consecutive ports) is added only at AW: a packer
 // (kpa_mem_writer_packer) into 64-bit words with strobes, flushed by flush_i at the stream's end;
 // one word port (the output records) with back-pressure. Every port has its burst builder
 // (kpa_mem_writer_burst: bursts of up to MaxBeats beats, never across 4 KiB). An arbiter takes one
@@ -26,6 +28,10 @@
 // overflows (asserted; in hardware fault_o, sticky, sets STATUS.BUS_ERROR of every later
 // frame).
 //
+// AW takes a command in two registered steps: the pick (the port, its word offset and beats)
+// and then the address (the port's buffer address plus the offset), so that neither the
+// arbiter's search nor the 61-bit add is in series with the other.
+//
 // That register (a word, its strobes and the close a byte port) keeps the packer's word
 // comparison and the burst builder's push in separate cycles: in one they were the whole top's
 // worst path (docs/rtl.md, "Builds of fewer levels").
@@ -38,6 +44,9 @@ module kpa_mem_writer #(
   parameter int unsigned MaxBeats      = 16,
   parameter int unsigned Margin        = 10,  // see the header
   parameter int unsigned CmdMargin     = 4,
+  parameter int unsigned OffWidth      = 32,  // bits of a byte port's offset
+  parameter int unsigned BasePorts     = 1,   // consecutive byte ports that share a buffer
+  localparam int unsigned NumBases     = NumBytePorts / BasePorts,
   localparam int unsigned NumPorts     = NumBytePorts + 1,
   localparam int unsigned SelWidth     = $clog2(NumPorts)
 ) (
@@ -45,7 +54,9 @@ module kpa_mem_writer #(
   input  logic                      rst_ni,
   // Byte ports.
   input  logic [NumBytePorts-1:0]    byte_valid_i,
-  input  logic [NumBytePorts*64-1:0] byte_addr_i,
+  input  logic [NumBytePorts*OffWidth-1:0] byte_off_i,  // offset of the byte in the buffer
+  input  logic [NumBases*64-1:0]     byte_base_i,  // the buffers' word addresses << 3 (bits
+                                                   // 2:0 unused: the offsets carry them)
   input  logic [NumBytePorts*8-1:0]  byte_data_i,
   input  logic [NumBytePorts-1:0]    byte_flush_i,
   // Word port.
@@ -84,11 +95,11 @@ module kpa_mem_writer #(
   logic [NumPorts-1:0]    p_valid, p_close, p_ready, cmd_valid, cmd_ready, dat_valid, dat_ready;
   logic [NumPorts-1:0]    p_empty, p_fault, urgent, full_soon;
   logic [NumBytePorts-1:0] pk_pending, pk_valid, pk_close;
-  logic [60:0]             pk_waddr [NumBytePorts];
+  logic [OffWidth-4:0]     pk_waddr [NumBytePorts];
   logic [63:0]             pk_data [NumBytePorts];
   logic [7:0]              pk_strb [NumBytePorts];
   logic [NumBytePorts-1:0] st_valid_q, st_close_q;
-  logic [60:0]            p_waddr [NumPorts];
+  logic [60:0]            p_waddr [NumPorts];  // word offsets (word port: word addresses)
   logic [63:0]            p_data [NumPorts];
   logic [7:0]             p_strb [NumPorts];
   logic [60:0]            cmd_waddr [NumPorts];
@@ -97,11 +108,11 @@ module kpa_mem_writer #(
   logic [7:0]             dat_strb [NumPorts];
 
   for (genvar i = 0; i < NumBytePorts; i++) begin : g_pack
-    kpa_mem_writer_packer u_pack (
+    kpa_mem_writer_packer #(.AddrWidth(OffWidth)) u_pack (
       .clk_i,
       .rst_ni,
       .in_valid_i (byte_valid_i[i]),
-      .in_addr_i  (byte_addr_i[64*i +: 64]),
+      .in_addr_i  (byte_off_i[OffWidth*i +: OffWidth]),
       .in_byte_i  (byte_data_i[8*i +: 8]),
       .flush_i    (byte_flush_i[i]),
       .out_valid_o(pk_valid[i]),
@@ -113,7 +124,7 @@ module kpa_mem_writer #(
     );
 
     // The register between the packer and the burst builder (see the header).
-    logic [60:0] st_waddr_q;
+    logic [OffWidth-4:0] st_waddr_q;
     logic [63:0] st_data_q;
     logic [7:0]  st_strb_q;
     always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -134,7 +145,7 @@ module kpa_mem_writer #(
     end
     assign p_valid[i] = st_valid_q[i];
     assign p_close[i] = st_close_q[i];
-    assign p_waddr[i] = st_waddr_q;
+    assign p_waddr[i] = 61'(st_waddr_q);
     assign p_data[i]  = st_data_q;
     assign p_strb[i]  = st_strb_q;
   end
@@ -145,23 +156,32 @@ module kpa_mem_writer #(
   assign p_strb[NumBytePorts]  = 8'hff;
   assign word_ready_o          = p_ready[NumBytePorts];
 
+  // The word offset at which a 4 KiB page of each buffer starts: its word address negated,
+  // modulo 512, registered (the buffers' addresses are set a frame ahead of their first byte).
+  logic [8:0] page_q [NumBases];
+  always_ff @(posedge clk_i)
+    for (int b = 0; b < NumBases; b++) page_q[b] <= 9'(0) - byte_base_i[64*b + 3 +: 9];
+
   for (genvar i = 0; i < NumPorts; i++) begin : g_burst
+    localparam int unsigned Waddr = (i == NumBytePorts) ? 61 : OffWidth - 3;
+    logic [Waddr-1:0] bw;
     kpa_mem_writer_burst #(
       .DataDepth((i == NumBytePorts) ? WordDataDepth : DataDepth),
       .CmdDepth ((i == NumBytePorts) ? WordCmdDepth : CmdDepth),
-      .MaxBeats(MaxBeats), .Margin(Margin), .CmdMargin(CmdMargin)
+      .MaxBeats(MaxBeats), .Margin(Margin), .CmdMargin(CmdMargin), .WaddrWidth(Waddr)
     ) u_burst (
       .clk_i,
       .rst_ni,
+      .page_i     ((i == NumBytePorts) ? 9'd0 : page_q[i / BasePorts]),
       .in_valid_i (p_valid[i]),
       .in_close_i (p_close[i]),
       .in_ready_o (p_ready[i]),
-      .in_waddr_i (p_waddr[i]),
+      .in_waddr_i (Waddr'(p_waddr[i])),
       .in_data_i  (p_data[i]),
       .in_strb_i  (p_strb[i]),
       .cmd_valid_o(cmd_valid[i]),
       .cmd_ready_i(cmd_ready[i]),
-      .cmd_waddr_o(cmd_waddr[i]),
+      .cmd_waddr_o(bw),
       .cmd_len_o  (cmd_len[i]),
       .dat_valid_o(dat_valid[i]),
       .dat_ready_i(dat_ready[i]),
@@ -172,18 +192,24 @@ module kpa_mem_writer #(
       .full_soon_o(full_soon[i]),
       .fault_o    (p_fault[i])
     );
+    assign cmd_waddr[i] = 61'(bw);
   end
 
   // ------------------------------------------------------------------------------------------
   // Arbiter: round robin from the port after the last served one.
   // ------------------------------------------------------------------------------------------
-  // AW stage: picks a command whenever AW is free and the W queue has room, so addresses run
-  // ahead of the data. W stage: the queue of (port, beats - 1) in AW order; beats go back to
+  // Pick stage: takes a command whenever the AW stage after it is free or moving on and the W
+  // queue has room, so addresses run ahead of the data; AW stage: the address. W stage: the queue of (port, beats - 1) in AW order; beats go back to
   // back across bursts.
   localparam int unsigned WqDepth = 4;
   logic                aw_pend_q;
   logic [SelWidth-1:0] last_q, pick;
   logic                pick_any, take;
+  logic                a_valid_q, a_word_q, a_adv;
+  logic [$clog2(NumBases + 1)-1:0] a_bsel_q;
+  logic [60:0]         a_off_q;
+  logic [7:0]          a_len_q;
+  logic [60:0]         a_base;
   logic [63:0]         awaddr_q;
   logic [7:0]          awlen_q;
   logic                wq_valid, wq_ready, wq_pop;
@@ -217,7 +243,16 @@ module kpa_mem_writer #(
   assign pick     = (want_hi != '0) ? pick_hi : pick_lo;
   assign pick_any = (want != '0);
 
-  assign take = pick_any && (!aw_pend_q || awready_i) && wq_ready;
+  assign a_adv = a_valid_q && (!aw_pend_q || awready_i);
+  assign take  = pick_any && (!a_valid_q || a_adv) && wq_ready;
+
+  // The buffer of a byte port (a constant a port: a mux, not a division).
+  function automatic logic [$clog2(NumBases + 1)-1:0] bsel_of(logic [SelWidth-1:0] p);
+    bsel_of = '0;
+    for (int i = 0; i < NumBytePorts; i++)
+      if (p == SelWidth'(i)) bsel_of = ($clog2(NumBases + 1))'(i / BasePorts);
+  endfunction
+  assign a_base = a_word_q ? 61'(0) : byte_base_i[64*a_bsel_q + 3 +: 61];
 
   for (genvar i = 0; i < NumPorts; i++) begin : g_pop
     assign cmd_ready[i] = take && (pick == SelWidth'(i));
@@ -251,6 +286,11 @@ module kpa_mem_writer #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       aw_pend_q     <= 1'b0;
+      a_valid_q     <= 1'b0;
+      a_word_q      <= 1'b0;
+      a_bsel_q      <= '0;
+      a_off_q       <= '0;
+      a_len_q       <= '0;
       last_q        <= SelWidth'(NumPorts - 1);
       awaddr_q      <= '0;
       awlen_q       <= '0;
@@ -259,10 +299,19 @@ module kpa_mem_writer #(
       acked_q       <= '0;
     end else begin
       if (take) begin
-        aw_pend_q <= 1'b1;
+        a_valid_q <= 1'b1;
         last_q    <= pick;
-        awaddr_q  <= {cmd_waddr[pick], 3'b000};
-        awlen_q   <= cmd_len[pick];
+        a_word_q  <= (pick == SelWidth'(NumBytePorts));
+        a_bsel_q  <= bsel_of(pick);
+        a_off_q   <= cmd_waddr[pick];
+        a_len_q   <= cmd_len[pick];
+      end else if (a_adv) begin
+        a_valid_q <= 1'b0;
+      end
+      if (a_adv) begin
+        aw_pend_q <= 1'b1;
+        awaddr_q  <= {a_base + a_off_q, 3'b000};
+        awlen_q   <= a_len_q;
       end else if (aw_pend_q && awready_i) begin
         aw_pend_q <= 1'b0;
       end
@@ -288,6 +337,11 @@ module kpa_mem_writer #(
   assign fault_o     = |p_fault[NumBytePorts-1:0];
   logic unused_word_fault;
   assign unused_word_fault = &{1'b0, p_fault[NumBytePorts], wq_usage, full_soon[NumBytePorts]};
+  logic unused_base_low;  // the offsets carry the buffers' byte addresses modulo 8
+  always_comb begin
+    unused_base_low = 1'b0;
+    for (int b = 0; b < NumBases; b++) unused_base_low |= |byte_base_i[64*b +: 3];
+  end
   assign bresp_err_o = bvalid_i && bready_o && bresp_i != 2'b00;
 
 `ifndef SYNTHESIS
@@ -302,7 +356,9 @@ module kpa_mem_writer #(
   a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
       awvalid_o |-> 32'(awaddr_o[11:3]) + 32'(awlen_o) < 512);
   a_b_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      bvalid_i |-> taken_q - acked_q != 32'(aw_pend_q) || (awvalid_o && awready_i));
+      bvalid_i |-> taken_q - acked_q != 32'(aw_pend_q) + 32'(a_valid_q) || (awvalid_o && awready_i));
+  // Every byte port's buffer is one of the bases.
+  a_bases: assert property (@(posedge clk_i) NumBases * BasePorts == NumBytePorts);
   // The byte ports have no back-pressure: their FIFOs never fill (see the header).
   for (genvar i = 0; i < NumBytePorts; i++) begin : g_a_port
     a_byte_port_ready: assert property (@(posedge clk_i) disable iff (!rst_ni)

@@ -2,9 +2,11 @@
 // INCR write bursts for the memory writer (rtl/kpa_mem_writer.sv): a data FIFO of the words
 // and a command FIFO of the bursts (first word address, beats - 1).
 //
-// A word extends the open burst when it is the next word address, the burst has fewer than
-// MaxBeats beats and the word does not start a 4 KiB page (so no burst crosses a 4 KiB
-// boundary); otherwise the open burst is closed and the word opens a new one. in_close_i (with
+// Word addresses are WaddrWidth bits: in the top a word offset in the port's buffer, whose
+// address the writer adds at AW; page_i is the offset at which a 4 KiB page of the memory
+// starts (the buffer's word address negated, modulo 512; 0 for full addresses). A word extends
+// the open burst when it is the next word address, the burst has fewer than MaxBeats beats and
+// the word does not start a 4 KiB page (so no burst crosses a 4 KiB boundary); otherwise the open burst is closed and the word opens a new one. in_close_i (with
 // or without a word) closes the burst after the word. Closing takes effect one cycle later, so
 // at most one command is pushed a cycle; a burst's command is pushed after its last word, so
 // the arbiter never waits for data once it has taken a command.
@@ -13,19 +15,21 @@ module kpa_mem_writer_burst #(
   parameter int unsigned CmdDepth  = 8,
   parameter int unsigned MaxBeats  = 16,
   parameter int unsigned Margin    = 8,   // words of room below which full_soon_o rises
-  parameter int unsigned CmdMargin = 2    // bursts of room below which full_soon_o rises
+  parameter int unsigned CmdMargin = 2,   // bursts of room below which full_soon_o rises
+  parameter int unsigned WaddrWidth = 61
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
+  input  logic [8:0]  page_i,
   input  logic        in_valid_i,
   input  logic        in_close_i,
   output logic        in_ready_o,
-  input  logic [60:0] in_waddr_i,
+  input  logic [WaddrWidth-1:0] in_waddr_i,
   input  logic [63:0] in_data_i,
   input  logic [7:0]  in_strb_i,
   output logic        cmd_valid_o,
   input  logic        cmd_ready_i,
-  output logic [60:0] cmd_waddr_o,
+  output logic [WaddrWidth-1:0] cmd_waddr_o,
   output logic [7:0]  cmd_len_o,
   output logic        dat_valid_o,
   input  logic        dat_ready_i,
@@ -41,7 +45,7 @@ module kpa_mem_writer_burst #(
   localparam int unsigned CmdUsage  = $clog2(CmdDepth + 1);
 
   logic        open_q, close_pend_q;
-  logic [60:0] start_q, next_q;
+  logic [WaddrWidth-1:0] start_q, next_q;
   logic [7:0]  len_q;
   logic        ext, closing, push_cmd, push_dat, dat_ready, cmd_ready;
   logic [DataUsage-1:0] dat_usage;
@@ -50,7 +54,7 @@ module kpa_mem_writer_burst #(
 
   assign in_ready_o = dat_ready && cmd_ready;
   assign ext      = in_valid_i && open_q && !close_pend_q && (in_waddr_i == next_q) &&
-                    (32'(len_q) + 1 < 32'(MaxBeats)) && (in_waddr_i[8:0] != '0);
+                    (32'(len_q) + 1 < 32'(MaxBeats)) && (in_waddr_i[8:0] != page_i);
   // The open burst closes this cycle: a pending close, or a word that does not extend it.
   assign closing  = open_q && (close_pend_q || (in_valid_i && !ext)) && in_ready_o;
   assign push_cmd = closing;
@@ -86,7 +90,7 @@ module kpa_mem_writer_burst #(
     end
   end
 
-  kpa_fifo #(.Width(61 + 8), .Depth(CmdDepth)) u_cmd (
+  kpa_fifo #(.Width(WaddrWidth + 8), .Depth(CmdDepth)) u_cmd (
     .clk_i,
     .rst_ni,
     .in_valid_i (push_cmd),
@@ -119,7 +123,7 @@ module kpa_mem_writer_burst #(
 `ifndef SYNTHESIS
   // A burst never crosses a 4 KiB page: its words stay in the page of its first word.
   a_no_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      push_cmd |-> 32'(start_q[8:0]) + 32'(len_q) < 512);
+      push_cmd |-> 32'(9'(start_q[8:0] - page_i)) + 32'(len_q) < 512);
   a_len: assert property (@(posedge clk_i) disable iff (!rst_ni)
       push_cmd |-> 32'(len_q) < 32'(MaxBeats));
 `endif
