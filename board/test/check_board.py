@@ -17,7 +17,7 @@ regmap   the numbers the board files and docs/board.md state against rtl/kpa_reg
          (reg[0] = the register window, reg[1] = the reserved region, the interrupt, the
          bitstream name, the clock rate, the AFI widths), each kpa_reserved_memory.dtsi, the
          tables of docs/board.md (address map, register offsets and values), its mem= and its
-         kpaccel flags (sw/cli/cmd_detect.cc).
+         kpaccel flags (sw/cli/cmd_detect.cc, sw/cli/detect_options.cc).
 sources  the SystemVerilog files the Tcl adds equal KPA_RTL_ACCEL_SOURCES of rtl/accel.cmake
          (FILE: one path a line, written by board/CMakeLists.txt) less the .vlt waivers, in
          order; kpa_accel's Pattern* parameters, the wrapper's and the Tcl's agree, and the
@@ -500,9 +500,11 @@ def cmd_regmap(args):
                 check(want is not None and value == want, "docs/board.md: %s reads %s, "
                       "expected %s" % (name, r[4], "%#010x" % want if want is not None else
                                        "a value this check knows"))
-    # kpaccel flags in the doc's command lines exist (sw/cli/cmd_detect.cc).
-    flags = set(re.findall(r'\{"([a-z-]+)",\s*"', read(os.path.join(REPO, "sw", "cli",
-                                                                       "cmd_detect.cc"))))
+    # kpaccel flags in the doc's command lines exist (detect's own in sw/cli/cmd_detect.cc, the
+    # detection options every detecting command shares in sw/cli/detect_options.cc).
+    flags = set()
+    for src in ("cmd_detect.cc", "detect_options.cc"):
+        flags |= set(re.findall(r'\{"([a-z-]+)",\s*"', read(os.path.join(REPO, "sw", "cli", src))))
     used = set()
     for line in doc.splitlines():
         if "kpaccel detect" in line:
@@ -514,7 +516,7 @@ def cmd_regmap(args):
     check(used, "docs/board.md: no kpaccel detect command line")
     used.discard("help")
     for f in sorted(used - flags):
-        check(False, "docs/board.md: kpaccel detect has no --%s (sw/cli/cmd_detect.cc has %s)" %
+        check(False, "docs/board.md: kpaccel detect has no --%s (sw/cli has %s)" %
               (f, ", ".join(sorted(flags))))
 
 

@@ -107,8 +107,12 @@ std::string HelpText(const CommandSpec& spec) {
   size_t width = 0;
   for (const Flag& f : spec.flags) width = std::max(width, f.name.size() + f.value.size() + 3);
   width = std::max(width, std::string("-h, --help").size());
+  // A help text of several lines ('\n' between them) continues in the help column.
   auto line = [&](const std::string& left, const std::string& help) {
-    return "  " + left + std::string(width + 2 - left.size(), ' ') + help + "\n";
+    std::string out = "  " + left + std::string(width + 2 - left.size(), ' ');
+    for (const char c : help)
+      out += c == '\n' ? "\n" + std::string(width + 4, ' ') : std::string(1, c);
+    return out + "\n";
   };
   for (const Flag& f : spec.flags) text += line("--" + f.name + " " + f.value, f.help);
   text += line("-h, --help", "print this help and exit");

@@ -24,7 +24,7 @@ class UsageError : public std::runtime_error {
 struct Flag {
   std::string name;   // without the dashes: "levels" is given as --levels n or --levels=n
   std::string value;  // placeholder of the value in help ("n", "FILE.yml")
-  std::string help;   // one line: what it does, what is allowed, the default
+  std::string help;   // what it does, what is allowed, the default; '\n' starts a further line
 };
 
 struct CommandSpec {

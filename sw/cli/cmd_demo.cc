@@ -11,6 +11,7 @@
 
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/detect_options.h"
 #include "sw/depth/depth.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
@@ -20,19 +21,24 @@
 namespace kpa::cli {
 namespace {
 
+// The demo detects a fixed number of keypoints on its fixed scene: no --features.
+constexpr int kDemoFeatures = 2000;
+constexpr DetectionOptions kDetection{/*features=*/false};
+
 CommandSpec DemoSpec() {
   CommandSpec spec;
   spec.name = "demo";
   spec.description =
       "Renders the built-in synthetic scene (a textured box 2 m in front of the camera, a\n"
       "textured wall at 4 m; 640x480, fx = fy = 951 px, sensor noise sigma 2 grey levels) from\n"
-      "two positions 0.1 m apart sideways, runs `kpaccel depth` on the pair (2000 keypoints,\n"
+      "two positions 0.1 m apart sideways, runs `kpaccel depth` on the pair (" +
+      std::to_string(kDemoFeatures) +
+      " keypoints,\n"
       "5-point pose, optimal triangulation, sub-pixel matches) and prints the depth error of\n"
       "the points against the scene's exact depth. Needs no file from outside the build.";
-  spec.flags = {
-      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
-      {"out", "DIR", "folder for the frames and the depth outputs (default ./kpaccel-demo)"},
-  };
+  spec.flags = kDetection.Flags();
+  spec.flags.push_back(
+      {"out", "DIR", "folder for the frames and the depth outputs (default ./kpaccel-demo)"});
   spec.footer =
       "Exit status: 0 done and the median depth error is below 1%, 1 the output failed or the\n"
       "error is above 1%, 2 a wrong command line.";
@@ -48,12 +54,10 @@ int RunDemo(const std::vector<std::string>& raw) {
     std::fputs(HelpText(spec).c_str(), stdout);
     return 0;
   }
-  std::unique_ptr<driver::Backend> backend;
-  try {
-    backend = driver::MakeBackend(args.String("backend", "golden"));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  Params params;
+  params.features = kDemoFeatures;
+  params = kDetection.ReadParams(args, params);
+  const std::unique_ptr<driver::Backend> backend = OpenBackend(args);
   const std::string out = args.String("out", "kpaccel-demo");
 
   const double distance = 2.0, baseline = 0.1;
@@ -73,8 +77,6 @@ int RunDemo(const std::vector<std::string>& raw) {
   for (const auto& [name, frame] : {std::pair{"/frame1.png", &f1}, std::pair{"/frame2.png", &f2}})
     set.Put(out + name, depth::EncodePng(out + name, *frame));
 
-  Params params;
-  params.features = 2000;
   const driver::Detection d1 = backend->Detect(f1, params), d2 = backend->Detect(f2, params);
   calib::Camera cam;
   cam.width = camera.width;

@@ -18,6 +18,7 @@
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/detect_options.h"
 #include "sw/cli/progress.h"
 #include "sw/depth/depth.h"
 #include "sw/depth/output.h"
@@ -76,9 +77,6 @@ CommandSpec DepthSpec() {
       {"stride", "N", "with --video: pair frames N apart, 1..10000 (default 1)"},
       {"points", "on|off", "with --video: each pair's points, DIR/points_F1_F2.csv (default off)"},
       {"poses", "FILE", "with --video: camera-to-world pose a frame, KITTI's 12 numbers a line"},
-      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
-      {"features", "N",
-       "keypoints a frame, 1..65535 (default " + std::to_string(kDefaultFeatures) + ")"},
       {"method", "NAME", "relative pose: essential (5-point, default) or fundamental (8-point)"},
       {"triangulation", "NAME", "optimal (Hartley-Sturm, default) or linear (DLT)"},
       {"cross-check", "on|off", "keep a match only when it is mutual (default on)"},
@@ -92,6 +90,8 @@ CommandSpec DepthSpec() {
            " down to fit, the camera with them (default off)"},
       {"out", "DIR", "output folder, created if missing (required)"},
   };
+  const std::vector<Flag> detection = DetectionOptions{}.Flags();
+  spec.flags.insert(spec.flags.end(), detection.begin(), detection.end());
   spec.footer =
       "Exit status: 0 depth written (status ok); 1 an input or output failed (unreadable frame\n"
       "or calibration: status bad_input / bad_calibration, frames of different sizes:\n"
@@ -173,7 +173,6 @@ struct Setup {
   std::unique_ptr<driver::Backend> backend;
   Params params;
   bool undistort_images = false;
-  std::string backend_name;
 };
 
 // --fit: the largest size of the aspect ratio of w x h within kMaxWidth x kMaxHeight (w x h
@@ -408,15 +407,7 @@ int RunDepth(const std::vector<std::string>& raw) {
   if (und != "keypoints" && und != "images")
     throw UsageError("--undistort must be keypoints or images");
   s.undistort_images = und == "images";
-  s.params.features = args.Int("features", kDefaultFeatures);
-  const std::string bad = s.params.Check();
-  if (!bad.empty()) throw UsageError(bad);
-  s.backend_name = args.String("backend", "golden");
-  try {
-    s.backend = driver::MakeBackend(s.backend_name);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  s.params = DetectionOptions{}.ReadParams(args);
   if (args.Has("pose")) {
     s.options.method = depth::Method::kKnownPose;
     s.options.known_pose = ReadPose(args.String("pose", ""));
@@ -426,6 +417,7 @@ int RunDepth(const std::vector<std::string>& raw) {
   // The calibration: a failure is a status of its own (written to summary.json).
   const std::string fit = args.String("fit", "off");
   if (fit != "on" && fit != "off") throw UsageError("--fit must be on or off, got '" + fit + "'");
+  s.backend = OpenBackend(args);
   const cv::Size frame_limit = fit == "on" ? cv::Size(io::kMaxImageWidth, io::kMaxImageHeight)
                                            : cv::Size(kMaxWidth, kMaxHeight);
   try {
@@ -454,7 +446,7 @@ int RunDepth(const std::vector<std::string>& raw) {
     }
     const depth::Result r = StatusOnly(depth::Status::kBadCalibration, e.what());
     const bool written = WriteResult(
-        out, blank.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : blank, r, s.backend_name);
+        out, blank.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : blank, r, s.backend->Name());
     return Report(r, out, written);
   }
   if (video) return RunVideo(args, s, out);
@@ -469,20 +461,20 @@ int RunDepth(const std::vector<std::string>& raw) {
       why += " (--fit on scales larger frames down)";
     const depth::Result r = StatusOnly(depth::Status::kBadInput, why);
     const bool written = WriteResult(out, b.empty() ? cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)) : b,
-                                     r, s.backend_name);
+                                     r, s.backend->Name());
     return Report(r, out, written);
   }
   for (const cv::Mat* m : {&a, &b}) {
     const std::string e = CheckFrameSize(m->cols, m->rows);
     if (!e.empty()) {
       const depth::Result r = StatusOnly(depth::Status::kBadInput, "frame: " + e);
-      return Report(r, out, WriteResult(out, b, r, s.backend_name));
+      return Report(r, out, WriteResult(out, b, r, s.backend->Name()));
     }
   }
   const cv::Mat& pa = a;
   const cv::Mat& pb = b;
   const depth::Result r = RunPair(pa, pb, s);
-  return Report(r, out, WriteResult(out, pb, r, s.backend_name));
+  return Report(r, out, WriteResult(out, pb, r, s.backend->Name()));
 }
 
 }  // namespace kpa::cli

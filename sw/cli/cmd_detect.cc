@@ -8,6 +8,7 @@
 #include "golden/constants.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/detect_options.h"
 #include "sw/driver/backend.h"
 #include "sw/io/detection_yaml.h"
 #include "sw/io/image.h"
@@ -17,7 +18,6 @@ namespace {
 
 CommandSpec DetectSpec() {
   const Params defaults;
-  const std::string backends = Join(driver::BackendNames(/*with_device=*/true));
   CommandSpec spec;
   spec.name = "detect";
   spec.positional = "IMAGE";
@@ -37,24 +37,14 @@ CommandSpec DetectSpec() {
       "pipe or a device is refused without being opened); its size is read from its header\n"
       "and a larger one is refused before decoding; a PNG or JPEG that is cut short or\n"
       "corrupt (a bad chunk CRC, a missing end marker) is refused.";
-  spec.flags = {
-      {"levels", "n",
-       "pyramid levels, 1.." + std::to_string(kMaxLevels) + " (default " +
-           std::to_string(defaults.levels) + ")"},
-      {"features", "N",
-       "keypoints wanted over all levels, 1.." + std::to_string(kMaxFeatures) + " (default " +
-           std::to_string(kDefaultFeatures) + ")"},
-      {"threshold", "t",
-       "FAST threshold in grey levels, " + std::to_string(kMinThreshold) + ".." +
-           std::to_string(kMaxThreshold) + " (default " + std::to_string(defaults.threshold) + ")"},
-      {"bins", "B", "angle bins, 32 or 64 (default " + std::to_string(defaults.bins) + ")"},
-      {"backend", "NAME",
-       "what computes it: " + backends +
-           " (default golden); rtl runs the\n                  Verilator model of the RTL top "
-           "in this process (some 5 s for 640x480)"},
-      {"device", "DEV", "for mmio: /dev/uioN, /dev/mem:REGS:MEM:BYTES, or model:DIR (the C-sim\n                  register model on files in DIR); default $KPA_DEVICE"},
-      {"out", "FILE.yml", "the YAML file to write (required; .yml or .yaml)"},
-  };
+  spec.flags = DetectionOptions{}.Flags();
+  spec.flags.push_back({"threshold", "t",
+                        "FAST threshold in grey levels, " + std::to_string(kMinThreshold) + ".." +
+                            std::to_string(kMaxThreshold) + " (default " +
+                            std::to_string(defaults.threshold) + ")"});
+  spec.flags.push_back(
+      {"bins", "B", "angle bins, 32 or 64 (default " + std::to_string(defaults.bins) + ")"});
+  spec.flags.push_back({"out", "FILE.yml", "the YAML file to write (required; .yml or .yaml)"});
   spec.footer =
       "The output is written to a temporary file next to FILE.yml and renamed: on any error\n"
       "FILE.yml is left as it was. Exit status: 0 written, 1 IMAGE or FILE.yml failed,\n"
@@ -79,23 +69,15 @@ int RunDetect(const std::vector<std::string>& raw) {
   }
   const std::string image_path = args.positional()[0];
   Params params;
-  params.levels = args.Int("levels", params.levels);
-  params.features = args.Int("features", kDefaultFeatures);
   params.threshold = args.Int("threshold", params.threshold);
   params.bins = args.Int("bins", params.bins);
-  const std::string bad = params.Check();
-  if (!bad.empty()) throw UsageError(bad);
+  params = DetectionOptions{}.ReadParams(args, params);
 
   if (!args.Has("out")) throw UsageError("--out FILE.yml is required");
   const std::string out = args.String("out", "");
   if (!EndsWith(out, ".yml") && !EndsWith(out, ".yaml"))
     throw UsageError("--out must name a .yml or .yaml file, got '" + out + "'");
-  std::unique_ptr<driver::Backend> backend;
-  try {
-    backend = driver::MakeBackend(args.String("backend", "golden"), {args.String("device", "")});
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  const std::unique_ptr<driver::Backend> backend = OpenBackend(args);
   const std::filesystem::path folder = std::filesystem::path(out).parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
     throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");

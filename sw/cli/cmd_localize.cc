@@ -24,6 +24,7 @@
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/detect_options.h"
 #include "sw/cli/progress.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
@@ -109,9 +110,9 @@ CommandSpec LocalizeSpec() {
        "invalid frames in a row before global matching (default " + std::to_string(d.max_invalid) +
            ")"},
       {"flow", "N", "detect every N-th frame, optical flow between (default 1: every frame)"},
-      {"features", "N", "keypoints a frame (default " + std::to_string(kDefaultFeatures) + ")"},
-      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
   };
+  const std::vector<Flag> detection = DetectionOptions{}.Flags();
+  spec.flags.insert(spec.flags.end(), detection.begin(), detection.end());
   spec.footer =
       "Exit status: 0 written (invalid frames are CSV rows with valid 0, and left out of tum\n"
       "and kitti), 1 an input or output failed (unreadable frame, corrupt map, calibration\n"
@@ -279,16 +280,8 @@ int RunLocalize(const std::vector<std::string>& raw) {
   if (!bad.empty()) throw UsageError(bad);
   const int flow = args.Int("flow", 1);
   if (flow < 1) throw UsageError("--flow must be >= 1, got " + std::to_string(flow));
-  Params params;
-  params.features = args.Int("features", kDefaultFeatures);
-  const std::string bad_params = params.Check();
-  if (!bad_params.empty()) throw UsageError(bad_params);
-  std::unique_ptr<driver::Backend> backend;
-  try {
-    backend = driver::MakeBackend(args.String("backend", "golden"));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  const Params params = DetectionOptions{}.ReadParams(args);
+  const std::unique_ptr<driver::Backend> backend = OpenBackend(args);
   const std::string out = args.String("out", "");
   const std::filesystem::path folder = std::filesystem::path(out).parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))

@@ -13,6 +13,7 @@
 #include "sw/calib/calib.h"
 #include "sw/cli/args.h"
 #include "sw/cli/commands.h"
+#include "sw/cli/detect_options.h"
 #include "sw/driver/backend.h"
 #include "sw/io/image.h"
 #include "sw/io/output_file.h"
@@ -60,9 +61,9 @@ CommandSpec BuildSpec() {
       {"calib", "camera.yml", "the camera (OpenCV calibration YAML; required)"},
       {"baseline", "B", "metres between the first two keyframes' cameras (required, > 0)"},
       {"out", "map.yml", "the map file to write (required)"},
-      {"features", "N", "keypoints a frame (default " + std::to_string(kDefaultFeatures) + ")"},
-      {"backend", "NAME", "what detects: " + Join(driver::BackendNames()) + " (default golden)"},
   };
+  const std::vector<Flag> detection = DetectionOptions{}.Flags();
+  spec.flags.insert(spec.flags.end(), detection.begin(), detection.end());
   spec.footer =
       "Exit status: 0 written, 1 an input failed or the geometry did not hold (the message\n"
       "says which keyframe), 2 a wrong command line.\n"
@@ -135,16 +136,8 @@ int MapBuild(const std::vector<std::string>& raw) {
   if (!(options.baseline > 0))
     throw UsageError("--baseline must be > 0 metres, got " + args.String("baseline", ""));
   const std::string out = RequireYamlOut(args);
-  Params params;
-  params.features = args.Int("features", kDefaultFeatures);
-  const std::string bad = params.Check();
-  if (!bad.empty()) throw UsageError(bad);
-  std::unique_ptr<driver::Backend> backend;
-  try {
-    backend = driver::MakeBackend(args.String("backend", "golden"));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  const Params params = DetectionOptions{}.ReadParams(args);
+  const std::unique_ptr<driver::Backend> backend = OpenBackend(args);
   const calib::Camera camera = calib::ReadCamera(args.String("calib", ""));
   std::vector<cv::Mat> images;
   std::vector<match::Features> features;

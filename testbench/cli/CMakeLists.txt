@@ -1,9 +1,17 @@
 # Tests of the kpaccel CLI (running the built binary) and of what it writes (backend, YAML).
+
+# kpaccel over kpa_driver_l4: its rtl backend is the build of 4 levels (kpa_rtl_accel_l4), a
+# device with fewer levels than the contract's 8, whose refusal cli_test sees every command give.
+# Not installed.
+add_executable(kpaccel_l4)
+target_link_libraries(kpaccel_l4 PRIVATE kpa_cli kpa_driver_l4)
+
 add_executable(cli_test cli_test.cc)
 target_link_libraries(cli_test PRIVATE kpa_io kpa_golden kpa_testutil GTest::gtest_main
                       kpa_warnings)
-target_compile_definitions(cli_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>")
-add_dependencies(cli_test kpaccel)
+target_compile_definitions(cli_test PRIVATE KPACCEL_BINARY="$<TARGET_FILE:kpaccel>"
+                                            KPACCEL_L4_BINARY="$<TARGET_FILE:kpaccel_l4>")
+add_dependencies(cli_test kpaccel kpaccel_l4)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)
 
 add_executable(detect_file_test detect_file_test.cc)

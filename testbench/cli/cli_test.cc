@@ -1,7 +1,9 @@
 // The kpaccel binary as a user runs it: help on every command, the detect file, and every
 // bad-input path (message, exit status, no output file and no temporary file left behind):
 // images that are not regular files, cut short, corrupt or too large, and calibrate's checks;
-// and the outputs of detect and demo on a full or failing disk and under two racing runs.
+// the outputs of detect and demo on a full or failing disk and under two racing runs; demo's
+// detection options, and every detecting command refusing what a device cannot do as detect
+// does (kpaccel_l4: the same program over the rtl build of 4 levels).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -16,6 +18,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "golden/golden.h"
 #include "sw/io/detection_yaml.h"
@@ -51,6 +54,27 @@ int Lines(const std::string& s) {
   return n;
 }
 
+// The help text of `flag` ("--levels") in a --help output: its line after the flag and its
+// value, and the lines continuing it, without their indentation; empty when it is not listed.
+std::string FlagHelp(const std::string& help, const std::string& flag) {
+  std::istringstream in(help);
+  std::string line, text;
+  bool found = false;
+  while (std::getline(in, line)) {
+    const size_t start = line.find_first_not_of(' ');
+    const bool flag_line = start == 2 && line[2] == '-';
+    if (found) {
+      if (start == std::string::npos || flag_line) break;
+      text += "\n" + line.substr(start);
+    } else if (flag_line && line.compare(2, flag.size() + 1, flag + " ") == 0) {
+      const size_t value_end = line.find(' ', 2 + flag.size() + 1);
+      text = line.substr(line.find_first_not_of(' ', value_end));
+      found = true;
+    }
+  }
+  return text;
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -62,13 +86,13 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs `kpaccel args...` in the test's folder; with timeout_s > 0 under timeout(1), which
-  // ends it after that many seconds (status 124); `env` ("NAME=value ") goes before it.
+  // Runs `kpaccel args...` (binary_) in the test's folder; with timeout_s > 0 under timeout(1),
+  // which ends it after that many seconds (status 124); `env` ("NAME=value ") goes before it.
   Outcome Run(const std::vector<std::string>& args, int timeout_s = 0,
               const std::string& env = "") {
     std::string cmd = "cd " + Quote(dir_.string()) + " && " + env +
                       (timeout_s > 0 ? "timeout " + std::to_string(timeout_s) + " " : "") +
-                      Quote(KPACCEL_BINARY);
+                      Quote(binary_);
     for (const std::string& a : args) cmd += " " + Quote(a);
     cmd += " >stdout.txt 2>stderr.txt";
     const int raw = std::system(cmd.c_str());
@@ -111,6 +135,7 @@ class Cli : public ::testing::Test {
   std::string Graf1() const { return std::string(KPA_SAMPLE_DATA) + "/graf1.png"; }
 
   fs::path dir_;
+  std::string binary_ = KPACCEL_BINARY;  // what Run runs
 };
 
 TEST_F(Cli, HelpOnEveryCommand) {
@@ -422,6 +447,111 @@ TEST_F(Cli, DemoWritesIntoItsFolder) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("unknown backend 'nonesuch'"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
+// demo takes detect's --levels, --backend and --device (its feature count is fixed): the same
+// help lines, the same range checks with nothing written, and the mmio backend on the C-sim
+// register model (model:DIR) writing the golden backend's frames and points.
+TEST_F(Cli, DemoTakesTheDetectionOptionsOfDetect) {
+  const Outcome detect = Run({"detect", "--help"});
+  const Outcome demo = Run({"demo", "--help"});
+  ASSERT_EQ(demo.status, 0);
+  for (const std::string flag : {"--levels", "--backend", "--device"}) {
+    EXPECT_FALSE(FlagHelp(detect.out, flag).empty()) << flag << "\n" << detect.out;
+    EXPECT_EQ(FlagHelp(demo.out, flag), FlagHelp(detect.out, flag)) << flag << "\n" << demo.out;
+  }
+  EXPECT_TRUE(FlagHelp(demo.out, "--features").empty()) << "demo detects 2000 keypoints";
+  EXPECT_NE(demo.out.find("2000 keypoints"), std::string::npos) << demo.out;
+  ExpectRejected({"demo", "--levels", "0", "--out", "d"}, 2,
+                 "kpaccel demo: levels must be 1..8, got 0\n");
+  ExpectRejected({"demo", "--levels", "99", "--out", "d"}, 2,
+                 "kpaccel demo: levels must be 1..8, got 99\n");
+  ExpectRejected({"demo", "--device", "model:dev", "--out", "d"}, 2,
+                 "kpaccel demo: --device applies to a backend with a device (mmio), not to golden");
+
+  fs::create_directory(dir_ / "dev");
+  ASSERT_EQ(Run({"demo", "--levels", "6", "--out", "g"}).status, 0);
+  const Outcome m = Run({"demo", "--levels", "6", "--backend", "mmio", "--device",
+                         "model:" + (dir_ / "dev").string(), "--out", "m"});
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_NE(m.out.find("(backend mmio)"), std::string::npos) << m.out;
+  for (const char* f : {"frame1.png", "frame2.png", "points.csv", "points.ply", "depth.png"}) {
+    const std::string golden = Slurp(dir_ / "g" / f);
+    EXPECT_GT(golden.size(), 1000u) << f;
+    EXPECT_TRUE(Slurp(dir_ / "m" / f) == golden) << f << " differs from the golden backend's";
+  }
+  // --levels reaches the detector: the default 8 levels give other points.
+  ASSERT_EQ(Run({"demo", "--out", "d8"}).status, 0);
+  EXPECT_FALSE(Slurp(dir_ / "d8" / "points.csv") == Slurp(dir_ / "g" / "points.csv"));
+}
+
+// What a device cannot do is refused by every command that detects as detect refuses it: the
+// device's own line under the command's name, exit 1, nothing on stdout and nothing written
+// (no output file, no output folder). The devices: the rtl build of 4 levels (kpaccel_l4
+// --backend rtl), asked for 5 levels (and for the default 8); the mmio backend on a register
+// model with 1 MiB of device memory (model:DIR:BYTES), too little for a 640x480 frame.
+TEST_F(Cli, EveryCommandRefusesWhatTheDeviceCannotDo) {
+  // Inputs: a short synthetic sequence, its map (golden backend), a video of two of its frames.
+  ASSERT_EQ(Run({"scene", "render", "--out", "seq", "--frames", "6", "--keyframes", "2"}).status,
+            0);
+  const std::string f0 = "seq/frames/frame_000000.png", f5 = "seq/frames/frame_000005.png";
+  std::string baseline = Slurp(dir_ / "seq" / "baseline.txt");
+  baseline.erase(baseline.find_last_not_of("\n") + 1);
+  const Outcome map = Run({"map", "build", f0, f5, "--calib", "seq/camera.yml", "--baseline",
+                           baseline, "--out", "seq/map.yml"});
+  ASSERT_EQ(map.status, 0) << map.err;
+  {
+    cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
+                      cv::Size(640, 480), false);
+    ASSERT_TRUE(w.isOpened());
+    for (const std::string& f : {f0, f5})
+      w.write(cv::imread((dir_ / f).string(), cv::IMREAD_GRAYSCALE));
+  }
+  fs::create_directory(dir_ / "dev");
+  const std::vector<std::string> inputs = Files();  // dev, seq, v.avi
+
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"detect", {"detect", f0, "--out", "o.yml"}},
+      {"depth", {"depth", f0, f5, "--calib", "seq/camera.yml", "--baseline", "0.1", "--out", "o"}},
+      {"depth",
+       {"depth", "--video", "v.avi", "--calib", "seq/camera.yml", "--baseline", "0.1", "--out",
+        "o"}},
+      {"map",
+       {"map", "build", f0, f5, "--calib", "seq/camera.yml", "--baseline", "0.1", "--out",
+        "o.yml"}},
+      {"localize",
+       {"localize", "--map", "seq/map.yml", "--calib", "seq/camera.yml", f0, f5, "--out", "o.csv",
+        "--overlay", "o"}},
+      {"demo", {"demo", "--out", "o"}},
+  };
+  const std::vector<std::pair<const char*, std::vector<std::string>>> devices = {
+      {KPACCEL_L4_BINARY, {"--backend", "rtl", "--levels", "5"}},
+      {KPACCEL_BINARY,
+       {"--backend", "mmio", "--device", "model:" + (dir_ / "dev").string() + ":1048576"}},
+  };
+  for (const auto& [binary, options] : devices) {
+    binary_ = binary;
+    std::string line;  // detect's, after "kpaccel detect: "
+    for (const auto& [name, command] : commands) {
+      std::vector<std::string> args = command;
+      args.insert(args.end(), options.begin(), options.end());
+      if (line.empty()) {
+        const Outcome d = Run(args);
+        ASSERT_EQ(d.status, 1) << d.err;
+        ASSERT_EQ(d.err.rfind("kpaccel detect: ", 0), 0u) << d.err;
+        line = d.err.substr(16);
+        EXPECT_TRUE(line.find("on this device") != std::string::npos ||
+                    line.find("device memory too small") != std::string::npos)
+            << line;
+      }
+      ExpectRejected(args, 1, "kpaccel " + name + ": " + line, inputs);
+    }
+  }
+  // The default 8 levels, on the build of 4.
+  binary_ = KPACCEL_L4_BINARY;
+  ExpectRejected({"depth", f0, f5, "--calib", "seq/camera.yml", "--baseline", "0.1", "--out", "o",
+                  "--backend", "rtl"},
+                 1, "kpaccel depth: levels must be 1..4 on this device, got 8\n", inputs);
 }
 
 // Inputs checked before use: a named pipe is refused at once (the run is under a timeout, so a

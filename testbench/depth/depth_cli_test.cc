@@ -1,6 +1,7 @@
 // The depth commands end to end: kpaccel depth (two frames, known pose, statuses and exit codes,
-// video with poses), kpaccel calibrate, and kpaccel demo on every backend giving one
-// points.csv; and what their outputs guarantee: a full or failing disk, a failed run or a video
+// video with poses, detect's detection options, the mmio backend on the register model),
+// kpaccel calibrate, and kpaccel demo on every backend giving one points.csv; and what their
+// outputs guarantee: a full or failing disk, a failed run or a video
 // without depth leave earlier results byte-identical, an interrupted video keeps complete rows.
 #include <signal.h>
 #include <sys/stat.h>
@@ -44,6 +45,47 @@ std::map<std::string, std::string> Snapshot(const fs::path& dir) {
 
 int Lines(const std::string& s) {
   return int(std::count(s.begin(), s.end(), '\n'));
+}
+
+// The help text of `flag` ("--levels") in a --help output: its line after the flag and its
+// value, and the lines continuing it, without their indentation; empty when it is not listed.
+std::string FlagHelp(const std::string& help, const std::string& flag) {
+  std::istringstream in(help);
+  std::string line, text;
+  bool found = false;
+  while (std::getline(in, line)) {
+    const size_t start = line.find_first_not_of(' ');
+    const bool flag_line = start == 2 && line[2] == '-';
+    if (found) {
+      if (start == std::string::npos || flag_line) break;
+      text += "\n" + line.substr(start);
+    } else if (flag_line && line.compare(2, flag.size() + 1, flag + " ") == 0) {
+      const size_t value_end = line.find(' ', 2 + flag.size() + 1);
+      text = line.substr(line.find_first_not_of(' ', value_end));
+      found = true;
+    }
+  }
+  return text;
+}
+
+// `text` without its lines that contain one of `drop`.
+std::string Without(const std::string& text, const std::vector<std::string>& drop) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    bool keep = true;
+    for (const std::string& d : drop) keep = keep && line.find(d) == std::string::npos;
+    if (keep) out += line + "\n";
+  }
+  return out;
+}
+
+// A CSV without its last column.
+std::string WithoutLastColumn(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
 }
 
 class DepthCli : public testing::Test {
@@ -514,6 +556,64 @@ TEST_F(DepthCli, CalibrateWritesTheSampleLayout) {
             1);
   EXPECT_EQ(err_, "kpaccel calibrate: cam.yml: cannot write (No space left on device)\n");
   EXPECT_TRUE(Slurp(dir_ / "cam.yml") == good);
+}
+
+// depth takes detect's --levels, --features, --backend and --device: the same help lines, and
+// --levels out of range refused as detect refuses it (exit 2, one line, nothing written), with
+// two frames and with a video.
+TEST_F(DepthCli, TakesTheDetectionOptionsOfDetect) {
+  ASSERT_EQ(Run("detect --help"), 0);
+  const std::string detect = out_;
+  ASSERT_EQ(Run("depth --help"), 0);
+  for (const std::string flag : {"--levels", "--features", "--backend", "--device"}) {
+    EXPECT_FALSE(FlagHelp(detect, flag).empty()) << flag << "\n" << detect;
+    EXPECT_EQ(FlagHelp(out_, flag), FlagHelp(detect, flag)) << flag << "\n" << out_;
+  }
+  WriteCell(2.5, 0.1);
+  WriteVideo(3);
+  for (const std::string levels : {"0", "99"})
+    for (const std::string input : {"a.png b.png", "--video v.avi"}) {
+      SCOPED_TRACE(input + " --levels " + levels);
+      EXPECT_EQ(Run("depth " + input + " --calib camera.yml --baseline 0.1 --levels " + levels +
+                    " --out o"),
+                2);
+      EXPECT_EQ(err_, "kpaccel depth: levels must be 1..8, got " + levels + "\n");
+      EXPECT_TRUE(out_.empty()) << out_;
+      EXPECT_FALSE(fs::exists(dir_ / "o"));
+    }
+}
+
+// The mmio backend on the C-sim register model (model:DIR) gives the golden backend's depth at
+// the same --levels and --features: points.csv, points.ply and depth.png byte-identical,
+// summary.json but for the backend's name and the milliseconds; with a video, pairs.csv but for
+// its milliseconds column. The options reach the detector: the defaults give other points.
+TEST_F(DepthCli, MmioBackendGivesTheGoldenDepth) {
+  WriteCell(2.5, 0.1);
+  fs::create_directory(dir_ / "dev");
+  const std::string mmio = " --backend mmio --device 'model:" + (dir_ / "dev").string() + "'";
+  const std::string pair =
+      "depth a.png b.png --calib camera.yml --baseline 0.1 --levels 5 --features 1500";
+  ASSERT_EQ(Run(pair + " --out g"), 0) << err_;
+  ASSERT_EQ(Run(pair + mmio + " --out m"), 0) << err_;
+  for (const char* f : {"points.csv", "points.ply", "depth.png"}) {
+    const std::string golden = Slurp(dir_ / "g" / f);
+    EXPECT_GT(golden.size(), 1000u) << f;
+    EXPECT_TRUE(Slurp(dir_ / "m" / f) == golden) << f << " differs from the golden backend's";
+  }
+  const std::string summary = Slurp(dir_ / "m" / "summary.json");
+  EXPECT_NE(summary.find("\"backend\": \"mmio\""), std::string::npos) << summary;
+  EXPECT_EQ(Without(summary, {"\"backend\":", "\"ms\":"}),
+            Without(Slurp(dir_ / "g" / "summary.json"), {"\"backend\":", "\"ms\":"}));
+  ASSERT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.1 --out d"), 0) << err_;
+  EXPECT_FALSE(Slurp(dir_ / "d" / "points.csv") == Slurp(dir_ / "g" / "points.csv"));
+
+  WriteVideo(3);
+  const std::string video = "depth --video v.avi --calib camera.yml --baseline 0.05 --levels 5";
+  ASSERT_EQ(Run(video + " --out vg"), 0) << err_;
+  ASSERT_EQ(Run(video + mmio + " --out vm"), 0) << err_;
+  const std::string pairs = Slurp(dir_ / "vg" / "pairs.csv");
+  ASSERT_EQ(Lines(pairs), 3) << pairs;
+  EXPECT_EQ(WithoutLastColumn(Slurp(dir_ / "vm" / "pairs.csv")), WithoutLastColumn(pairs));
 }
 
 TEST_F(DepthCli, EveryBackendGivesTheSamePointsCsv) {

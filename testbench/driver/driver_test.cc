@@ -571,7 +571,7 @@ TEST(Driver, NoAcceleratorBehindTheWindow) {
   EXPECT_THROW(driver::OpenBus("/dev/nothing:1"), std::invalid_argument);
   EXPECT_THROW(driver::MakeBackend("mmio", {}), std::invalid_argument);  // no device named
   EXPECT_THROW(driver::MakeBackend("csim", {"model:/tmp"}), std::invalid_argument);
-  // Commands without --device are not offered the mmio backend; detect is.
+  // The backends that need no device, and with them those that take one (mmio, rtl).
   EXPECT_EQ(driver::BackendNames(), (std::vector<std::string>{"golden", "csim"}));
   EXPECT_EQ(driver::BackendNames(true),
             (std::vector<std::string>{"golden", "csim", "mmio", "rtl"}));

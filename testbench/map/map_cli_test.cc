@@ -1,6 +1,8 @@
 // kpaccel map build, map filter, map export and localize (CSV, TUM and KITTI trajectories) end
 // to end on frames of the synthetic sequence written as PNG (and as a video), their errors for
-// bad inputs, and a full disk under each of them. One CTest test: the frames are rendered once.
+// bad inputs, a full disk under each of them, and detect's detection options on map build and
+// localize (the mmio backend on the register model among them). One CTest test: the frames are
+// rendered once.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,6 +69,27 @@ std::vector<std::string> Lines(const fs::path& p) {
   std::string line;
   while (std::getline(f, line)) lines.push_back(line);
   return lines;
+}
+
+// The help text of `flag` ("--levels") in a --help output: its line after the flag and its
+// value, and the lines continuing it, without their indentation; empty when it is not listed.
+std::string FlagHelp(const std::string& help, const std::string& flag) {
+  std::istringstream in(help);
+  std::string line, text;
+  bool found = false;
+  while (std::getline(in, line)) {
+    const size_t start = line.find_first_not_of(' ');
+    const bool flag_line = start == 2 && line[2] == '-';
+    if (found) {
+      if (start == std::string::npos || flag_line) break;
+      text += "\n" + line.substr(start);
+    } else if (flag_line && line.compare(2, flag.size() + 1, flag + " ") == 0) {
+      const size_t value_end = line.find(' ', 2 + flag.size() + 1);
+      text = line.substr(line.find_first_not_of(' ', value_end));
+      found = true;
+    }
+  }
+  return text;
 }
 
 // An ASCII PLY as the test reads it back: the header's comments, its elements in order with
@@ -1089,6 +1112,80 @@ TEST_F(MapCli, LocalizeWritesTumAndKittiTrajectories) {
   for (const char* name :
        {"fmt.csv", "fmt_csv.csv", "fmt.tum", "fmt.kitti", "fmt.kitti.frames", "inv.csv", "inv.tum",
         "inv.kitti", "inv.kitti.frames", "fmt.avi", "video.tum", "unrelated.png"})
+    fs::remove(files->dir / name, ec);
+}
+
+// map build and localize take detect's --levels, --features, --backend and --device (map filter
+// detects nothing and takes none): the same help lines, and --levels out of range refused as
+// detect refuses it (exit 2, one line, nothing written).
+TEST_F(MapCli, BuildAndLocalizeTakeTheDetectionOptionsOfDetect) {
+  std::string detect, out, err;
+  ASSERT_EQ(Run("detect --help", &detect), 0);
+  for (const std::string command : {"map build", "localize"}) {
+    ASSERT_EQ(Run(command + " --help", &out), 0);
+    for (const std::string flag : {"--levels", "--features", "--backend", "--device"}) {
+      EXPECT_FALSE(FlagHelp(detect, flag).empty()) << flag << "\n" << detect;
+      EXPECT_EQ(FlagHelp(out, flag), FlagHelp(detect, flag)) << command << " " << flag << "\n"
+                                                             << out;
+    }
+  }
+  ASSERT_EQ(Run("map filter --help", &out), 0);
+  EXPECT_TRUE(FlagHelp(out, "--backend").empty()) << out;
+  for (const std::string levels : {"0", "99"}) {
+    SCOPED_TRACE("--levels " + levels);
+    EXPECT_EQ(Run("map build f000.png f010.png --calib camera.yml --baseline 0.2 --levels " +
+                      levels + " --out levels.yml",
+                  &out, &err),
+              2);
+    EXPECT_EQ(err, "kpaccel map: levels must be 1..8, got " + levels + "\n");
+    EXPECT_TRUE(out.empty()) << out;
+    EXPECT_FALSE(fs::exists(files->dir / "levels.yml"));
+    EXPECT_EQ(Run("localize --map map.yml --calib camera.yml f000.png --levels " + levels +
+                      " --out levels.csv --overlay levels",
+                  &out, &err),
+              2);
+    EXPECT_EQ(err, "kpaccel localize: levels must be 1..8, got " + levels + "\n");
+    EXPECT_TRUE(out.empty()) << out;
+    EXPECT_FALSE(fs::exists(files->dir / "levels.csv"));
+    EXPECT_FALSE(fs::exists(files->dir / "levels"));
+  }
+}
+
+// The mmio backend on the C-sim register model (model:DIR) gives the golden backend's map and
+// trajectory: map build of the first three keyframes writes the same map file, localize of three
+// frames the same TUM trajectory, byte for byte.
+TEST_F(MapCli, MmioBackendGivesTheGoldenMapAndTrajectory) {
+  const fs::path dev = files->dir / "mmio_dev";
+  fs::create_directory(dev);
+  const std::string mmio = " --backend mmio --device 'model:" + dev.string() + "'";
+  std::string kf;
+  for (int k = 0; k < 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png ", files->keyframes[k]);
+    kf += name;
+  }
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9f", files->baseline);
+  const std::string build = "map build " + kf + "--calib camera.yml --baseline " + b;
+  std::string out, err;
+  ASSERT_EQ(Run(build + " --out mmio_golden.yml", &out, &err), 0) << err;
+  ASSERT_EQ(Run(build + mmio + " --out mmio.yml", &out, &err), 0) << err;
+  EXPECT_NE(out.find("backend mmio"), std::string::npos) << out;
+  const std::string map = Slurp(files->dir / "mmio_golden.yml");
+  EXPECT_GT(map.size(), 1000u);
+  EXPECT_TRUE(Slurp(files->dir / "mmio.yml") == map) << "the maps differ";
+
+  const std::string localize =
+      "localize --map map.yml --calib camera.yml f000.png f010.png f020.png --format tum";
+  ASSERT_EQ(Run(localize + " --out mmio_golden.tum", &out, &err), 0) << err;
+  ASSERT_EQ(Run(localize + mmio + " --out mmio.tum", &out, &err), 0) << err;
+  EXPECT_NE(out.find("(backend mmio)"), std::string::npos) << out;
+  const std::vector<std::string> golden = Lines(files->dir / "mmio_golden.tum");
+  EXPECT_EQ(golden.size(), 4u) << "a header and the three frames, valid";
+  EXPECT_EQ(Lines(files->dir / "mmio.tum"), golden);
+  std::error_code ec;
+  fs::remove_all(dev, ec);
+  for (const char* name : {"mmio_golden.yml", "mmio.yml", "mmio_golden.tum", "mmio.tum"})
     fs::remove(files->dir / name, ec);
 }
 
