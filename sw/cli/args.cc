@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace kpa::cli {
@@ -98,6 +99,25 @@ std::string Join(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
+}
+
+int RunSubcommand(const std::vector<std::string>& args, const std::string& usage,
+                  const std::vector<Subcommand>& subcommands) {
+  std::vector<std::string> names;
+  for (const Subcommand& s : subcommands) names.push_back(s.name);
+  if (args.empty()) {
+    const std::vector<std::string> but_last(names.begin(), names.end() - 1);
+    throw UsageError("needs a subcommand: " + Join(but_last) + (but_last.empty() ? "" : " or ") +
+                     names.back());
+  }
+  if (args[0] == "--help" || args[0] == "-h") {
+    std::fputs(usage.c_str(), stdout);
+    return 0;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  for (const Subcommand& s : subcommands)
+    if (args[0] == s.name) return s.run(rest);
+  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: " + Join(names));
 }
 
 std::string HelpText(const CommandSpec& spec) {

@@ -1,6 +1,7 @@
 // The command-line parser shared by every kpaccel command: a command declares its positional
 // arguments and flags once (CommandSpec); Args parses against it and rejects unknown flags,
 // missing values and bad numbers with one line; HelpText prints the truth from the same spec.
+// RunSubcommand dispatches a command with subcommands (map, scene, draw) to the one named.
 #pragma once
 
 #include <map>
@@ -67,5 +68,18 @@ std::string HelpText(const CommandSpec& spec);
 
 // "a, b, c": a list of names as help texts print it.
 std::string Join(const std::vector<std::string>& names);
+
+// A subcommand of a command that has them (`kpaccel map build`): its name and its Run.
+struct Subcommand {
+  const char* name;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+// Runs the subcommand args[0] names with the arguments after it and returns its exit code; for
+// --help (-h) prints `usage` and returns 0. Throws UsageError when args is empty ("needs a
+// subcommand: a, b or c") or args[0] is none of `subcommands` ("unknown subcommand 'x';
+// subcommands: a, b, c"). `subcommands` holds at least one.
+int RunSubcommand(const std::vector<std::string>& args, const std::string& usage,
+                  const std::vector<Subcommand>& subcommands);
 
 }  // namespace kpa::cli

@@ -190,15 +190,7 @@ int RunDraw(const std::vector<std::string>& args) {
       "  keypoints  a detect file's keypoints on its frame\n"
       "  matches    a depth run's point pairs across its two frames\n\n"
       "`kpaccel draw keypoints --help`, `kpaccel draw matches --help` tell more.\n";
-  if (args.empty()) throw UsageError("needs a subcommand: keypoints or matches");
-  if (args[0] == "--help" || args[0] == "-h") {
-    std::fputs(usage.c_str(), stdout);
-    return 0;
-  }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "keypoints") return DrawKeypoints(rest);
-  if (args[0] == "matches") return DrawMatches(rest);
-  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: keypoints, matches");
+  return RunSubcommand(args, usage, {{"keypoints", DrawKeypoints}, {"matches", DrawMatches}});
 }
 
 }  // namespace kpa::cli

@@ -241,32 +241,34 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-}  // namespace
+// The options of kpaccel localize that shape the run, read from the command line.
+struct Settings {
+  Format format = Format::kCsv;
+  double fps = 30;  // tum: frames a second of frame-index timestamps
+  map::LocalizeOptions localize;
+  int flow = 1;  // detect every flow-th frame
+};
 
-int RunLocalize(const std::vector<std::string>& raw) {
-  const CommandSpec spec = LocalizeSpec();
-  const Args args(spec, raw);
-  if (args.help()) {
-    std::fputs(HelpText(spec).c_str(), stdout);
-    return 0;
-  }
+// Reads --map, --calib and --out (required), --format, --fps, --mode, --solver,
+// --reprojection, --min-inliers, --max-invalid and --flow; throws UsageError for a wrong one.
+Settings ReadSettings(const Args& args) {
   for (const char* f : {"map", "calib", "out"})
     if (!args.Has(f)) throw UsageError(std::string("--") + f + " is required");
+  Settings s;
   const std::string format_name = args.String("format", "csv");
-  Format format;
   if (format_name == "csv")
-    format = Format::kCsv;
+    s.format = Format::kCsv;
   else if (format_name == "tum")
-    format = Format::kTum;
+    s.format = Format::kTum;
   else if (format_name == "kitti")
-    format = Format::kKitti;
+    s.format = Format::kKitti;
   else
     throw UsageError("--format must be csv, tum or kitti, got '" + format_name + "'");
-  if (args.Has("fps") && format != Format::kTum)
+  if (args.Has("fps") && s.format != Format::kTum)
     throw UsageError("--fps sets the timestamps of --format tum only");
-  const double fps = args.Double("fps", 30);
-  if (!(fps > 0)) throw UsageError("--fps must be > 0, got " + args.String("fps", ""));
-  map::LocalizeOptions o;
+  s.fps = args.Double("fps", 30);
+  if (!(s.fps > 0)) throw UsageError("--fps must be > 0, got " + args.String("fps", ""));
+  map::LocalizeOptions& o = s.localize;
   const std::string mode = args.String("mode", "auto");
   if (mode != "auto" && mode != "global")
     throw UsageError("--mode must be auto or global, got '" + mode + "'");
@@ -278,8 +280,237 @@ int RunLocalize(const std::vector<std::string>& raw) {
   o.max_invalid = args.Int("max-invalid", o.max_invalid);
   const std::string bad = o.Check();
   if (!bad.empty()) throw UsageError(bad);
-  const int flow = args.Int("flow", 1);
-  if (flow < 1) throw UsageError("--flow must be >= 1, got " + std::to_string(flow));
+  s.flow = args.Int("flow", 1);
+  if (s.flow < 1) throw UsageError("--flow must be >= 1, got " + std::to_string(s.flow));
+  return s;
+}
+
+// The trajectory (with kitti its .frames file) and the overlay are one set
+// (sw/io/output_file.h): written at temporary names and renamed together at the end, so a
+// failed run leaves the earlier ones as they were. On SIGINT or SIGTERM the trajectory keeps
+// its complete rows and the overlay its complete frames.
+class Outputs {
+ public:
+  // Creates the overlay's folder, reads --anchor and --size (UsageError when wrong) and starts
+  // the trajectory `out` in `format`.
+  Outputs(const Args& args, const std::string& out, Format format, const map::Map& m)
+      : format_(format),
+        overlay_(args.String("overlay", "")),
+        overlay_video_(!overlay_.empty() && IsVideo(overlay_)) {
+    if (!overlay_.empty() && !overlay_video_) set_.CreateFolder(overlay_);
+    object_ = map::DefaultObject(m);
+    if (args.Has("anchor")) {
+      const std::string a = args.String("anchor", "");
+      double x, y, z;
+      char tail;
+      if (std::sscanf(a.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3)
+        throw UsageError("--anchor must be x,y,z in metres, got '" + a + "'");
+      object_.anchor = Eigen::Vector3d(x, y, z);
+    }
+    object_.size = args.Double("size", object_.size);
+    if (!(object_.size > 0)) throw UsageError("--size must be > 0 metres");
+    trajectory_ = &set_.Add(out);
+    if (format == Format::kCsv)
+      trajectory_->Write(
+          "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,"
+          "qy,qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n");
+    else if (format == Format::kTum)
+      trajectory_->Write(
+          "# kpaccel localize: camera-to-map poses of the valid frames (TUM RGB-D), timestamp "
+          "tx ty tz qx qy qz qw; seconds, metres, map frame\n");
+    else
+      frame_list_ = &set_.Add(out + ".frames");
+    if (overlay_video_) video_ = &set_.Add(overlay_, std::filesystem::path(overlay_).extension());
+  }
+
+  // Writes frame n's line of the trajectory (none for an invalid frame in tum and kitti) and
+  // keeps it on a signal; `stamp` is its TUM timestamp, the milliseconds its CSV columns.
+  void WriteTrajectory(int n, const std::string& name, const map::FrameResult& r, double stamp,
+                       double ms_detect, double total) {
+    if (format_ == Format::kCsv) {
+      const Eigen::Quaterniond q(r.pose.R);
+      const Eigen::Vector3d c = r.pose.Center();
+      char row[512];
+      std::snprintf(row, sizeof row,
+                    "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
+                    "%.6f,%.3f,%.3f,%.3f,%.3f,",
+                    int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
+                    r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
+                    q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
+                    Stage(r, "pnp"), total);
+      trajectory_->Write(std::to_string(n) + ',' + Quote(name) + ',' + row + Quote(r.reason) +
+                         '\n');
+      trajectory_->KeepOnSignal();
+    } else if (format_ == Format::kTum) {
+      if (r.valid) trajectory_->Write(TumLine(stamp, r.pose));
+      trajectory_->KeepOnSignal();
+    } else {
+      if (r.valid) {
+        trajectory_->Write(KittiLine(r.pose));
+        frame_list_->Write(std::to_string(n) + '\n');
+      }
+      const HoldSignals hold;
+      trajectory_->KeepOnSignal();
+      frame_list_->KeepOnSignal();
+    }
+  }
+
+  // With --overlay, draws the object on frame n and adds it to the video or the folder.
+  void WriteOverlay(int n, const cv::Mat& grey, const calib::Camera& camera,
+                    const map::FrameResult& r) {
+    if (overlay_.empty()) return;
+    char text[160];
+    std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
+                  r.valid ? "valid" : "INVALID", r.inliers);
+    const cv::Mat img = map::DrawOverlay(grey, camera, r.pose, r.valid, object_, text);
+    if (overlay_video_) {
+      if (!writer_.isOpened()) {
+        writer_.open(video_->temporary(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                     img.size());
+        if (!writer_.isOpened())
+          throw std::runtime_error(overlay_ + ": cannot write (OpenCV cannot open a video)");
+      }
+      writer_.write(img);
+    } else {
+      char file[32];
+      std::snprintf(file, sizeof file, "frame_%06d.png", n);
+      const std::string path = (std::filesystem::path(overlay_) / file).string();
+      io::OutputFile& png = set_.Add(path);
+      png.Write(depth::EncodePng(path, img));
+      png.Close();
+      png.KeepOnSignal();
+    }
+  }
+
+  // Checks that the overlay video reads back with its n frames, then commits the set.
+  void Commit(int n) {
+    if (video_) {
+      // cv::VideoWriter writes the file itself: it is checked by reading it back.
+      writer_.release();
+      cv::VideoCapture check(video_->temporary());
+      if (!check.isOpened() || int(check.get(cv::CAP_PROP_FRAME_COUNT)) != n)
+        throw std::runtime_error(overlay_ + ": cannot write (the video does not read back with " +
+                                 std::to_string(n) + " frames)");
+    }
+    set_.Commit();
+  }
+
+  // Prints the files written besides the trajectory: kitti's frame list and the overlay.
+  void PrintWritten() const {
+    if (frame_list_) std::printf("wrote %s\n", frame_list_->path().c_str());
+    if (!overlay_.empty()) std::printf("wrote the overlay to %s\n", overlay_.c_str());
+  }
+
+ private:
+  Format format_;
+  std::string overlay_;  // --overlay: a folder, or a video file
+  bool overlay_video_;
+  io::OutputSet set_;
+  cv::VideoWriter writer_;
+  map::OverlayObject object_;
+  io::OutputFile* trajectory_ = nullptr;
+  io::OutputFile* frame_list_ = nullptr;  // kitti: OUT.frames, the frame of each line of OUT
+  io::OutputFile* video_ = nullptr;       // the overlay video
+};
+
+// TUM timestamps: the video's own while it gives them (non-negative and increasing), else, from
+// the first frame without one on, frame index / fps.
+class Timestamps {
+ public:
+  Timestamps(bool video, double fps) : video_time_(video), fps_(fps) {}
+  // The timestamp of frame n, the one `frames` has just read.
+  double Next(int n, const Frames& frames) {
+    double stamp = n / fps_;
+    if (video_time_) {
+      const double s = frames.msec() / 1000;
+      if (std::isfinite(s) && s >= 0 && s > last_)
+        stamp = s;
+      else
+        video_time_ = false;
+    }
+    last_ = stamp;
+    return stamp;
+  }
+
+ private:
+  bool video_time_;
+  double fps_;
+  double last_ = -1;
+};
+
+// One frame's result with the milliseconds of its detection and of the whole.
+struct Localized {
+  map::FrameResult r;
+  double ms_detect = 0, total = 0;
+};
+
+// Frame n localized: detected and matched, or, but for every flow-th frame, followed by optical
+// flow from the frame before; returns its result and milliseconds.
+Localized LocalizeFrame(map::Localizer& loc, driver::Backend& backend, const Params& params,
+                        int flow, int n, const cv::Mat& grey) {
+  const auto t0 = Clock::now();
+  Localized l;
+  if (n % flow != 0) {
+    l.r = loc.ProcessFlow(grey);
+  } else {
+    const driver::Detection d = backend.Detect(grey, params);
+    l.ms_detect = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    l.r = loc.Process(match::FeaturesFromKeypoints(d.keypoints, d.descriptors),
+                      flow > 1 ? grey : cv::Mat());
+  }
+  l.total = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return l;
+}
+
+// What the frames gave: how many, how many valid, how many of each mode, and the milliseconds
+// of each.
+struct Tally {
+  int n = 0, valid = 0, global = 0, tracking = 0, flowed = 0;
+  std::vector<double> ms_total;
+};
+
+// Localizes every frame of `frames` (of the map's camera, std::invalid_argument otherwise) and
+// writes its trajectory line and overlay frame to `outputs`; returns the tally.
+Tally LocalizeFrames(Frames& frames, map::Localizer& loc, driver::Backend& backend,
+                     const Params& params, const Settings& s, const map::Map& m,
+                     const calib::Camera& camera, Outputs& outputs) {
+  Timestamps stamps(frames.video(), s.fps);
+  Tally t;
+  cv::Mat grey;
+  std::string name;
+  Progress progress("frames", frames.total());
+  while (frames.Next(&grey, &name)) {
+    if (grey.cols != m.camera.width || grey.rows != m.camera.height)
+      throw std::invalid_argument(name + ": " + std::to_string(grey.cols) + "x" +
+                                  std::to_string(grey.rows) + ", the map's camera is " +
+                                  std::to_string(m.camera.width) + "x" +
+                                  std::to_string(m.camera.height));
+    const Localized l = LocalizeFrame(loc, backend, params, s.flow, t.n, grey);
+    t.ms_total.push_back(l.total);
+    t.valid += l.r.valid;
+    t.global += l.r.mode == map::Mode::kGlobal;
+    t.tracking += l.r.mode == map::Mode::kTracking;
+    t.flowed += l.r.mode == map::Mode::kFlow;
+    const double stamp = stamps.Next(t.n, frames);
+    outputs.WriteTrajectory(t.n, name, l.r, stamp, l.ms_detect, l.total);
+    outputs.WriteOverlay(t.n, grey, camera, l.r);
+    ++t.n;
+    progress.Update(t.n, std::to_string(t.valid) + " valid");
+  }
+  progress.Finish();
+  return t;
+}
+
+}  // namespace
+
+int RunLocalize(const std::vector<std::string>& raw) {
+  const CommandSpec spec = LocalizeSpec();
+  const Args args(spec, raw);
+  if (args.help()) {
+    std::fputs(HelpText(spec).c_str(), stdout);
+    return 0;
+  }
+  const Settings s = ReadSettings(args);
   const Params params = DetectionOptions{}.ReadParams(args);
   const std::unique_ptr<driver::Backend> backend = OpenBackend(args);
   const std::string out = args.String("out", "");
@@ -294,153 +525,18 @@ int RunLocalize(const std::vector<std::string>& raw) {
   if (!differs.empty())
     throw std::invalid_argument(args.String("calib", "") + " does not fit " + map_path + ": " +
                                 differs);
-  map::Localizer loc(m, o);
+  map::Localizer loc(m, s.localize);
   Frames frames(args.positional());
-
-  // The trajectory (with kitti its .frames file) and the overlay are one set
-  // (sw/io/output_file.h): written at temporary names and renamed together at the end, so a
-  // failed run leaves the earlier ones as they were. On SIGINT or SIGTERM the trajectory keeps
-  // its complete rows and the overlay its complete frames.
-  io::OutputSet set;
-  const std::string overlay = args.String("overlay", "");
-  const bool overlay_video = !overlay.empty() && IsVideo(overlay);
-  cv::VideoWriter writer;
-  if (!overlay.empty() && !overlay_video) set.CreateFolder(overlay);
-  map::OverlayObject object = map::DefaultObject(m);
-  if (args.Has("anchor")) {
-    const std::string a = args.String("anchor", "");
-    double x, y, z;
-    char tail;
-    if (std::sscanf(a.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3)
-      throw UsageError("--anchor must be x,y,z in metres, got '" + a + "'");
-    object.anchor = Eigen::Vector3d(x, y, z);
-  }
-  object.size = args.Double("size", object.size);
-  if (!(object.size > 0)) throw UsageError("--size must be > 0 metres");
-
-  io::OutputFile& trajectory = set.Add(out);
-  io::OutputFile* frame_list = nullptr;  // kitti: OUT.frames, the frame of each line of OUT
-  if (format == Format::kCsv)
-    trajectory.Write(
-        "frame,input,valid,mode,keypoints,candidates,matches,inliers,rms_px,tx,ty,tz,qw,qx,"
-        "qy,qz,cx,cy,cz,ms_detect,ms_match,ms_pnp,ms_total,reason\n");
-  else if (format == Format::kTum)
-    trajectory.Write(
-        "# kpaccel localize: camera-to-map poses of the valid frames (TUM RGB-D), timestamp "
-        "tx ty tz qx qy qz qw; seconds, metres, map frame\n");
-  else
-    frame_list = &set.Add(out + ".frames");
-  // TUM timestamps: the video's own while it gives them, else frame index / fps.
-  bool video_time = frames.video();
-  double last_stamp = -1;
-  io::OutputFile* video = nullptr;
-  if (overlay_video) video = &set.Add(overlay, std::filesystem::path(overlay).extension());
-  int n = 0, valid = 0, global = 0, tracking = 0, flowed = 0;
-  std::vector<double> ms_total;
-  cv::Mat grey;
-  std::string name;
-  Progress progress("frames", frames.total());
-  while (frames.Next(&grey, &name)) {
-    if (grey.cols != m.camera.width || grey.rows != m.camera.height)
-      throw std::invalid_argument(name + ": " + std::to_string(grey.cols) + "x" +
-                                  std::to_string(grey.rows) + ", the map's camera is " +
-                                  std::to_string(m.camera.width) + "x" +
-                                  std::to_string(m.camera.height));
-    const auto t0 = Clock::now();
-    map::FrameResult r;
-    double ms_detect = 0;
-    if (n % flow != 0) {
-      r = loc.ProcessFlow(grey);
-    } else {
-      const driver::Detection d = backend->Detect(grey, params);
-      ms_detect = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      r = loc.Process(match::FeaturesFromKeypoints(d.keypoints, d.descriptors),
-                      flow > 1 ? grey : cv::Mat());
-    }
-    const double total = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    ms_total.push_back(total);
-    valid += r.valid;
-    global += r.mode == map::Mode::kGlobal;
-    tracking += r.mode == map::Mode::kTracking;
-    flowed += r.mode == map::Mode::kFlow;
-    double stamp = n / fps;
-    if (video_time) {
-      const double s = frames.msec() / 1000;
-      if (std::isfinite(s) && s >= 0 && s > last_stamp)
-        stamp = s;
-      else
-        video_time = false;
-    }
-    last_stamp = stamp;
-    if (format == Format::kCsv) {
-      const Eigen::Quaterniond q(r.pose.R);
-      const Eigen::Vector3d c = r.pose.Center();
-      char row[512];
-      std::snprintf(row, sizeof row,
-                    "%d,%s,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.8f,%.6f,%.6f,"
-                    "%.6f,%.3f,%.3f,%.3f,%.3f,",
-                    int(r.valid), map::ModeName(r.mode), r.keypoints, r.candidates, r.matches,
-                    r.inliers, r.rms, r.pose.t.x(), r.pose.t.y(), r.pose.t.z(), q.w(), q.x(), q.y(),
-                    q.z(), c.x(), c.y(), c.z(), ms_detect, Stage(r, "match") + Stage(r, "flow"),
-                    Stage(r, "pnp"), total);
-      trajectory.Write(std::to_string(n) + ',' + Quote(name) + ',' + row + Quote(r.reason) + '\n');
-      trajectory.KeepOnSignal();
-    } else if (format == Format::kTum) {
-      if (r.valid) trajectory.Write(TumLine(stamp, r.pose));
-      trajectory.KeepOnSignal();
-    } else {
-      if (r.valid) {
-        trajectory.Write(KittiLine(r.pose));
-        frame_list->Write(std::to_string(n) + '\n');
-      }
-      const HoldSignals hold;
-      trajectory.KeepOnSignal();
-      frame_list->KeepOnSignal();
-    }
-    if (!overlay.empty()) {
-      char text[160];
-      std::snprintf(text, sizeof text, "frame %d %s %s %d inliers", n, map::ModeName(r.mode),
-                    r.valid ? "valid" : "INVALID", r.inliers);
-      const cv::Mat img = map::DrawOverlay(grey, camera, r.pose, r.valid, object, text);
-      if (overlay_video) {
-        if (!writer.isOpened()) {
-          writer.open(video->temporary(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
-                      img.size());
-          if (!writer.isOpened())
-            throw std::runtime_error(overlay + ": cannot write (OpenCV cannot open a video)");
-        }
-        writer.write(img);
-      } else {
-        char file[32];
-        std::snprintf(file, sizeof file, "frame_%06d.png", n);
-        const std::string path = (std::filesystem::path(overlay) / file).string();
-        io::OutputFile& png = set.Add(path);
-        png.Write(depth::EncodePng(path, img));
-        png.Close();
-        png.KeepOnSignal();
-      }
-    }
-    ++n;
-    progress.Update(n, std::to_string(valid) + " valid");
-  }
-  progress.Finish();
-  if (n == 0) throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
-  if (video) {
-    // cv::VideoWriter writes the file itself: it is checked by reading it back.
-    writer.release();
-    cv::VideoCapture check(video->temporary());
-    if (!check.isOpened() || int(check.get(cv::CAP_PROP_FRAME_COUNT)) != n)
-      throw std::runtime_error(overlay + ": cannot write (the video does not read back with " +
-                               std::to_string(n) + " frames)");
-  }
-  set.Commit();
+  Outputs outputs(args, out, s.format, m);
+  const Tally t = LocalizeFrames(frames, loc, *backend, params, s, m, camera, outputs);
+  if (t.n == 0) throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
+  outputs.Commit(t.n);
   std::printf(
       "%d frames, %d valid (%.1f%%): %d global, %d tracking, %d flow; map %d points; median "
       "%.1f ms a frame (backend %s)\nwrote %s\n",
-      n, valid, 100.0 * valid / n, global, tracking, flowed, m.size(), Median(ms_total),
-      backend->Name().c_str(), out.c_str());
-  if (frame_list) std::printf("wrote %s\n", frame_list->path().c_str());
-  if (!overlay.empty()) std::printf("wrote the overlay to %s\n", overlay.c_str());
+      t.n, t.valid, 100.0 * t.valid / t.n, t.global, t.tracking, t.flowed, m.size(),
+      Median(t.ms_total), backend->Name().c_str(), out.c_str());
+  outputs.PrintWritten();
   return 0;
 }
 

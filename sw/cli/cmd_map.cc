@@ -233,16 +233,8 @@ int RunMap(const std::vector<std::string>& args) {
       "  export  the map's points (and cameras) as a PLY point cloud for viewers\n\n"
       "`kpaccel map build --help`, `kpaccel map filter --help`, `kpaccel map export --help`\n"
       "tell more.\n";
-  if (args.empty()) throw UsageError("needs a subcommand: build, filter or export");
-  if (args[0] == "--help" || args[0] == "-h") {
-    std::fputs(usage.c_str(), stdout);
-    return 0;
-  }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "build") return MapBuild(rest);
-  if (args[0] == "filter") return MapFilter(rest);
-  if (args[0] == "export") return MapExport(rest);
-  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: build, filter, export");
+  return RunSubcommand(args, usage,
+                       {{"build", MapBuild}, {"filter", MapFilter}, {"export", MapExport}});
 }
 
 }  // namespace kpa::cli

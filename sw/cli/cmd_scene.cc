@@ -132,14 +132,7 @@ int RunScene(const std::vector<std::string>& args) {
       "subcommands:\n"
       "  render  the synthetic sequence as frames, a camera file and its exact trajectory\n\n"
       "`kpaccel scene render --help` tells more.\n";
-  if (args.empty()) throw UsageError("needs a subcommand: render");
-  if (args[0] == "--help" || args[0] == "-h") {
-    std::fputs(usage.c_str(), stdout);
-    return 0;
-  }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "render") return SceneRender(rest);
-  throw UsageError("unknown subcommand '" + args[0] + "'; subcommands: render");
+  return RunSubcommand(args, usage, {{"render", SceneRender}});
 }
 
 }  // namespace kpa::cli

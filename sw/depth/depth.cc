@@ -155,6 +155,343 @@ PlaneTest TestPlane(const std::vector<Eigen::Vector2d>& x1, const std::vector<Ei
   return pt;
 }
 
+// One run of EstimateDepth: its inputs, the result so far and what each stage hands on to the
+// next. A stage that returns bool returns false when it has ended the run with a failing
+// status (Fail); the result is then res as it stands.
+struct Estimation {
+  Estimation(const cv::Mat& img1, const cv::Mat& img2, const match::Features& f1,
+             const match::Features& f2, const calib::Camera& camera, const Options& options)
+      : img1(img1), img2(img2), f1(f1), f2(f2), camera(camera), options(options) {
+    res.method = options.method;
+    res.triangulation = options.triangulation;
+    res.counts.keypoints1 = int(f1.points.size());
+    res.counts.keypoints2 = int(f2.points.size());
+  }
+
+  // Ends the run with status s and message msg, without points; returns false.
+  bool Fail(Status s, const std::string& msg) {
+    res.status = s;
+    res.message = msg;
+    res.points.clear();
+    res.counts.points = 0;
+    return false;
+  }
+
+  // Adds the milliseconds since the previous lap as stage `name` of res.ms.
+  void Lap(const char* name) {
+    const Clock::time_point now = Clock::now();
+    res.ms.emplace_back(name, Ms(last, now));
+    last = now;
+  }
+
+  // Checks the frames, the calibration and the baseline; sets baseline and K. False on failure.
+  bool CheckInputs() {
+    if (img1.empty() || img2.empty() || img1.type() != CV_8UC1 || img2.type() != CV_8UC1)
+      return Fail(Status::kBadInput, "frames must be non-empty 8-bit grey images");
+    if (img1.size() != img2.size())
+      return Fail(Status::kSizeMismatch,
+                  "frames differ in size: " + std::to_string(img1.cols) + "x" +
+                      std::to_string(img1.rows) + " and " + std::to_string(img2.cols) + "x" +
+                      std::to_string(img2.rows) + "; both must come from one camera");
+    const std::string cerr = camera.Check();
+    if (!cerr.empty()) return Fail(Status::kBadCalibration, "calibration: " + cerr);
+    if (camera.width != img1.cols || camera.height != img1.rows)
+      return Fail(Status::kBadCalibration,
+                  "calibration is for " + std::to_string(camera.width) + "x" +
+                      std::to_string(camera.height) + " images, the frames are " +
+                      std::to_string(img1.cols) + "x" + std::to_string(img1.rows));
+    baseline = options.baseline;
+    if (options.method == Method::kKnownPose &&
+        (baseline == 0 || !(options.known_pose.t.norm() > 0)))
+      baseline = options.known_pose.t.norm();  // a known pose without translation has no scale
+    if (!(baseline > 0))
+      return Fail(Status::kZeroBaseline,
+                  options.method == Method::kKnownPose
+                      ? "the known pose has no translation: no metric depth; give --baseline"
+                      : "baseline is 0 m: no metric depth; give --baseline METERS (> 0), the "
+                        "distance the camera moved between the frames");
+    K = ToEigen(camera.K);
+    return true;
+  }
+
+  // Matches the descriptors into matches (stage "match"). False when too few.
+  bool MatchFeatures() {
+    last = Clock::now();
+    matches =
+        match::MatchDescriptors(f1.descriptors, f2.descriptors, options.match, &res.match_report);
+    Lap("match");
+    res.counts.matches = int(matches.size());
+    if (res.counts.matches < options.min_matches)
+      return Fail(Status::kTooFewMatches,
+                  std::to_string(res.counts.matches) + " matches, at least " +
+                      std::to_string(options.min_matches) +
+                      " are needed: frames too different or too little texture");
+    return true;
+  }
+
+  // Refines the matches to sub-pixel in the measured, distorted images: the pairs kept in q1,
+  // q2 and their match indices in mi (stage "subpixel"). False when too few are kept.
+  bool RefineSubpixel() {
+    std::vector<cv::Point2f> p1(matches.size()), p2(matches.size());
+    for (size_t i = 0; i < matches.size(); ++i) {
+      p1[i] = f1.points[matches[i].query];
+      p2[i] = f2.points[matches[i].train];
+    }
+    std::vector<bool> keep;
+    match::RefineMatches(img1, img2, p1, &p2, &keep, options.subpixel, &res.subpixel_report);
+    for (size_t i = 0; i < matches.size(); ++i)
+      if (keep[i]) {
+        q1.push_back(p1[i]);
+        q2.push_back(p2[i]);
+        mi.push_back(int(i));
+      }
+    Lap("subpixel");
+    res.counts.refined = int(q1.size());
+    if (res.counts.refined < options.min_matches)
+      return Fail(Status::kTooFewMatches,
+                  std::to_string(res.counts.refined) + " matches survived sub-pixel refinement, " +
+                      "at least " + std::to_string(options.min_matches) + " are needed");
+    return true;
+  }
+
+  // Undistorts the pairs to ideal pixels of K in x1, x2 (n of them) and sets the median
+  // disparity (stage "undistort"). False when the frames show no motion.
+  bool Undistort() {
+    const std::vector<cv::Point2d> u1 = calib::UndistortPoints(q1, camera);
+    const std::vector<cv::Point2d> u2 = calib::UndistortPoints(q2, camera);
+    n = int(u1.size());
+    x1.resize(n);
+    x2.resize(n);
+    std::vector<double> disp(n);
+    for (int i = 0; i < n; ++i) {
+      x1[i] = {u1[i].x, u1[i].y};
+      x2[i] = {u2[i].x, u2[i].y};
+      disp[i] = (x2[i] - x1[i]).norm();
+    }
+    res.median_disparity = Percentile(disp, 0.5);
+    Lap("undistort");
+    if (res.median_disparity < options.min_motion)
+      return Fail(Status::kNoParallax, "the frames show no motion (median match displacement " +
+                                           Fmt(res.median_disparity) +
+                                           " px): the camera did not move between them");
+    return true;
+  }
+
+  // The epipolar model (of the known pose, or by RANSAC) and its inliers in model, inl and
+  // inliers. False when too few pairs agree with it.
+  bool RelativePose() {
+    const geometry::RansacOptions& ro = options.ransac;
+    geometry::RansacReport rr;
+    if (options.method == Method::kKnownPose) {
+      geometry::Pose kp = options.known_pose;
+      kp.t.normalize();
+      model.E = geometry::EssentialFromPose(kp);
+      model.F = geometry::FundamentalFromEssential(model.E, K);
+      inl.assign(n, false);
+      for (int i = 0; i < n; ++i)
+        inl[i] = std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])) < ro.threshold;
+    } else if (options.method == Method::kEssential) {
+      geometry::EssentialEstimator est(x1, x2, K);
+      geometry::Ransac(est, ro, &model, &inl, &rr);
+    } else {
+      geometry::FundamentalEstimator est(x1, x2, K);
+      geometry::Ransac(est, ro, &model, &inl, &rr);
+    }
+    inliers = int(std::count(inl.begin(), inl.end(), true));
+    if (inliers < options.min_matches)
+      return Fail(Status::kTooFewMatches, std::to_string(inliers) + " of " + std::to_string(n) +
+                                              " matches agree with one relative pose, at least " +
+                                              std::to_string(options.min_matches) + " are needed");
+    return true;
+  }
+
+  // Pure rotation: a rotation alone explains the inliers as well as the epipolar model does
+  // (90th percentile of the rotation-only transfer error within max(bound, 3x that of the
+  // epipolar model's Sampson distance)). Not tested for a known pose. False when it does.
+  bool RejectPureRotation() {
+    if (options.method == Method::kKnownPose) return true;
+    std::vector<Eigen::Vector3d> b1, b2;
+    std::vector<double> se;
+    const Eigen::Matrix3d Ki = K.inverse();
+    for (int i = 0; i < n; ++i)
+      if (inl[i]) {
+        b1.push_back((Ki * x1[i].homogeneous()).normalized());
+        b2.push_back((Ki * x2[i].homogeneous()).normalized());
+        se.push_back(std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])));
+      }
+    const Eigen::Matrix3d Rr = FitRotation(b1, b2);
+    const Eigen::Matrix3d H = K * Rr * Ki;
+    std::vector<double> re;
+    for (int i = 0; i < n; ++i)
+      if (inl[i]) re.push_back(((H * x1[i].homogeneous()).hnormalized() - x2[i]).norm());
+    const double p90r = Percentile(re, 0.9), p90e = Percentile(se, 0.9);
+    if (!(p90r < std::max(options.pure_rotation, 3 * p90e))) return true;
+    res.rotation_deg = geometry::RotationAngleDeg(Rr);
+    if (res.rotation_deg < 0.05)
+      return Fail(Status::kNoParallax, "the frames show no parallax (a rotation of " +
+                                           Fmt(res.rotation_deg) + " deg explains them to " +
+                                           Fmt(p90r) + " px): the camera did not move");
+    return Fail(Status::kPureRotation,
+                "the camera only rotated (" + Fmt(res.rotation_deg, 2) +
+                    " deg; a rotation explains the matches to " + Fmt(p90r) +
+                    " px): depth needs the camera to translate between the frames");
+  }
+
+  // Planar degeneracy (TestPlane). Not tested for a known pose. False when degenerate.
+  bool RejectPlane() {
+    if (options.method == Method::kKnownPose) return true;
+    const PlaneTest pt = TestPlane(x1, x2, inl, model.F, K, options.ransac, options.planar_margin);
+    if (!pt.degenerate) return true;
+    return Fail(Status::kPlanarDegenerate,
+                "one homography explains " + std::to_string(pt.on_plane) + " of the " +
+                    std::to_string(inliers) + " inliers to " + Fmt(pt.threshold) +
+                    " px, and its two relative poses explain the " + std::to_string(pt.off_plane) +
+                    " points off its plane alike (" + std::to_string(pt.only[0]) + " and " +
+                    std::to_string(pt.only[1]) +
+                    " that one explains and the other does not; a difference of " +
+                    Fmt(pt.needed, 1) + " decides): the scene is (near-)planar, " +
+                    (options.method == Method::kFundamental
+                         ? std::string("the 8-point fundamental matrix is not determined")
+                         : std::string("two relative poses explain it equally")) +
+                    "; give the relative pose (--pose) or frames with depth variation");
+  }
+
+  // The pose with a unit translation in pose: the known one, or the decomposition of E in
+  // front of both cameras (cheirality), refined when options.refine_pose; sets pose_inliers.
+  void ChoosePose() {
+    if (options.method == Method::kKnownPose) {
+      pose = options.known_pose;
+      pose.t.normalize();
+    } else {
+      pose = geometry::ChoosePose(model.E, x1, x2, inl, K, &res.counts.in_front);
+      if (options.refine_pose) RefinePose();
+    }
+    res.counts.pose_inliers = inliers;
+  }
+
+  // Rounds of refinement, each followed by a new inlier set at 3 robust standard deviations of
+  // the current residuals (1.4826 MAD, never above the RANSAC threshold): pairs that straddle a
+  // depth edge or repeat texture are off by a few tenths of a pixel, which is inside the RANSAC
+  // threshold but would tilt the rotation. Updates pose, inl and inliers.
+  void RefinePose() {
+    for (int round = 0; round < 3; ++round) {
+      pose = geometry::RefinePose(pose, x1, x2, inl, K);
+      const Eigen::Matrix3d F =
+          geometry::FundamentalFromEssential(geometry::EssentialFromPose(pose), K);
+      std::vector<double> r(n), ri;
+      for (int i = 0; i < n; ++i) {
+        r[i] = std::abs(geometry::SampsonDistance(F, x1[i], x2[i]));
+        if (inl[i]) ri.push_back(r[i]);
+      }
+      const double sigma = 1.4826 * Percentile(ri, 0.5);
+      const double bound = std::min(options.ransac.threshold, std::max(3 * sigma, 1e-3));
+      for (int i = 0; i < n; ++i) inl[i] = r[i] < bound;
+    }
+    pose = geometry::RefinePose(pose, x1, x2, inl, K);
+    inliers = int(std::count(inl.begin(), inl.end(), true));
+  }
+
+  // Scales the pose to the baseline, triangulates the inliers and keeps in res.points those
+  // that pass the filters (stage "triangulate"). False when too few are kept.
+  bool Triangulate() {
+    res.scale = baseline;
+    pose.t *= baseline;
+    res.pose = pose;
+    res.rotation_deg = geometry::RotationAngleDeg(pose.R);
+    const geometry::Projection P = geometry::MakeProjections(K, pose);
+    const Eigen::Matrix3d F =
+        geometry::FundamentalFromEssential(geometry::EssentialFromPose(pose), K);
+    const Eigen::Vector3d c2 = -pose.R.transpose() * pose.t;  // camera-2 centre in frame 1
+    int front = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!inl[i]) continue;
+      const Eigen::Vector3d X = options.triangulation == geometry::Triangulation::kOptimal
+                                    ? geometry::TriangulateOptimal(P, F, x1[i], x2[i])
+                                    : geometry::TriangulateLinear(P, x1[i], x2[i]);
+      const double z2 = (pose.R * X + pose.t).z();
+      if (!X.allFinite() || !(X.z() > 0) || !(z2 > 0)) {
+        ++res.counts.dropped_behind;
+        continue;
+      }
+      ++front;
+      double e1, e2;
+      geometry::ReprojectionErrors(P, X, x1[i], x2[i], &e1, &e2);
+      const double e = std::max(e1, e2);
+      if (!(e <= options.max_reprojection)) {
+        ++res.counts.dropped_reprojection;
+        continue;
+      }
+      const Eigen::Vector3d r1 = X.normalized(), r2 = (X - c2).normalized();
+      const double par = std::acos(std::min(1.0, std::max(-1.0, r1.dot(r2)))) * 180.0 / M_PI;
+      if (par < options.min_parallax_deg) {
+        ++res.counts.dropped_parallax;
+        continue;
+      }
+      Point p;
+      p.query = matches[mi[i]].query;
+      p.train = matches[mi[i]].train;
+      p.x1 = cv::Point2d(q1[i].x, q1[i].y);
+      p.x2 = cv::Point2d(q2[i].x, q2[i].y);
+      p.X = X;
+      p.reprojection = e;
+      p.parallax_deg = par;
+      res.points.push_back(p);
+    }
+    if (options.method == Method::kKnownPose) res.counts.in_front = front;
+    res.counts.points = int(res.points.size());
+    Lap("triangulate");
+    if (res.counts.points < options.min_matches)
+      return Fail(Status::kTooFewMatches,
+                  std::to_string(res.counts.points) + " points survived triangulation (" +
+                      std::to_string(res.counts.dropped_behind) + " behind a camera, " +
+                      std::to_string(res.counts.dropped_reprojection) + " reprojection, " +
+                      std::to_string(res.counts.dropped_parallax) + " parallax), at least " +
+                      std::to_string(options.min_matches) + " are needed");
+    return true;
+  }
+
+  // The medians of the points' depth and parallax, and the final status: ok, or low parallax.
+  void Summarize() {
+    std::vector<double> z, par;
+    for (const Point& p : res.points) {
+      z.push_back(p.X.z());
+      par.push_back(p.parallax_deg);
+    }
+    res.median_depth = Percentile(z, 0.5);
+    res.median_parallax_deg = Percentile(par, 0.5);
+    if (res.median_parallax_deg < options.min_median_parallax_deg) {
+      res.status = Status::kLowParallax;
+      res.message = "median parallax " + Fmt(res.median_parallax_deg) + " deg is below " +
+                    Fmt(options.min_median_parallax_deg) +
+                    " deg: depths are uncertain; use frames further apart";
+    } else {
+      res.status = Status::kOk;
+      res.message = std::to_string(res.counts.points) + " points, median depth " +
+                    Fmt(res.median_depth) + " m";
+    }
+  }
+
+  const cv::Mat& img1;
+  const cv::Mat& img2;
+  const match::Features& f1;
+  const match::Features& f2;
+  const calib::Camera& camera;
+  const Options& options;
+  Result res;
+  Clock::time_point last;  // the end of the previous lap
+  double baseline = 0;     // metres (CheckInputs)
+  Eigen::Matrix3d K;
+  std::vector<match::Match> matches;
+  std::vector<cv::Point2f> q1, q2;      // the refined pairs, measured (distorted) pixels
+  std::vector<int> mi;                  // the match of each refined pair
+  int n = 0;                            // refined pairs
+  std::vector<Eigen::Vector2d> x1, x2;  // the refined pairs, ideal pixels of K
+  geometry::EpipolarModel model;
+  std::vector<bool> inl;  // the pairs that agree with the pose
+  int inliers = 0;
+  geometry::Pose pose;
+};
+
 }  // namespace
 
 const char* StatusName(Status s) {
@@ -235,283 +572,15 @@ Result EstimateDepth(const cv::Mat& img1, const cv::Mat& img2, const match::Feat
                      const Options& options) {
   const std::string err = options.Check();
   if (!err.empty()) throw std::invalid_argument(err);
-  Result res;
-  res.method = options.method;
-  res.triangulation = options.triangulation;
-  res.counts.keypoints1 = int(f1.points.size());
-  res.counts.keypoints2 = int(f2.points.size());
-  auto fail = [&](Status s, const std::string& msg) {
-    res.status = s;
-    res.message = msg;
-    res.points.clear();
-    res.counts.points = 0;
-    return res;
-  };
-
-  // Input checks.
-  if (img1.empty() || img2.empty() || img1.type() != CV_8UC1 || img2.type() != CV_8UC1)
-    return fail(Status::kBadInput, "frames must be non-empty 8-bit grey images");
-  if (img1.size() != img2.size())
-    return fail(Status::kSizeMismatch,
-                "frames differ in size: " + std::to_string(img1.cols) + "x" +
-                    std::to_string(img1.rows) + " and " + std::to_string(img2.cols) + "x" +
-                    std::to_string(img2.rows) + "; both must come from one camera");
-  const std::string cerr = camera.Check();
-  if (!cerr.empty()) return fail(Status::kBadCalibration, "calibration: " + cerr);
-  if (camera.width != img1.cols || camera.height != img1.rows)
-    return fail(Status::kBadCalibration,
-                "calibration is for " + std::to_string(camera.width) + "x" +
-                    std::to_string(camera.height) + " images, the frames are " +
-                    std::to_string(img1.cols) + "x" + std::to_string(img1.rows));
-  double baseline = options.baseline;
-  if (options.method == Method::kKnownPose && (baseline == 0 || !(options.known_pose.t.norm() > 0)))
-    baseline = options.known_pose.t.norm();  // a known pose without translation has no scale
-  if (!(baseline > 0))
-    return fail(Status::kZeroBaseline,
-                options.method == Method::kKnownPose
-                    ? "the known pose has no translation: no metric depth; give --baseline"
-                    : "baseline is 0 m: no metric depth; give --baseline METERS (> 0), the "
-                      "distance the camera moved between the frames");
-  const Eigen::Matrix3d K = ToEigen(camera.K);
-
-  // Matching.
-  auto t0 = Clock::now();
-  const std::vector<match::Match> matches =
-      match::MatchDescriptors(f1.descriptors, f2.descriptors, options.match, &res.match_report);
-  auto t1 = Clock::now();
-  res.ms.emplace_back("match", Ms(t0, t1));
-  res.counts.matches = int(matches.size());
-  if (res.counts.matches < options.min_matches)
-    return fail(Status::kTooFewMatches, std::to_string(res.counts.matches) + " matches, at least " +
-                                            std::to_string(options.min_matches) +
-                                            " are needed: frames too different or too little "
-                                            "texture");
-
-  // Sub-pixel refinement (in the measured, distorted images).
-  std::vector<cv::Point2f> p1(matches.size()), p2(matches.size());
-  for (size_t i = 0; i < matches.size(); ++i) {
-    p1[i] = f1.points[matches[i].query];
-    p2[i] = f2.points[matches[i].train];
-  }
-  std::vector<bool> keep;
-  match::RefineMatches(img1, img2, p1, &p2, &keep, options.subpixel, &res.subpixel_report);
-  std::vector<cv::Point2f> q1, q2;
-  std::vector<int> mi;
-  for (size_t i = 0; i < matches.size(); ++i)
-    if (keep[i]) {
-      q1.push_back(p1[i]);
-      q2.push_back(p2[i]);
-      mi.push_back(int(i));
-    }
-  auto t2 = Clock::now();
-  res.ms.emplace_back("subpixel", Ms(t1, t2));
-  res.counts.refined = int(q1.size());
-  if (res.counts.refined < options.min_matches)
-    return fail(Status::kTooFewMatches,
-                std::to_string(res.counts.refined) + " matches survived sub-pixel refinement, " +
-                    "at least " + std::to_string(options.min_matches) + " are needed");
-
-  // Undistortion to ideal pixels of K.
-  const std::vector<cv::Point2d> u1 = calib::UndistortPoints(q1, camera);
-  const std::vector<cv::Point2d> u2 = calib::UndistortPoints(q2, camera);
-  const int n = int(u1.size());
-  std::vector<Eigen::Vector2d> x1(n), x2(n);
-  std::vector<double> disp(n);
-  for (int i = 0; i < n; ++i) {
-    x1[i] = {u1[i].x, u1[i].y};
-    x2[i] = {u2[i].x, u2[i].y};
-    disp[i] = (x2[i] - x1[i]).norm();
-  }
-  res.median_disparity = Percentile(disp, 0.5);
-  auto t3 = Clock::now();
-  res.ms.emplace_back("undistort", Ms(t2, t3));
-  if (res.median_disparity < options.min_motion)
-    return fail(Status::kNoParallax, "the frames show no motion (median match displacement " +
-                                         Fmt(res.median_disparity) +
-                                         " px): the camera did not move between them");
-
-  // Relative pose.
-  const geometry::RansacOptions& ro = options.ransac;
-  geometry::EpipolarModel model;
-  std::vector<bool> inl;
-  geometry::RansacReport rr;
-  if (options.method == Method::kKnownPose) {
-    geometry::Pose kp = options.known_pose;
-    kp.t.normalize();
-    model.E = geometry::EssentialFromPose(kp);
-    model.F = geometry::FundamentalFromEssential(model.E, K);
-    inl.assign(n, false);
-    for (int i = 0; i < n; ++i)
-      inl[i] = std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])) < ro.threshold;
-  } else if (options.method == Method::kEssential) {
-    geometry::EssentialEstimator est(x1, x2, K);
-    geometry::Ransac(est, ro, &model, &inl, &rr);
-  } else {
-    geometry::FundamentalEstimator est(x1, x2, K);
-    geometry::Ransac(est, ro, &model, &inl, &rr);
-  }
-  int inliers = int(std::count(inl.begin(), inl.end(), true));
-  if (inliers < options.min_matches)
-    return fail(Status::kTooFewMatches, std::to_string(inliers) + " of " + std::to_string(n) +
-                                            " matches agree with one relative pose, at least " +
-                                            std::to_string(options.min_matches) + " are needed");
-
-  // Pure rotation: a rotation alone explains the inliers as well as the epipolar model does
-  // (90th percentile of the rotation-only transfer error within max(bound, 3x that of the
-  // epipolar model's Sampson distance)).
-  if (options.method != Method::kKnownPose) {
-    std::vector<Eigen::Vector3d> b1, b2;
-    std::vector<double> se;
-    const Eigen::Matrix3d Ki = K.inverse();
-    for (int i = 0; i < n; ++i)
-      if (inl[i]) {
-        b1.push_back((Ki * x1[i].homogeneous()).normalized());
-        b2.push_back((Ki * x2[i].homogeneous()).normalized());
-        se.push_back(std::abs(geometry::SampsonDistance(model.F, x1[i], x2[i])));
-      }
-    const Eigen::Matrix3d Rr = FitRotation(b1, b2);
-    const Eigen::Matrix3d H = K * Rr * Ki;
-    std::vector<double> re;
-    for (int i = 0; i < n; ++i)
-      if (inl[i]) re.push_back(((H * x1[i].homogeneous()).hnormalized() - x2[i]).norm());
-    const double p90r = Percentile(re, 0.9), p90e = Percentile(se, 0.9);
-    if (p90r < std::max(options.pure_rotation, 3 * p90e)) {
-      res.rotation_deg = geometry::RotationAngleDeg(Rr);
-      if (res.rotation_deg < 0.05)
-        return fail(Status::kNoParallax, "the frames show no parallax (a rotation of " +
-                                             Fmt(res.rotation_deg) + " deg explains them to " +
-                                             Fmt(p90r) + " px): the camera did not move");
-      return fail(Status::kPureRotation,
-                  "the camera only rotated (" + Fmt(res.rotation_deg, 2) +
-                      " deg; a rotation explains the matches to " + Fmt(p90r) +
-                      " px): depth needs the camera to translate between the frames");
-    }
-  }
-  if (options.method != Method::kKnownPose) {
-    const PlaneTest pt = TestPlane(x1, x2, inl, model.F, K, ro, options.planar_margin);
-    if (pt.degenerate)
-      return fail(Status::kPlanarDegenerate,
-                  "one homography explains " + std::to_string(pt.on_plane) + " of the " +
-                      std::to_string(inliers) + " inliers to " + Fmt(pt.threshold) +
-                      " px, and its two relative poses explain the " +
-                      std::to_string(pt.off_plane) + " points off its plane alike (" +
-                      std::to_string(pt.only[0]) + " and " + std::to_string(pt.only[1]) +
-                      " that one explains and the other does not; a difference of " +
-                      Fmt(pt.needed, 1) + " decides): the scene is (near-)planar, " +
-                      (options.method == Method::kFundamental
-                           ? std::string("the 8-point fundamental matrix is not determined")
-                           : std::string("two relative poses explain it equally")) +
-                      "; give the relative pose (--pose) or frames with depth variation");
-  }
-  auto t4 = Clock::now();
-  res.ms.emplace_back("pose", Ms(t3, t4));
-
-  // Cheirality, refinement.
-  geometry::Pose pose;
-  if (options.method == Method::kKnownPose) {
-    pose = options.known_pose;
-    pose.t.normalize();
-  } else {
-    pose = geometry::ChoosePose(model.E, x1, x2, inl, K, &res.counts.in_front);
-    if (options.refine_pose) {
-      // Rounds of refinement, each followed by a new inlier set at 3 robust standard
-      // deviations of the current residuals (1.4826 MAD, never above the RANSAC threshold):
-      // pairs that straddle a depth edge or repeat texture are off by a few tenths of a pixel,
-      // which is inside the RANSAC threshold but would tilt the rotation.
-      for (int round = 0; round < 3; ++round) {
-        pose = geometry::RefinePose(pose, x1, x2, inl, K);
-        const Eigen::Matrix3d F =
-            geometry::FundamentalFromEssential(geometry::EssentialFromPose(pose), K);
-        std::vector<double> r(n), ri;
-        for (int i = 0; i < n; ++i) {
-          r[i] = std::abs(geometry::SampsonDistance(F, x1[i], x2[i]));
-          if (inl[i]) ri.push_back(r[i]);
-        }
-        const double sigma = 1.4826 * Percentile(ri, 0.5);
-        const double bound = std::min(ro.threshold, std::max(3 * sigma, 1e-3));
-        for (int i = 0; i < n; ++i) inl[i] = r[i] < bound;
-      }
-      pose = geometry::RefinePose(pose, x1, x2, inl, K);
-      inliers = int(std::count(inl.begin(), inl.end(), true));
-    }
-  }
-  res.counts.pose_inliers = inliers;
-  auto t5 = Clock::now();
-  res.ms.emplace_back("refine", Ms(t4, t5));
-
-  // Metric scale, triangulation, filters.
-  res.scale = baseline;
-  pose.t *= baseline;
-  res.pose = pose;
-  res.rotation_deg = geometry::RotationAngleDeg(pose.R);
-  const geometry::Projection P = geometry::MakeProjections(K, pose);
-  const Eigen::Matrix3d F =
-      geometry::FundamentalFromEssential(geometry::EssentialFromPose(pose), K);
-  const Eigen::Vector3d c2 = -pose.R.transpose() * pose.t;  // camera-2 centre in frame 1
-  int front = 0;
-  for (int i = 0; i < n; ++i) {
-    if (!inl[i]) continue;
-    const Eigen::Vector3d X = options.triangulation == geometry::Triangulation::kOptimal
-                                  ? geometry::TriangulateOptimal(P, F, x1[i], x2[i])
-                                  : geometry::TriangulateLinear(P, x1[i], x2[i]);
-    const double z2 = (pose.R * X + pose.t).z();
-    if (!X.allFinite() || !(X.z() > 0) || !(z2 > 0)) {
-      ++res.counts.dropped_behind;
-      continue;
-    }
-    ++front;
-    double e1, e2;
-    geometry::ReprojectionErrors(P, X, x1[i], x2[i], &e1, &e2);
-    const double e = std::max(e1, e2);
-    if (!(e <= options.max_reprojection)) {
-      ++res.counts.dropped_reprojection;
-      continue;
-    }
-    const Eigen::Vector3d r1 = X.normalized(), r2 = (X - c2).normalized();
-    const double par = std::acos(std::min(1.0, std::max(-1.0, r1.dot(r2)))) * 180.0 / M_PI;
-    if (par < options.min_parallax_deg) {
-      ++res.counts.dropped_parallax;
-      continue;
-    }
-    Point p;
-    p.query = matches[mi[i]].query;
-    p.train = matches[mi[i]].train;
-    p.x1 = cv::Point2d(q1[i].x, q1[i].y);
-    p.x2 = cv::Point2d(q2[i].x, q2[i].y);
-    p.X = X;
-    p.reprojection = e;
-    p.parallax_deg = par;
-    res.points.push_back(p);
-  }
-  if (options.method == Method::kKnownPose) res.counts.in_front = front;
-  res.counts.points = int(res.points.size());
-  auto t6 = Clock::now();
-  res.ms.emplace_back("triangulate", Ms(t5, t6));
-  if (res.counts.points < options.min_matches)
-    return fail(Status::kTooFewMatches,
-                std::to_string(res.counts.points) + " points survived triangulation (" +
-                    std::to_string(res.counts.dropped_behind) + " behind a camera, " +
-                    std::to_string(res.counts.dropped_reprojection) + " reprojection, " +
-                    std::to_string(res.counts.dropped_parallax) + " parallax), at least " +
-                    std::to_string(options.min_matches) + " are needed");
-  std::vector<double> z, par;
-  for (const Point& p : res.points) {
-    z.push_back(p.X.z());
-    par.push_back(p.parallax_deg);
-  }
-  res.median_depth = Percentile(z, 0.5);
-  res.median_parallax_deg = Percentile(par, 0.5);
-  if (res.median_parallax_deg < options.min_median_parallax_deg) {
-    res.status = Status::kLowParallax;
-    res.message = "median parallax " + Fmt(res.median_parallax_deg) + " deg is below " +
-                  Fmt(options.min_median_parallax_deg) +
-                  " deg: depths are uncertain; use frames further apart";
-  } else {
-    res.status = Status::kOk;
-    res.message =
-        std::to_string(res.counts.points) + " points, median depth " + Fmt(res.median_depth) + " m";
-  }
-  return res;
+  Estimation e(img1, img2, f1, f2, camera, options);
+  if (!e.CheckInputs() || !e.MatchFeatures() || !e.RefineSubpixel() || !e.Undistort()) return e.res;
+  if (!e.RelativePose() || !e.RejectPureRotation() || !e.RejectPlane()) return e.res;
+  e.Lap("pose");
+  e.ChoosePose();
+  e.Lap("refine");
+  if (!e.Triangulate()) return e.res;
+  e.Summarize();
+  return e.res;
 }
 
 }  // namespace kpa::depth

@@ -22,6 +22,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "sw/driver/backend.h"
+#include "testbench/cli/flag_help.h"
 #include "testbench/depth/thesis_scene.h"
 
 namespace kpa::testbench {
@@ -45,27 +46,6 @@ std::map<std::string, std::string> Snapshot(const fs::path& dir) {
 
 int Lines(const std::string& s) {
   return int(std::count(s.begin(), s.end(), '\n'));
-}
-
-// The help text of `flag` ("--levels") in a --help output: its line after the flag and its
-// value, and the lines continuing it, without their indentation; empty when it is not listed.
-std::string FlagHelp(const std::string& help, const std::string& flag) {
-  std::istringstream in(help);
-  std::string line, text;
-  bool found = false;
-  while (std::getline(in, line)) {
-    const size_t start = line.find_first_not_of(' ');
-    const bool flag_line = start == 2 && line[2] == '-';
-    if (found) {
-      if (start == std::string::npos || flag_line) break;
-      text += "\n" + line.substr(start);
-    } else if (flag_line && line.compare(2, flag.size() + 1, flag + " ") == 0) {
-      const size_t value_end = line.find(' ', 2 + flag.size() + 1);
-      text = line.substr(line.find_first_not_of(' ', value_end));
-      found = true;
-    }
-  }
-  return text;
 }
 
 // `text` without its lines that contain one of `drop`.
@@ -114,31 +94,54 @@ class DepthCli : public testing::Test {
     const CellFrames f = RenderCell(d, b);
     cv::imwrite((dir_ / "a.png").string(), f.image1);
     cv::imwrite((dir_ / "b.png").string(), f.image2);
-    cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
-    fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(f.camera.K)
+    WriteCamera(f.camera.K);
+  }
+
+  // The camera file `name` of a camera of matrix K for width x height frames, no distortion.
+  void WriteCamera(const cv::Matx33d& K, const std::string& name = "camera.yml", int width = 640,
+                   int height = 480) {
+    cv::FileStorage fs((dir_ / name).string(), cv::FileStorage::WRITE);
+    fs << "image_width" << width << "image_height" << height << "camera_matrix" << cv::Mat(K)
        << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
   }
 
   // A video of `frames` frames of the box before the wall, the camera 0.05 m further right
   // every other frame (positions 0, 0.05, 0, 0.05, ...), or never with `still`; and its camera.
   void WriteVideo(int frames, bool still = false) {
-    const scene::Scene s = scene::BoxBeforeWall(2.0);
-    const scene::Camera cam;
-    cv::Mat at[2];
-    for (int i = 0; i < 2; ++i) {
-      scene::RenderOptions ro;
-      ro.noise_sigma = 2;
-      ro.seed = 10 + i;
-      at[i] = scene::Render(s, cam, scene::Pose::FromCenter(cv::Vec3d(0.05 * i, 0, 0)), ro).image;
-    }
+    const cv::Mat at[2] = {BoxFrame(0, 10), BoxFrame(0.05, 11)};
     cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
                       cv::Size(640, 480), false);
     ASSERT_TRUE(w.isOpened());
     for (int i = 0; i < frames; ++i) w.write(at[still ? 0 : i % 2]);
     w.release();
-    cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
-    fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K)
-       << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
+    WriteCamera(scene::Camera().K);
+  }
+
+  // A video of `frames` frames of the box before the wall, the camera `step` m further right
+  // every frame (frame i with the noise of seed `seed` + i), the frames' poses in poses.txt (a
+  // line of 12 a frame: R = I, t = (step i, 0, 0)), and its camera.
+  void WriteMovingVideo(int frames, double step, int seed) {
+    cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
+                      cv::Size(640, 480), false);
+    ASSERT_TRUE(w.isOpened());
+    std::ofstream poses(dir_ / "poses.txt");
+    for (int i = 0; i < frames; ++i) {
+      w.write(BoxFrame(step * i, seed + i));
+      poses << "1 0 0 " << step * i << " 0 1 0 0 0 0 1 0\n";
+    }
+    w.release();
+    poses.close();
+    WriteCamera(scene::Camera().K);
+  }
+
+  // A frame of the box before the wall at 2 m from the default camera at (x, 0, 0), with sensor
+  // noise of sigma 2 from `seed`.
+  static cv::Mat BoxFrame(double x, int seed) {
+    scene::RenderOptions ro;
+    ro.noise_sigma = 2;
+    ro.seed = seed;
+    const scene::Pose pose = scene::Pose::FromCenter(cv::Vec3d(x, 0, 0));
+    return scene::Render(scene::BoxBeforeWall(2.0), scene::Camera(), pose, ro).image;
   }
 
   fs::path dir_;
@@ -236,25 +239,7 @@ TEST_F(DepthCli, StatusesAndExitCodes) {
 
 TEST_F(DepthCli, VideoWithPoses) {
   // Four frames moving 0.05 m right a frame, in front of the box at 2 m.
-  const scene::Scene s = scene::BoxBeforeWall(2.0);
-  const scene::Camera cam;
-  cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
-                    cv::Size(640, 480), false);
-  ASSERT_TRUE(w.isOpened());
-  std::ofstream poses(dir_ / "poses.txt");
-  for (int i = 0; i < 4; ++i) {
-    scene::RenderOptions ro;
-    ro.noise_sigma = 2;
-    ro.seed = 10 + i;
-    w.write(scene::Render(s, cam, scene::Pose::FromCenter(cv::Vec3d(0.05 * i, 0, 0)), ro).image);
-    poses << "1 0 0 " << 0.05 * i << " 0 1 0 0 0 0 1 0\n";
-  }
-  w.release();
-  poses.close();
-  cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
-  fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K)
-     << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
-  fs.release();
+  ASSERT_NO_FATAL_FAILURE(WriteMovingVideo(4, 0.05, 10));
   ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --poses poses.txt --out o"), 0) << err_;
   const std::string rows = Slurp(dir_ / "o" / "pairs.csv");
   std::istringstream in(rows);
@@ -337,25 +322,7 @@ TEST_F(DepthCli, VideoWithoutDepthExitsNonZero) {
 // are (0, 3) and (3, 6) and their median disparity is three times that of consecutive frames
 // (disparity is proportional to the baseline); --points on writes each pair's points.
 TEST_F(DepthCli, VideoStrideAndPoints) {
-  const scene::Scene s = scene::BoxBeforeWall(2.0);
-  const scene::Camera cam;
-  cv::VideoWriter w((dir_ / "v.avi").string(), cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
-                    cv::Size(640, 480), false);
-  ASSERT_TRUE(w.isOpened());
-  std::ofstream poses(dir_ / "poses.txt");
-  for (int i = 0; i < 7; ++i) {
-    scene::RenderOptions ro;
-    ro.noise_sigma = 2;
-    ro.seed = 20 + i;
-    w.write(scene::Render(s, cam, scene::Pose::FromCenter(cv::Vec3d(0.02 * i, 0, 0)), ro).image);
-    poses << "1 0 0 " << 0.02 * i << " 0 1 0 0 0 0 1 0\n";
-  }
-  w.release();
-  poses.close();
-  cv::FileStorage fs((dir_ / "camera.yml").string(), cv::FileStorage::WRITE);
-  fs << "image_width" << 640 << "image_height" << 480 << "camera_matrix" << cv::Mat(cam.K)
-     << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
-  fs.release();
+  ASSERT_NO_FATAL_FAILURE(WriteMovingVideo(7, 0.02, 20));
   // Rows of pairs.csv: frame1, frame2, status, points, median_depth_m, median_disparity_px, ...
   auto rows = [&](const fs::path& csv) {
     std::vector<std::vector<std::string>> out;
@@ -431,15 +398,10 @@ TEST_F(DepthCli, FitScalesLargeFramesAndTheCamera) {
     cv::resize(frames[i], small, cv::Size(1920, 1080), 0, 0, cv::INTER_AREA);
     ASSERT_TRUE(cv::imwrite((dir_ / ("small" + std::to_string(i) + ".png")).string(), small));
   }
-  auto camera = [&](const char* name, int w, int h, const cv::Matx33d& K) {
-    cv::FileStorage fs((dir_ / name).string(), cv::FileStorage::WRITE);
-    fs << "image_width" << w << "image_height" << h << "camera_matrix" << cv::Mat(K)
-       << "distortion_coefficients" << cv::Mat::zeros(5, 1, CV_64F);
-  };
-  camera("big.yml", 2560, 1440, big.K);
-  camera("small.yml", 1920, 1080,
-         cv::Matx33d(1500, 0, (1279.5 + 0.5) * 0.75 - 0.5, 0, 1500, (719.5 + 0.5) * 0.75 - 0.5, 0,
-                     0, 1));
+  WriteCamera(big.K, "big.yml", 2560, 1440);
+  WriteCamera(cv::Matx33d(1500, 0, (1279.5 + 0.5) * 0.75 - 0.5, 0, 1500, (719.5 + 0.5) * 0.75 - 0.5,
+                          0, 0, 1),
+              "small.yml", 1920, 1080);
   EXPECT_EQ(Run("depth big0.png big1.png --calib big.yml --baseline 0.1 --out n"), 1);
   EXPECT_NE(Slurp(dir_ / "n" / "summary.json").find("--fit on scales larger frames down"),
             std::string::npos)

@@ -23,6 +23,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "sw/map/map.h"
+#include "testbench/cli/flag_help.h"
 #include "testbench/map/sequence.h"
 
 namespace kpa::testbench {
@@ -69,27 +70,6 @@ std::vector<std::string> Lines(const fs::path& p) {
   std::string line;
   while (std::getline(f, line)) lines.push_back(line);
   return lines;
-}
-
-// The help text of `flag` ("--levels") in a --help output: its line after the flag and its
-// value, and the lines continuing it, without their indentation; empty when it is not listed.
-std::string FlagHelp(const std::string& help, const std::string& flag) {
-  std::istringstream in(help);
-  std::string line, text;
-  bool found = false;
-  while (std::getline(in, line)) {
-    const size_t start = line.find_first_not_of(' ');
-    const bool flag_line = start == 2 && line[2] == '-';
-    if (found) {
-      if (start == std::string::npos || flag_line) break;
-      text += "\n" + line.substr(start);
-    } else if (flag_line && line.compare(2, flag.size() + 1, flag + " ") == 0) {
-      const size_t value_end = line.find(' ', 2 + flag.size() + 1);
-      text = line.substr(line.find_first_not_of(' ', value_end));
-      found = true;
-    }
-  }
-  return text;
 }
 
 // An ASCII PLY as the test reads it back: the header's comments, its elements in order with
