@@ -51,6 +51,9 @@ add_subdirectory(golden)
 add_subdirectory(hls)
 add_subdirectory(rtl)
 add_subdirectory(sw)
+# The Python module kpaccel (python/, docs/install.md): only with pybind11 and the Python 3
+# headers; before testbench/, whose python/ tests it.
+add_subdirectory(python)
 add_subdirectory(testbench)
 add_subdirectory(board)
 

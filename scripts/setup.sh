@@ -11,6 +11,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache git python3
   libopencv-dev opencv-doc libeigen3-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-opencv python3-numpy
   verilator yosys tcl device-tree-compiler
 )
 
