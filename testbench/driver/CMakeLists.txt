@@ -50,5 +50,5 @@ add_executable(rtl_accel_bench rtl_accel_bench.cc)
 target_link_libraries(rtl_accel_bench PRIVATE kpa_driver kpa_hls kpa_golden kpa_testutil
                       kpa_warnings ${OpenCV_LIBS})
 target_compile_definitions(rtl_accel_bench PRIVATE
-                           KPA_FPGA_REPORT="${PROJECT_SOURCE_DIR}/docs/results/fpga.md")
+                           KPA_FPGA_SUMMARY="${PROJECT_SOURCE_DIR}/docs/results/fpga-summary.json")
 add_dependencies(benchmarks rtl_accel_bench)

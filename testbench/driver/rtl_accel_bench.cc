@@ -18,14 +18,16 @@
 // the input held while kpa_mem_writer's FIFOs are close to full.
 // Every frame is also compared with the golden model (keypoint count and equality).
 // Run: rtl_accel_bench [--clock-mhz F] [--frame NAME] [--features N] [--table T]
-// (default clock: the ECP5-85F clock of docs/results/fpga.md, read from the file when the
-// benchmark starts; --frame, --features, --table run a part of it, see --help)
+// (default clock: the whole top's ECP5-85F clock after place and route, whole_top_quick.mhz_median
+// of docs/results/fpga-summary.json, read when the benchmark starts; --frame, --features,
+// --table run a part of it, see --help)
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -72,21 +74,42 @@ double OrbMedianMs(const cv::Mat& grey, const kpa::Params& p) {
   return ms[2];
 }
 
-// The ECP5-85F clock after place and route from scripts/fpga-report's table: the number before
-// " MHz" on the row that names nextpnr-ecp5; 0 when the file or the row is missing.
+// The whole top's ECP5-85F clock after place and route, as scripts/fpga-report writes it into
+// docs/results/fpga-summary.json: the number of the key "mhz_median" directly inside the
+// top-level object "whole_top_quick" (strings and nesting are skipped as JSON has them); 0 when
+// the file, the key or a positive number is missing. (cv::FileStorage does not read the file:
+// its keys "1", "2" of the clock by seed are not names it accepts.)
 double ReportedClockMhz() {
-  std::ifstream in(KPA_FPGA_REPORT);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("| ECP5-85F", 0) != 0 || line.find("nextpnr-ecp5") == std::string::npos)
-      continue;
-    const size_t mhz = line.find(" MHz");
-    if (mhz == std::string::npos) return 0.0;
-    size_t begin = mhz;
-    while (begin > 0 &&
-           (std::isdigit(static_cast<unsigned char>(line[begin - 1])) || line[begin - 1] == '.'))
-      --begin;
-    return begin == mhz ? 0.0 : std::strtod(line.c_str() + begin, nullptr);
+  std::ifstream in(KPA_FPGA_SUMMARY);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int depth = 0, inside = -1;  // inside: the depth of whole_top_quick's members, once entered
+  std::string last_key;        // the last string at the current depth followed by ':'
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      size_t j = i + 1;
+      std::string str;
+      for (; j < text.size() && text[j] != '"'; ++j) {
+        if (text[j] == '\\') ++j;
+        if (j < text.size()) str += text[j];
+      }
+      size_t k = j + 1;
+      while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+      if (k < text.size() && text[k] == ':') {
+        last_key = str;
+        if (depth == inside && str == "mhz_median") {
+          const double mhz = std::strtod(text.c_str() + k + 1, nullptr);
+          return mhz > 0.0 ? mhz : 0.0;
+        }
+      }
+      i = j;
+    } else if (c == '{' || c == '[') {
+      ++depth;
+      if (c == '{' && depth == 2 && last_key == "whole_top_quick") inside = depth;
+    } else if (c == '}' || c == ']') {
+      if (depth == inside) return 0.0;
+      --depth;
+    }
   }
   return 0.0;
 }
@@ -131,8 +154,9 @@ int main(int argc, char** argv) {
           "driver, one frame at a time and pipelined (two frames in flight, the next one detected\n"
           "while the last one is described), and cv::ORB's wall time on one core of this machine.\n"
           "Every frame is compared with the golden model; exit status 1 if one differs.\n"
-          "--clock-mhz: the clock the frames per second are computed at (default: the ECP5-85F\n"
-          "clock after place and route in docs/results/fpga.md).\n"
+          "--clock-mhz: the clock the frames per second are computed at (default: the whole top's\n"
+          "ECP5-85F clock after place and route, whole_top_quick.mhz_median of\n"
+          "docs/results/fpga-summary.json).\n"
           "--frame NAME: only the frames whose name contains NAME (aero1, basketball1, aloeL).\n"
           "--features N: only the rows with N features wanted (500 or 2000).\n"
           "--table T: only the table T, 'single' (one frame at a time) or 'pipelined'.\n");
@@ -174,7 +198,8 @@ int main(int argc, char** argv) {
   if (clock_mhz == 0.0) {
     clock_mhz = ReportedClockMhz();
     if (!(clock_mhz > 0.0)) {
-      std::fprintf(stderr, "no ECP5-85F clock in %s: give --clock-mhz F\n", KPA_FPGA_REPORT);
+      std::fprintf(stderr, "no whole_top_quick.mhz_median in %s: give --clock-mhz F\n",
+                   KPA_FPGA_SUMMARY);
       return 2;
     }
   }
