@@ -4,7 +4,8 @@
 // Bit t % 8 of byte t / 8 is 1 iff I(p'_2t) < I(p'_2t+1), p' being the generated rotated,
 // rounded pattern point of the bin (ORB's own float rotation, done once by the table
 // generator). The blurred patch arrives as a 37x37 window (kBriefSide) centred on the
-// keypoint; the generator checks every rotated point lies within kPatternRadius = 18.
+// keypoint, blurred by the describe engine (kpa_blur.h, BlurWindow); the generator checks every
+// rotated point lies within kPatternRadius = 18.
 // Hardware: the window in a dual-port memory, one test (two reads) a clock, 256 clocks.
 //
 // The pattern is one quarter of the 64-bin table (kRotatedPatternQuarter, bins 0..15): bin b of

@@ -52,6 +52,17 @@ constexpr int kBriefSide = 2 * kPatternRadius + 1;  // 37
 constexpr int kBlurTaps = kpa::kBlurSize;  // 7
 constexpr int kBlurRadius = kpa::kBlurRadius;
 
+// The unblurred window the describe engine reads around a keypoint: the descriptor window
+// plus the blur's reach, so that its blurred interior is the descriptor window.
+constexpr int kRawWindowRadius = kPatternRadius + kBlurRadius;  // 21
+constexpr int kRawWindowSide = 2 * kRawWindowRadius + 1;        // 43
+// Every keypoint passed the border drop, so its raw window lies inside the level image (no
+// border reflection), and the orientation patch lies inside the raw window.
+static_assert(kBorder >= kRawWindowRadius, "the raw window must stay inside the level image");
+static_assert(kRawWindowRadius >= kHalfPatch, "the raw window must hold the orientation patch");
+static_assert(kRawWindowSide - 2 * kBlurRadius == kBriefSide,
+              "the blurred interior of the raw window is the descriptor window");
+
 // Depth of the line streams between the units of the C-sim model: one line of the widest
 // level plus slack. The C-sim schedules the units one line at a time (see docs/hls.md); the
 // hardware moves one pixel a clock through the same units and needs only skid registers.

@@ -1,17 +1,14 @@
 // The per-level streaming unit of the detect pass: one a level, fed its level's lines in
-// order. It holds the 7-line pixel ring of FAST, a 3-line score ring for NMS, a 7-line ring of
-// blur row values, and the level's score histogram; it writes the unblurred and the blurred line to
-// the level images in memory and appends candidates (after the border drop) to the level's
-// candidate region, counting what does not fit.
+// order. It holds the 7-line pixel ring of FAST, a 3-line score ring for NMS and the level's
+// score histogram; it writes each line to the level image in memory and appends candidates
+// (after the border drop) to the level's candidate region, counting what does not fit.
 //
-// Line timing (line y has just arrived): the blur row pass runs on line y, FAST scores line
-// y-3, NMS decides line y-4, the blur writes line y-3. Finish() flushes the last lines after the
-// frame (NMS of h-4, blur of h-3..h-1, with REFLECT_101 rows).
+// Line timing (line y has just arrived): FAST scores line y-3, NMS decides line y-4. Finish()
+// decides the last line NMS has not reached (h-4) after the frame.
 #pragma once
 
 #include <cstdint>
 
-#include "hls/kpa_blur.h"
 #include "hls/kpa_config.h"
 #include "hls/kpa_fast.h"
 #include "hls/kpa_select.h"
@@ -21,9 +18,8 @@ namespace kpa::hls {
 
 // Where a level's unit writes.
 struct LevelPorts {
-  uint8_t* image = nullptr;    // w*h bytes, row-major: the unblurred level image
-  uint8_t* blurred = nullptr;  // w*h bytes: the blurred level image (nullptr: not written)
-  uint32_t* cand = nullptr;    // candidate region (PackCandidate), `capacity` records
+  uint8_t* image = nullptr;  // w*h bytes, row-major: the level image
+  uint32_t* cand = nullptr;  // candidate region (PackCandidate), `capacity` records
   uint32_t capacity = 0;
 };
 
@@ -52,20 +48,14 @@ class LevelUnit {
         ports_.image[y * w_ + x] = line[x];
       }
     }
-    if (ports_.blurred != nullptr) BlurRowPass(line, w_, blur_rows_.Row(y));
     if (y >= 2 * kpa::kFastRadius) ScoreLine(y - kpa::kFastRadius);
     if (y >= 2 * kpa::kFastRadius + 1) NmsLine(y - kpa::kFastRadius - 1);
-    if (y >= kBlurRadius) BlurOut(y - kBlurRadius);
     ++next_row_;
   }
 
-  // After the last line: the lines the window has not reached yet.
+  // After the last line: the line NMS has not reached yet.
   void Finish() {
     if (h_ >= 2 * kpa::kFastRadius + 1) NmsLine(h_ - kpa::kFastRadius - 1);
-  level_flush:
-    for (int y = h_ - kBlurRadius; y < h_; ++y) {
-      if (y >= 0) BlurOut(y);
-    }
   }
 
   int LinesIn() const {
@@ -147,15 +137,9 @@ class LevelUnit {
     ++count_;
   }
 
-  void BlurOut(int y) {
-    if (ports_.blurred == nullptr) return;
-    BlurLine(blur_rows_, y, w_, h_, ports_.blurred + y * w_);
-  }
-
-  LineRing<uint8_t, kFastWindow, kMaxWidth> ring_;      // 7 x 1920 x u8
-  LineRing<uint8_t, kNmsLines, kMaxWidth> scores_;      // 3 x 1920 x u8
-  LineRing<uint64_t, kBlurTaps, kMaxWidth> blur_rows_;  // 7 x 1920 x u35 blur row values
-  ScoreHistogram hist_;                                 // 256 x u20
+  LineRing<uint8_t, kFastWindow, kMaxWidth> ring_;  // 7 x 1920 x u8
+  LineRing<uint8_t, kNmsLines, kMaxWidth> scores_;  // 3 x 1920 x u8
+  ScoreHistogram hist_;                             // 256 x u20
   int w_ = 0, h_ = 0, t_ = 0;
   LevelPorts ports_;
   int next_row_ = 0;

@@ -4,7 +4,8 @@
 //
 // m10 = sum u*I(x+u, y+v), m01 = sum v*I(x+u, y+v) over |v| <= 15, |u| <= umax[|v|] (the
 // generated row half-widths). |m10|, |m01| < 2^21 (s22); the boundary products fit in s37.
-// The patch arrives as a 31x31 window (kPatchSide) read from the level image in memory.
+// The patch is the centre of the square window of the level image it is given (any odd side
+// of at least kPatchSide = 31); the describe engine gives its 43x43 raw window (kRawWindowSide).
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,11 @@ struct Moments {
   int32_t m01 = 0;  // s22
 };
 
-inline Moments PatchMoments(const uint8_t patch[kPatchSide][kPatchSide]) {
+// The moments over the patch centred on win[Side / 2][Side / 2].
+template <int Side>
+inline Moments PatchMoments(const uint8_t win[Side][Side]) {
+  static_assert(Side % 2 == 1 && Side >= kPatchSide, "an odd window holding the patch");
+  constexpr int kCentre = Side / 2;
   Moments m;
 moment_rows:
   for (int v = -kHalfPatch; v <= kHalfPatch; ++v) {
@@ -29,7 +34,7 @@ moment_rows:
     for (int u = -kHalfPatch; u <= kHalfPatch; ++u) {
 #pragma HLS PIPELINE II = 1
       if (u >= -half && u <= half) {
-        const int i = patch[kHalfPatch + v][kHalfPatch + u];
+        const int i = win[kCentre + v][kCentre + u];
         m.m10 += u * i;
         m.m01 += v * i;
       }

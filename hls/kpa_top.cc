@@ -28,12 +28,11 @@ check_levels:
   return true;
 }
 
-void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint8_t* blur_mem,
-               uint32_t* cand_mem, uint64_t* out_mem, Status* status) {
+void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint32_t* cand_mem,
+               uint64_t* out_mem, Status* status) {
 #pragma HLS INTERFACE axis port = in
 #pragma HLS INTERFACE s_axilite port = regs bundle = control
 #pragma HLS INTERFACE m_axi port = level_mem offset = slave bundle = gmem_level
-#pragma HLS INTERFACE m_axi port = blur_mem offset = slave bundle = gmem_level
 #pragma HLS INTERFACE m_axi port = cand_mem offset = slave bundle = gmem_cand
 #pragma HLS INTERFACE m_axi port = out_mem offset = slave bundle = gmem_out
 #pragma HLS INTERFACE s_axilite port = status bundle = control
@@ -60,7 +59,6 @@ configure:
       LevelPorts p;
       const uint32_t off = LevelOffset(regs, k);
       p.image = level_mem + off;
-      p.blurred = blur_mem + off;
       p.cand = cand_mem + uint32_t(k) * regs.cand_capacity;
       p.capacity = regs.cand_capacity;
       units[k].Configure(regs.level_width[k], regs.level_height[k], regs.threshold, p);
@@ -140,8 +138,8 @@ describe_levels:
         continue;
       }
       Record rec;
-      DescribeKeypoint(level_mem + off, blur_mem + off, regs.level_width[k], CandidateX(c),
-                       CandidateY(c), regs.bins, &rec);
+      DescribeKeypoint(level_mem + off, regs.level_width[k], CandidateX(c), CandidateY(c),
+                       regs.bins, &rec);
       rec.level = k;
       rec.score = score;
       PackRecord(rec, out_mem + kHeaderWords + uint64_t(st.out_count) * kRecordWords);

@@ -1,22 +1,23 @@
 // The accelerator's top function (thin layer: interfaces and the order of the passes).
 //
-//   kpa_accel(in, regs, level_mem, blur_mem, cand_mem, out_mem, status)
+//   kpa_accel(in, regs, level_mem, cand_mem, out_mem, status)
 //
 // Pass 1 (detect, streaming at one pixel a clock): the frame arrives on `in`; the cascade of
 // downscalers makes levels 1..n-1; each level's unit scores FAST, suppresses non-maxima,
 // drops the border, appends candidates to its region of cand_mem and counts them in its score
-// histogram, and writes its unblurred and blurred image to level_mem and blur_mem.
+// histogram, and writes its level image to level_mem.
 // Pass 2 (select + describe, at end of frame): per level the histogram cut-off; candidates
 // at or above it, level by level in raster order (the canonical order), get moments, an angle
-// bin and a rotated-BRIEF descriptor from the level images in memory, and one record each in
-// out_mem while it has room (then out_dropped counts; never silent); then the header.
+// bin and a rotated-BRIEF descriptor from their 43x43 window of the level image in memory,
+// blurred by the describe engine, and one record each in out_mem while it has room (then
+// out_dropped counts; never silent); then the header.
 //
 // Memory layout (host allocates, driver programs base addresses):
-//   level_mem, blur_mem: LevelImagesBytes(regs) bytes each; level k at LevelOffset(regs, k),
-//                        row-major, stride level_width[k].
-//   cand_mem:            levels * cand_capacity u32 records; level k from k * cand_capacity.
-//   out_mem:             OutMemWords(out_capacity) u64 words: the header (count, dropped,
-//                        flags; written last), then the records (kpa_types.h).
+//   level_mem: LevelImagesBytes(regs) bytes, the unblurred level images; level k at
+//              LevelOffset(regs, k), row-major, stride level_width[k].
+//   cand_mem:  levels * cand_capacity u32 records; level k from k * cand_capacity.
+//   out_mem:   OutMemWords(out_capacity) u64 words: the header (count, dropped, flags; written
+//              last), then the records (kpa_types.h).
 #pragma once
 
 #include <cstdint>
@@ -77,7 +78,7 @@ inline uint32_t CandidateBound(int w, int h) {
 }
 #endif  // __SYNTHESIS__
 
-void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint8_t* blur_mem,
-               uint32_t* cand_mem, uint64_t* out_mem, Status* status);
+void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint32_t* cand_mem,
+               uint64_t* out_mem, Status* status);
 
 }  // namespace kpa::hls

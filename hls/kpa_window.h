@@ -11,13 +11,6 @@
 
 namespace kpa::hls {
 
-// BORDER_REFLECT_101 index into [0, n): -1 -> 1, n -> n-2. Valid for |overhang| < n.
-inline int Reflect101(int i, int n) {
-  if (i < 0) return -i;
-  if (i >= n) return 2 * n - 2 - i;
-  return i;
-}
-
 template <typename T, int Rows, int MaxWidth>
 struct LineRing {
   T line[Rows][MaxWidth];

@@ -15,15 +15,15 @@
 //           LEVEL_BYTES >= their sum. Refused: STATUS.BAD_REGS, done, nothing read or written.
 //   Pass 1  the frame streams into kpa_detect, from the AXI4-Stream input (INPUT.FROM_MEMORY
 //           = 0; s_axis_tready is low outside this pass) or from memory (kpa_frame_reader).
-//           Each level's pixel stream is written unblurred to LEVEL_ADDR + offset_k + y*w_k +
-//           x and through its kpa_blur to BLUR_ADDR + offset_k + y*w_k + x (the interior
-//           pixels 3 <= x < w_k-3, 3 <= y < h_k-3 only) by kpa_mem_writer. Candidates stay on
+//           Each level's pixel stream is written to LEVEL_ADDR + offset_k + y*w_k + x by
+//           kpa_mem_writer (only the level images: the describe engines blur the window of
+//           each keypoint themselves, in pass 2). Candidates stay on
 //           chip in kpa_detect (capacity min(CAND_CAPACITY, CandDepth)); CAND_ADDR is not
 //           used. The pass ends when every enabled stream is complete and every image write
 //           has its B response. kpa_detect's kept records go into the kept queue (a block-RAM
 //           FIFO) as its emitter produces them, and an end mark closes the frame's.
 //   Pass 2  from the hand-over (below): the kept records become jobs of two kpa_describe
-//           engines, in turn (image and blur base of the level, stride w_k, bins); engine 0's
+//           engines, in turn (image base of the level, stride w_k, bins); engine 0's
 //           reads go out on m_axi's AR/R, engine 1's on m_axi1's (split at 4 KiB pages);
 //           their records are taken in turn, so record i is the kept queue's i-th; it goes to
 //           OUT_ADDR + 16 + 48 i (6-beat bursts, split at a 4 KiB page) while
@@ -36,7 +36,7 @@
 // kpa_detect has emitted it, its pass-1 status; the first then takes the next start. So the
 // next frame's detection runs during this frame's description, unless it must wait for this
 // frame's done: a frame from memory (the frame reader and describe engine 0 share AR/R), or
-// one whose level_mem or blur_mem meets this frame's level_mem, blur_mem or out_mem (always so
+// one whose level_mem meets this frame's level_mem or out_mem (always so
 // with AUTO_RESTART, which keeps the buffers). Frames finish in the order of their starts.
 // A malformed input frame is aborted by kpa_detect (err_o): the top waits for it to recover,
 // flushes what the writers hold, and finishes the frame with done, STATUS.BAD_STREAM and no
@@ -100,14 +100,16 @@ module kpa_accel #(
   localparam int unsigned CoordWidth = 11;
   localparam int unsigned CountWidth = $clog2(CandDepth + 1);
   localparam int unsigned RecWidth   = 2 * CoordWidth + 8;
-  localparam int unsigned NumStreams = 2 * MaxLevels;  // level k: stream k; blur k: MaxLevels+k
+  localparam int unsigned NumStreams = MaxLevels;      // level k: stream k
   // The bits that index a per-level array (levels are 3 bits wide, 0..MaxLevels-1 in use).
   localparam int unsigned LvlBits    = (MaxLevels > 1) ? $clog2(MaxLevels) : 1;
   localparam int unsigned MinSize    = 32;             // kpa::kMinWidth, kpa::kMinHeight
   localparam int unsigned FastWindow = 7;              // kpa::kFastWindow
-  localparam int unsigned DrainCycles = 63;            // > kpa_blur's OutLatency (42)
+  // An aborted frame: cycles from kpa_detect's idle to the flush of the writer's byte ports,
+  // for the pixels still in the registers between kpa_detect's level streams and the writer.
+  localparam int unsigned DrainCycles = 63;
   localparam int unsigned HeaderWords = 2;             // hls::kHeaderWords
-  // A level or blur stream's byte offset in its buffer (LEVEL_ADDR, BLUR_ADDR), plus the
+  // A level stream's byte offset in its buffer (LEVEL_ADDR), plus the
   // buffer's address modulo 8: below the area of MaxLevels full frames (the levels shrink) + 8.
   localparam int unsigned OffWidth   = $clog2(MaxLevels * MaxWidth * MaxHeight + 8);
 
@@ -129,7 +131,7 @@ module kpa_accel #(
   logic                    core_idle, core_ready, start, done;
   logic [31:0]             r_width, r_height, r_levels, r_threshold, r_bins, r_input;
   logic [MaxLevels*32-1:0] r_lw, r_lh, r_lf;
-  logic [63:0]             r_frame_addr, r_level_addr, r_blur_addr, r_cand_addr, r_out_addr;
+  logic [63:0]             r_frame_addr, r_level_addr, r_cand_addr, r_out_addr;
   logic [31:0]             r_level_bytes, r_cand_capacity, r_out_capacity;
   logic [31:0]             st_flags_q, st_out_count_q, st_out_dropped_q, st_stream_err_q;
   logic [63:0]             st_cycles_q;
@@ -175,7 +177,6 @@ module kpa_accel #(
     .level_features_o(r_lf),
     .frame_addr_o    (r_frame_addr),
     .level_addr_o    (r_level_addr),
-    .blur_addr_o     (r_blur_addr),
     .cand_addr_o     (r_cand_addr),
     .out_addr_o      (r_out_addr),
     .level_bytes_o   (r_level_bytes),
@@ -201,7 +202,7 @@ module kpa_accel #(
   logic [15:0] c_lw_q [MaxLevels];
   logic [15:0] c_lh_q [MaxLevels];
   logic [15:0] c_lf_q [MaxLevels];
-  logic [63:0] c_frame_addr_q, c_level_addr_q, c_blur_addr_q, c_out_addr_q;
+  logic [63:0] c_frame_addr_q, c_level_addr_q, c_out_addr_q;
   logic [1:0]  c_cand_align_q;
 
   // What kpa_detect and the units see (stable while a frame runs).
@@ -257,8 +258,8 @@ module kpa_accel #(
     StIdle,
     StCheck,   // validity registered
     StArea,    // area of level k (the multiplier, registered)
-    StOffset,  // offset_k, level stream pointer, running sum
-    StBlurPtr, // blur stream pointer of level k
+    StOffset,  // offset_k, level k's first offset, running sum
+    StPtr,     // level k's stream pointer
     StDecide,  // refused, or wait for pass 2 if the frame must, then pass 1
     StPass1,
     StDrain,   // an aborted frame: let the units run dry, then flush the writers
@@ -284,9 +285,10 @@ module kpa_accel #(
   assign chk_lvl = LvlBits'(chk_k_q);
   logic        valid_q;
   logic [21:0] area_q;
-  logic [12:0] w3_q;              // 3 w_k + 3: offset of the first blurred pixel
   logic [31:0] sum_q;             // sum of the areas of the levels below chk_k_q
-  logic [OffWidth-1:0] lvl_tmp_q, blur_tmp_q, blur_ptr0;  // level k's first offsets
+  logic        fits_q;            // LEVEL_BYTES >= sum_q, a cycle late: the levels fit in
+                                  // StDecide (sum_q is final from StPtr of the last level)
+  logic [OffWidth-1:0] lvl_tmp_q; // level k's first offset
   logic [31:0] off_q [MaxLevels];
   logic [21:0] lvl_area_q [MaxLevels];
   logic [5:0]  drain_q;
@@ -310,10 +312,8 @@ module kpa_accel #(
       chk_k_q        <= '0;
       valid_q        <= 1'b0;
       area_q         <= '0;
-      w3_q           <= '0;
       sum_q          <= '0;
       lvl_tmp_q      <= '0;
-      blur_tmp_q     <= '0;
       drain_q        <= '0;
       p1_refused_q   <= 1'b0;
       p1_aborted_q   <= 1'b0;
@@ -328,7 +328,6 @@ module kpa_accel #(
       c_from_mem_q   <= 1'b0;
       c_frame_addr_q <= '0;
       c_level_addr_q <= '0;
-      c_blur_addr_q  <= '0;
       c_out_addr_q   <= '0;
       c_cand_align_q <= '0;
       for (int k = 0; k < MaxLevels; k++) begin
@@ -352,7 +351,6 @@ module kpa_accel #(
           c_out_cap_q     <= r_out_capacity;
           c_frame_addr_q  <= r_frame_addr;
           c_level_addr_q  <= r_level_addr;
-          c_blur_addr_q   <= r_blur_addr;
           c_out_addr_q    <= r_out_addr;
           c_cand_align_q  <= r_cand_addr[1:0];
           for (int k = 0; k < MaxLevels; k++) begin
@@ -374,23 +372,21 @@ module kpa_accel #(
           // Only levels in use add to the sum (unused sizes may be anything).
           area_q  <= lvl_on_q[chk_lvl] ? 22'(c_lw_q[chk_lvl][10:0]) * 22'(c_lh_q[chk_lvl][10:0])
                                      : '0;
-          w3_q    <= 13'(c_lw_q[chk_lvl][10:0]) * 13'd3 + 13'd3;
           state_q <= StOffset;
         end
         StOffset: begin
           off_q[chk_lvl]      <= sum_q;
           lvl_area_q[chk_lvl] <= area_q;
           lvl_tmp_q           <= OffWidth'(c_level_addr_q[2:0]) + OffWidth'(sum_q);
-          blur_tmp_q          <= OffWidth'(c_blur_addr_q[2:0]) + OffWidth'(sum_q);
           sum_q               <= sum_q + 32'(area_q);
-          state_q             <= StBlurPtr;
+          state_q             <= StPtr;
         end
-        StBlurPtr: begin
+        StPtr: begin
           chk_k_q <= chk_k_q + 1'b1;
           state_q <= (chk_k_q == 3'(MaxLevels - 1)) ? StDecide : StArea;
         end
         StDecide: begin
-          if (!(valid_q && c_level_bytes_q >= sum_q)) begin
+          if (!(valid_q && fits_q)) begin
             p1_refused_q <= 1'b1;
             state_q      <= StHand;
           end else if (!p2_busy || (!c_from_mem_q && !conflict_q)) begin
@@ -418,29 +414,26 @@ module kpa_accel #(
     end
   end
 
+  // The comparison in a register of its own, so that its carry chain does not lie in series
+  // with StDecide's decisions (the start of the frame reader fans out to its registers).
+  always_ff @(posedge clk_i) fits_q <= c_level_bytes_q >= sum_q;
+
   // The windows of the frame in pass 1 against those of the frame in pass 2 (p_*, below), in
   // registered steps: the operands are stable from a cycle after the accepted start (c_*) and
   // from the hand-over (p_*), and StDecide comes some 25 cycles after the start, while pass 2
   // cannot take another frame. An empty window counts as meeting one it lies in.
-  logic [63:0] c_level_end_q, c_blur_end_q, c_out_end_q;
-  logic [63:0] p_level_addr_q, p_blur_addr_q, p_out_addr_q;
-  logic [63:0] p_level_end_q, p_blur_end_q, p_out_end_q;
-  logic [11:0] below_q;  // pairwise "a begins below b's end"
+  logic [63:0] c_level_end_q, c_out_end_q;
+  logic [63:0] p_level_addr_q, p_out_addr_q;
+  logic [63:0] p_level_end_q, p_out_end_q;
+  logic [3:0]  below_q;  // pairwise "a begins below b's end"
   always_ff @(posedge clk_i) begin
     c_level_end_q <= c_level_addr_q + 64'(c_level_bytes_q);
-    c_blur_end_q  <= c_blur_addr_q + 64'(c_level_bytes_q);
     // 48 x capacity as 32 x + 16 x: two shifts and an adder, not a multiplier.
     c_out_end_q   <= c_out_addr_q + 64'(HeaderWords) * 8 + (64'(c_out_cap_q) << 5) +
                      (64'(c_out_cap_q) << 4);
     below_q <= {c_level_addr_q < p_level_end_q, p_level_addr_q < c_level_end_q,
-                c_level_addr_q < p_blur_end_q,  p_blur_addr_q < c_level_end_q,
-                c_level_addr_q < p_out_end_q,   p_out_addr_q < c_level_end_q,
-                c_blur_addr_q < p_level_end_q,  p_level_addr_q < c_blur_end_q,
-                c_blur_addr_q < p_blur_end_q,   p_blur_addr_q < c_blur_end_q,
-                c_blur_addr_q < p_out_end_q,    p_out_addr_q < c_blur_end_q};
-    conflict_q <= (below_q[11] && below_q[10]) || (below_q[9] && below_q[8]) ||
-                  (below_q[7] && below_q[6]) || (below_q[5] && below_q[4]) ||
-                  (below_q[3] && below_q[2]) || (below_q[1] && below_q[0]);
+                c_level_addr_q < p_out_end_q,   p_out_addr_q < c_level_end_q};
+    conflict_q <= (below_q[3] && below_q[2]) || (below_q[1] && below_q[0]);
   end
 
   // Write fences on kpa_mem_writer's burst counters (B responses come in AW order): once the
@@ -483,7 +476,7 @@ module kpa_accel #(
   logic [63:0] rd_araddr;
   logic [7:0]  rd_arlen;
 
-  assign rd_start = (state_q == StDecide) && valid_q && (c_level_bytes_q >= sum_q) &&
+  assign rd_start = (state_q == StDecide) && valid_q && fits_q &&
                     c_from_mem_q && !p2_busy;
   // The frame reader has AR/R from the start of its pass 1 to its end; pass 2 is idle then
   // (asserted: a_ar_exclusive).
@@ -626,7 +619,7 @@ module kpa_accel #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Level and blur streams to memory.
+  // Level streams to memory.
   // ------------------------------------------------------------------------------------------
   logic [NumStreams-1:0]    s_valid, s_flush;
   logic [NumStreams*OffWidth-1:0] s_off;
@@ -634,89 +627,34 @@ module kpa_accel #(
   logic [NumStreams-1:0]    s_done_q, s_flush_q;
   logic [OffWidth-1:0]      ptr_q [NumStreams];
   logic [21:0]              lcnt_q [MaxLevels];
-  logic [MaxLevels-1:0]     b_valid;
-  logic [CoordWidth-1:0]    b_x [MaxLevels];
-  logic [CoordWidth-1:0]    b_y [MaxLevels];
-  logic [7:0]               b_pix [MaxLevels];
   logic                     force_flush;
 
   // An aborted frame: every stream not complete is flushed once the units ran dry.
   assign force_flush = (state_q == StDrain) && (drain_q == 6'(DrainCycles));
-  assign blur_ptr0   = blur_tmp_q + OffWidth'(w3_q);
 
   for (genvar k = 0; k < MaxLevels; k++) begin : g_stream
-    localparam int unsigned LvlWidth = level_max(MaxWidth, k);
-    logic [CoordWidth-1:0] w, h;
-    logic                  lv, bv, b_last_col, b_last;
-    logic [CoordWidth-1:0] bx, by;  // the blurred pixel's position
-    logic [CoordWidth-1:0] b_xl_q, b_yl_q;  // w - 4, h - 4: the last blurred column and row
+    logic lv;
 
-    assign w = c_lw_q[k][CoordWidth-1:0];
-    assign h = c_lh_q[k][CoordWidth-1:0];
-
-    kpa_blur #(.MaxWidth(LvlWidth)) u_blur (
-      .clk_i,
-      .rst_ni,
-      .frame_start_i(det_frame_start && lvl_on_q[k]),
-      .width_i      (w),
-      .height_i     (h),
-      .pix_valid_i  (det_lvl_valid[k]),
-      .pix_i        (det_lvl_pix[8*k +: 8]),
-      .out_valid_o  (b_valid[k]),
-      .out_x_o      (b_x[k]),
-      .out_y_o      (b_y[k]),
-      .out_pix_o    (b_pix[k])
-    );
-
-    // Unblurred level: contiguous bytes from LEVEL_ADDR + offset_k, at most w_k * h_k.
+    // Level k: contiguous bytes from LEVEL_ADDR + offset_k, at most w_k * h_k.
     assign lv = det_lvl_valid[k] && !s_done_q[k] && (state_q == StPass1 || state_q == StDrain);
     assign s_valid[k]          = lv;
     assign s_off[OffWidth*k +: OffWidth] = ptr_q[k];
     assign s_data[8*k +: 8]    = det_lvl_pix[8*k +: 8];
     assign s_flush[k]          = s_flush_q[k] || (force_flush && !s_done_q[k] && lvl_on_q[k]);
 
-    // Blurred level: the interior, from BLUR_ADDR + offset_k + 3 w_k + 3; the next row's
-    // first pixel is 7 bytes after a row's last. kpa_blur gives only interior pixels (asserted
-    // below, a_blur_inside), so a pixel's validity takes no comparison with the size; the last
-    // column and row are registers taken from the size a cycle after it changes (the size is
-    // taken at the frame's start, its first blurred pixel comes tens of cycles later; asserted,
-    // a_blur_last), so that no subtraction lies between the configuration and the writer.
-    assign bx         = b_x[k];
-    assign by         = b_y[k];
-    assign b_last_col = (bx == b_xl_q);
-    assign b_last     = b_last_col && (by == b_yl_q);
-    assign bv = b_valid[k] && !s_done_q[MaxLevels+k] &&
-                (state_q == StPass1 || state_q == StDrain);
-
-    always_ff @(posedge clk_i) begin
-      b_xl_q <= w - 11'd4;
-      b_yl_q <= h - 11'd4;
-    end
-    assign s_valid[MaxLevels+k]          = bv;
-    assign s_off[OffWidth*(MaxLevels+k) +: OffWidth] = ptr_q[MaxLevels+k];
-    assign s_data[8*(MaxLevels+k) +: 8]   = b_pix[k];
-    assign s_flush[MaxLevels+k] = s_flush_q[MaxLevels+k] ||
-                                  (force_flush && !s_done_q[MaxLevels+k] && lvl_on_q[k]);
-
     always_ff @(posedge clk_i or negedge rst_ni) begin
       if (!rst_ni) begin
-        ptr_q[k]               <= '0;
-        ptr_q[MaxLevels+k]     <= '0;
-        lcnt_q[k]              <= '0;
-        s_done_q[k]            <= 1'b0;
-        s_done_q[MaxLevels+k]  <= 1'b0;
-        s_flush_q[k]           <= 1'b0;
-        s_flush_q[MaxLevels+k] <= 1'b0;
+        ptr_q[k]     <= '0;
+        lcnt_q[k]    <= '0;
+        s_done_q[k]  <= 1'b0;
+        s_flush_q[k] <= 1'b0;
       end else begin
-        s_flush_q[k]           <= 1'b0;
-        s_flush_q[MaxLevels+k] <= 1'b0;
-        if (state_q == StBlurPtr && chk_k_q == 3'(k)) begin
-          ptr_q[k]           <= lvl_tmp_q;
-          ptr_q[MaxLevels+k] <= blur_ptr0;
-          lcnt_q[k]          <= '0;
+        s_flush_q[k] <= 1'b0;
+        if (state_q == StPtr && chk_k_q == 3'(k)) begin
+          ptr_q[k]  <= lvl_tmp_q;
+          lcnt_q[k] <= '0;
           // Levels not in use are complete from the start.
-          s_done_q[k]           <= !lvl_on_q[k];
-          s_done_q[MaxLevels+k] <= !lvl_on_q[k];
+          s_done_q[k] <= !lvl_on_q[k];
         end
         if (lv) begin
           ptr_q[k]  <= ptr_q[k] + 1'b1;
@@ -726,46 +664,15 @@ module kpa_accel #(
             s_flush_q[k] <= 1'b1;
           end
         end
-        if (bv) begin
-          ptr_q[MaxLevels+k] <= ptr_q[MaxLevels+k] + (b_last_col ? OffWidth'(7) : OffWidth'(1));
-          if (b_last) begin
-            s_done_q[MaxLevels+k]  <= 1'b1;
-            s_flush_q[MaxLevels+k] <= 1'b1;
-          end
-        end
-        if (force_flush) begin
-          s_done_q[k]           <= 1'b1;
-          s_done_q[MaxLevels+k] <= 1'b1;
-        end
+        if (force_flush) s_done_q[k] <= 1'b1;
       end
     end
 
 `ifndef SYNTHESIS
-    // The blurred pixels come in raster order over the interior, as kpa_blur promises.
-    logic [CoordWidth-1:0] bx_q, by_q;
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        bx_q <= 11'd3;
-        by_q <= 11'd3;
-      end else if (det_frame_start) begin
-        bx_q <= 11'd3;
-        by_q <= 11'd3;
-      end else if (bv) begin
-        bx_q <= b_last_col ? 11'd3 : bx_q + 1'b1;
-        if (b_last_col) by_q <= by_q + 1'b1;
-      end
-    end
-    a_blur_raster: assert property (@(posedge clk_i) disable iff (!rst_ni)
-        bv |-> bx == bx_q && by == by_q);
-    a_blur_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
-        bv |-> lvl_on_q[k] && bx >= 11'd3 && by >= 11'd3 && bx < w - 11'd3 && by < h - 11'd3);
-    a_blur_last: assert property (@(posedge clk_i) disable iff (!rst_ni)
-        bv |-> b_xl_q == w - 11'd4 && b_yl_q == h - 11'd4);
     a_level_size: assert property (@(posedge clk_i) disable iff (!rst_ni)
         det_lvl_valid[k] && state_q == StPass1 |-> !s_done_q[k]);
 `endif
   end
-
 
   // ------------------------------------------------------------------------------------------
   // The kept queue: kpa_detect's kept records, each frame's closed by an end mark (pushed in
@@ -822,7 +729,7 @@ module kpa_accel #(
   logic [10:0] job_x_q, job_y_q, job_stride_q;
   logic [3:0]  job_level_q;
   logic [7:0]  job_score_q;
-  logic [63:0] job_image_q, job_blur_q;
+  logic [63:0] job_image_q;
   logic [31:0] jobs_q, recs_q, dropped_q;
   logic [31:0] kept_q [MaxLevels];
   logic [2:0]  m_level;
@@ -848,7 +755,6 @@ module kpa_accel #(
       job_level_q  <= '0;
       job_score_q  <= '0;
       job_image_q  <= '0;
-      job_blur_q   <= '0;
       jobs_q       <= '0;
       dropped_q    <= '0;
       p_mark_q     <= 1'b0;
@@ -872,7 +778,6 @@ module kpa_accel #(
         job_score_q  <= kq_out_data[29:22];
         job_stride_q <= p_lw_q[m_lvl][CoordWidth-1:0];
         job_image_q  <= p_level_addr_q + 64'(p_off_q[m_lvl]);
-        job_blur_q   <= p_blur_addr_q + 64'(p_off_q[m_lvl]);
       end
     end
   end
@@ -952,7 +857,6 @@ module kpa_accel #(
       .job_bins64_i     (p_bins64_q),
       .job_stride_i     (job_stride_q),
       .job_image_addr_i (job_image_q),
-      .job_blur_addr_i  (job_blur_q),
       .rd_req_valid_o   (dr_req_valid[e]),
       .rd_req_ready_i   (dr_req_ready[e]),
       .rd_req_addr_o    (dr_req_addr[e]),
@@ -1050,22 +954,17 @@ module kpa_accel #(
   end
 
   // ------------------------------------------------------------------------------------------
-  // Memory writer: the level and blur streams of pass 1, the records and header of pass 2.
+  // Memory writer: the level streams of pass 1, the records and header of pass 2.
   // ------------------------------------------------------------------------------------------
   logic        writer_fault;
   logic        writer_bresp_err;
 
   // Bursts of up to 8 beats, not 16: a byte port's command is pushed after its burst's last
-  // word, so a 16-beat burst of level 0 (a byte a clock) sat 128 cycles in its FIFO before it
-  // could go. FIFOs of 128 words and 16 bursts a port, not 32 and 8: while every level has a
-  // line in flight the streams bring some 9 bytes a cycle to the 8-byte bus, and the small
-  // FIFOs filled to hold_o's margin. Into a memory that never stalls, 16 beats and 32/8 held
-  // the input 4% of the cycles of a 640x480 frame and 5% of a 1920x1080 one. With 8 beats,
-  // the cycles held over three pipelined 1920x1080 frames with 2,000 features (rtl_accel_bench
-  // --frame aloeL --features 2000 --table pipelined; docs/rtl.md, "Memory traffic of a frame"):
-  // words/bursts 32/8: 176,357; 64/8: 48,398; 128/8: 221,582 (the command FIFO is then the
-  // limit); 64/16: 42,947; 128/16: 1,314. The word port (records and header) has
-  // back-pressure and at most 6 words a record every few hundred cycles: 32/8.
+  // word, so a 16-beat burst of level 0 (a byte a clock) would sit 128 cycles in its FIFO
+  // before it could go. FIFOs of 128 words and 16 bursts a byte port, for the bursts of all
+  // levels' lines in flight at once; the cycles the writer holds the input are measured by
+  // rtl_accel_bench (docs/rtl.md, "Memory traffic of a frame"). The word port (records and
+  // header) has back-pressure and at most 6 words a record every few hundred cycles: 32/8.
   kpa_mem_writer #(
     .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .CmdDepth(16),
     .WordDataDepth(32), .WordCmdDepth(8), .OffWidth(OffWidth), .BasePorts(MaxLevels)
@@ -1074,7 +973,7 @@ module kpa_accel #(
     .rst_ni,
     .byte_valid_i(s_valid),
     .byte_off_i  (s_off),
-    .byte_base_i ({c_blur_addr_q, c_level_addr_q}),
+    .byte_base_i (c_level_addr_q),
     .byte_data_i (s_data),
     .byte_flush_i(s_flush),
     .word_valid_i(word_valid),
@@ -1210,10 +1109,8 @@ module kpa_accel #(
       p_bins64_q       <= 1'b0;
       p_refused_q      <= 1'b0;
       p_level_addr_q   <= '0;
-      p_blur_addr_q    <= '0;
       p_out_addr_q     <= '0;
       p_level_end_q    <= '0;
-      p_blur_end_q     <= '0;
       p_out_end_q      <= '0;
       p_status_valid_q <= 1'b0;
       p_lvl_on_q       <= '0;
@@ -1233,10 +1130,8 @@ module kpa_accel #(
         p_bins64_q     <= (c_bins_q == 8'd64);
         p_refused_q    <= p1_refused_q;
         p_level_addr_q <= c_level_addr_q;
-        p_blur_addr_q  <= c_blur_addr_q;
         p_out_addr_q   <= c_out_addr_q;
         p_level_end_q  <= c_level_end_q;
-        p_blur_end_q   <= c_blur_end_q;
         p_out_end_q    <= c_out_end_q;
         for (int k = 0; k < MaxLevels; k++) begin
           p_lw_q[k]  <= c_lw_q[k];
@@ -1331,7 +1226,7 @@ module kpa_accel #(
       m_axi_arvalid_o |-> 32'(m_axi_araddr_o[11:3]) + 32'(m_axi_arlen_o) < 512);
   a_aw_4k: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_awvalid_o |-> 32'(m_axi_awaddr_o[11:3]) + 32'(m_axi_awlen_o) < 512);
-  // Writes stay inside the windows (whole words): level_mem and blur_mem of the frame in pass 1
+  // Writes stay inside the windows (whole words): level_mem of the frame in pass 1
   // (and the flush of an aborted frame), out_mem (header and records) of the frame in pass 2.
   function automatic logic in_window(logic [63:0] a, logic [7:0] len, logic [63:0] base,
                                      logic [63:0] bytes);
@@ -1343,7 +1238,6 @@ module kpa_accel #(
   a_aw_window: assert property (@(posedge clk_i) disable iff (!rst_ni)
       m_axi_awvalid_o |->
       in_window(m_axi_awaddr_o, m_axi_awlen_o, c_level_addr_q, 64'(c_level_bytes_q)) ||
-      in_window(m_axi_awaddr_o, m_axi_awlen_o, c_blur_addr_q, 64'(c_level_bytes_q)) ||
       (p2_busy && in_window(m_axi_awaddr_o, m_axi_awlen_o, p_out_addr_q,
                             64'(HeaderWords) * 8 + 64'(p_out_cap_q) * 48)));
   // No frame in pass 1 writes where the frame in pass 2 reads or writes (StDecide's check).
@@ -1371,6 +1265,9 @@ module kpa_accel #(
   end
   a_no_cand_in_check: assert property (@(posedge clk_i) disable iff (!rst_ni)
       state_q == StCheck |-> det_cand_valid == '0 && !det_frame_start);
+  // fits_q is the comparison of the final sum in StDecide.
+  a_fits: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      state_q == StDecide |-> fits_q == (c_level_bytes_q >= sum_q));
 `endif
 
 endmodule

@@ -1,8 +1,8 @@
 // kpa_describe: the describe engine of the accelerator (pass 2 of hls/kpa_describe.h). For one
-// kept keypoint a job, it reads the 31x31 orientation patch of the unblurred level image and
-// the 37x37 descriptor window of the blurred level image from memory (of each window row the
-// span that holds a rotated pattern point of some bin, WindowHalfWidth), computes ORB's
-// intensity-centroid moments m10, m01 over the radius-15 circular patch, the angle bin by the
+// kept keypoint a job, it reads the 43x43 raw window around the keypoint from the level image
+// in memory, blurs it into the 37x37 descriptor window with ORB's 7x7 Gaussian (bit-exact,
+// kpa_describe_blur), computes ORB's intensity-centroid moments m10, m01 over the radius-15
+// circular patch inside the raw window, the angle bin by the
 // exact rule kpa::AngleBin with the Q1.14 boundary tables, the 256-bit rotated BRIEF
 // descriptor from the generated pattern table (kpa_describe_pattern, outside the engine: the
 // two engines share it, a read port each), and emits the 48-byte output record
@@ -10,25 +10,22 @@
 // (s32) [31:0], m01 (s32) [63:32]; words 2..5 the descriptor, test t at bit t of bits 383:128.
 // Records leave in job order.
 //
-// Three units work on two window banks, one job a bank:
-//   kpa_describe_fetch: 68 read requests a job (one a patch or window row), moments summed
-//     8 bytes a clock as the words arrive, window words into the bank;
+// Four units work on two banks (a raw window, a blurred window and the job's fields each),
+// one job a bank, each unit on one job at a time and on the banks in turn:
+//   kpa_describe_fetch: 43 read requests a job (one a raw window row), moments over the patch
+//     rows summed 8 bytes a clock as the words arrive, raw window words into the bank;
 //   kpa_describe_bin:   the angle bin, one boundary a clock (Bins + 6 cycles), as soon as the
 //     job's moments are in (while its window words still arrive);
-//   kpa_describe_brief: 256 tests, one a clock (256 + 9 cycles), once bin and window are in.
-// The reads of job j+1 overlap the bin and BRIEF of job j; job j+2 waits for bank j mod 2,
-// which is free once job j's descriptor has moved to the record register.
-//
-// Cycles a keypoint: the fetch takes one clock a word read plus 4 of set-up. A job reads
-// 106..133 patch words and 155..186 window words, depending on the rows' alignments (289 on
-// average; the whole 37x37 square would be 185..222). With two banks, job j+2's window waits
-// for job j's BRIEF, so with a memory that answers every request after L cycles at one word a
-// clock, a keypoint takes
-//   max(W + 1, (L + W + ~280) / 2) cycles, W = words a keypoint:
-// fetch-bound up to L of about 10 (measured: 290 cycles a keypoint at L = 0, 298 at 30, 332
-// at L = 100; rtl_describe_test CyclesPerKeypoint). BRIEF's 265 cycles and the bin's 70 are
-// hidden behind the fetch at low latency. The engine never back-pressures read data
-// (rd_data_ready_o is always 1); at most MetaDepth (32) requests are outstanding.
+//   kpa_describe_blur:  the 43x43 raw window, one pixel a clock, through a 7x7 blur unit into
+//     the bank's 37x37 blurred window (1,895 cycles), once the raw window is in;
+//   kpa_describe_brief: 256 tests, one a clock (256 + 9 cycles), once bin and blurred window
+//     are in.
+// The blur is the engine's bottleneck: job j+1's fetch runs during job j's blur, job j's
+// BRIEF during job j+1's blur, and job j+2's fetch (bank j mod 2, free once job j's
+// descriptor has moved to the record register) during job j+1's blur too, so at a memory
+// latency that keeps a fetch under about 1,600 cycles the blur never waits: a keypoint takes
+// about 1,900 cycles (rtl_describe_test CyclesPerKeypoint). The engine never back-pressures
+// read data (rd_data_ready_o is always 1); at most MetaDepth (32) requests are outstanding.
 // Back-pressure on the record output stalls it only once both banks are full.
 module kpa_describe (
   input  logic         clk_i,
@@ -42,8 +39,7 @@ module kpa_describe (
   input  logic [7:0]   job_score_i,      // copied into the record
   input  logic         job_bins64_i,     // 1: 64 angle bins, 0: 32
   input  logic [10:0]  job_stride_i,     // the level's width = row stride in bytes
-  input  logic [63:0]  job_image_addr_i, // byte address of the level's pixel (0,0), unblurred
-  input  logic [63:0]  job_blur_addr_i,  // byte address of the level's pixel (0,0), blurred
+  input  logic [63:0]  job_image_addr_i, // byte address of the level's pixel (0,0)
   // Memory reads: 1..8 consecutive aligned 64-bit words a request, words back in order.
   output logic         rd_req_valid_o,
   input  logic         rd_req_ready_i,
@@ -74,14 +70,16 @@ module kpa_describe (
 
   logic [1:0]  busy_q;     // holds a job whose record has not left
   logic [1:0]  mom_q;      // moments in, bin not started
-  logic [1:0]  win_q;      // window in, BRIEF not started
+  logic [1:0]  win_q;      // raw window in, blur not started
+  logic [1:0]  blurred_q;  // blurred window in, BRIEF not started
   logic [1:0]  binned_q;   // bin known, BRIEF not started
-  logic        fill_bank_q, bin_bank_q, brief_bank_q;
+  logic        fill_bank_q, bin_bank_q, blur_bank_q, brief_bank_q;
 
   logic        fetch_job_ready, fetch_job_valid, accept;
   logic        mom_valid, mom_bank, win_valid, win_bank;
   logic [21:0] m10, m01;
   logic        bin_busy, bin_done, bin_start;
+  logic        blur_busy, blur_done, blur_start;
   logic [5:0]  bin;
   logic        brief_busy, brief_done, brief_start;
   logic [255:0] desc;
@@ -94,28 +92,31 @@ module kpa_describe (
   assign job_ready_o     = fetch_job_ready && !busy_q[fill_bank_q];
   assign accept          = job_valid_i && job_ready_o;
   assign bin_start       = mom_q[bin_bank_q] && !bin_busy;
-  assign brief_start     = binned_q[brief_bank_q] && win_q[brief_bank_q] && !brief_busy &&
+  assign blur_start      = win_q[blur_bank_q] && !blur_busy;
+  assign brief_start     = binned_q[brief_bank_q] && blurred_q[brief_bank_q] && !brief_busy &&
                            !pending_q;
   assign rec_load        = pending_q && (!rec_valid_q || rec_ready_i);
 
-  // Byte offset of window row 0 (line y - 18, column x - 18) in its first word:
-  // (blur + (y - 18) * stride + x - 18) mod 8.
+  // Byte offset of raw window row 0 (line y - 21, column x - 21) in its first word:
+  // (image + (y - 21) * stride + x - 21) mod 8.
   logic [2:0] job_align, job_ymul, job_ylo;
-  assign job_ylo   = job_y_i[2:0] - 3'd2;
-  // (y - 18) * stride mod 8 as shifts and adds (no multiplier).
+  assign job_ylo   = job_y_i[2:0] - 3'd5;
+  // (y - 21) * stride mod 8 as shifts and adds (no multiplier).
   assign job_ymul  = (job_ylo[0] ? job_stride_i[2:0] : 3'd0) +
                      (job_ylo[1] ? {job_stride_i[1:0], 1'b0} : 3'd0) +
                      (job_ylo[2] ? {job_stride_i[0], 2'b0} : 3'd0);
-  assign job_align = job_blur_addr_i[2:0] + job_ymul + job_x_i[2:0] - 3'd2;
+  assign job_align = job_image_addr_i[2:0] + job_ymul + job_x_i[2:0] - 3'd5;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       busy_q         <= '0;
       mom_q          <= '0;
       win_q          <= '0;
+      blurred_q      <= '0;
       binned_q       <= '0;
       fill_bank_q    <= 1'b0;
       bin_bank_q     <= 1'b0;
+      blur_bank_q    <= 1'b0;
       brief_bank_q   <= 1'b0;
       pending_q      <= 1'b0;
       pending_bank_q <= 1'b0;
@@ -133,10 +134,16 @@ module kpa_describe (
       end
       // The bin unit finishes in order: its job is in the bank before bin_bank_q.
       if (bin_done) binned_q[!bin_bank_q] <= 1'b1;
+      if (blur_start) begin
+        win_q[blur_bank_q] <= 1'b0;
+        blur_bank_q        <= !blur_bank_q;
+      end
+      // The blur unit finishes in order too.
+      if (blur_done) blurred_q[!blur_bank_q] <= 1'b1;
       if (brief_start) begin
-        binned_q[brief_bank_q] <= 1'b0;
-        win_q[brief_bank_q]    <= 1'b0;
-        brief_bank_q           <= !brief_bank_q;
+        binned_q[brief_bank_q]  <= 1'b0;
+        blurred_q[brief_bank_q] <= 1'b0;
+        brief_bank_q            <= !brief_bank_q;
       end
       if (brief_done) begin
         pending_q      <= 1'b1;
@@ -184,6 +191,9 @@ module kpa_describe (
   // ------------------------------------------------------------------------------------------
   // Units.
   // ------------------------------------------------------------------------------------------
+  logic        raw_we, raw_re;
+  logic [9:0]  raw_waddr, raw_raddr;
+  logic [63:0] raw_wdata, raw_rdata;
   logic        win_we, win_re;
   logic [8:0]  win_waddr, win_raddr0, win_raddr1;
   logic [63:0] win_wdata, win_rdata0, win_rdata1;
@@ -197,7 +207,6 @@ module kpa_describe (
     .job_y_i,
     .job_stride_i,
     .job_image_addr_i,
-    .job_blur_addr_i,
     .job_bank_i      (fill_bank_q),
     .rd_req_valid_o,
     .rd_req_ready_i,
@@ -206,9 +215,9 @@ module kpa_describe (
     .rd_data_valid_i,
     .rd_data_ready_o,
     .rd_data_i,
-    .win_we_o        (win_we),
-    .win_waddr_o     (win_waddr),
-    .win_wdata_o     (win_wdata),
+    .win_we_o        (raw_we),
+    .win_waddr_o     (raw_waddr),
+    .win_wdata_o     (raw_wdata),
     .moments_valid_o (mom_valid),
     .moments_bank_o  (mom_bank),
     .m10_o           (m10),
@@ -229,6 +238,23 @@ module kpa_describe (
     .bin_o    (bin)
   );
 
+  kpa_describe_blur u_blur (
+    .clk_i,
+    .rst_ni,
+    .start_i     (blur_start),
+    .bank_i      (blur_bank_q),
+    .align_i     (align_q[blur_bank_q]),
+    .stride_i    (stride_q[blur_bank_q]),
+    .busy_o      (blur_busy),
+    .done_o      (blur_done),
+    .raw_re_o    (raw_re),
+    .raw_raddr_o (raw_raddr),
+    .raw_rdata_i (raw_rdata),
+    .win_we_o    (win_we),
+    .win_waddr_o (win_waddr),
+    .win_wdata_o (win_wdata)
+  );
+
   kpa_describe_brief u_brief (
     .clk_i,
     .rst_ni,
@@ -236,8 +262,6 @@ module kpa_describe (
     .bins64_i     (bins64_q[brief_bank_q]),
     .bin_i        (bin_q[brief_bank_q]),
     .bank_i       (brief_bank_q),
-    .align_i      (align_q[brief_bank_q]),
-    .stride_i     (stride_q[brief_bank_q]),
     .busy_o       (brief_busy),
     .done_o       (brief_done),
     .desc_o       (desc),
@@ -250,7 +274,18 @@ module kpa_describe (
     .win_rdata1_i (win_rdata1)
   );
 
-  // The window banks, twice (one read port per pattern point of a test).
+  // The raw window banks (43 rows of 8 words a bank).
+  kpa_ram #(.Width(64), .Depth(1024)) u_raw (
+    .clk_i,
+    .we_i   (raw_we),
+    .waddr_i(raw_waddr),
+    .wdata_i(raw_wdata),
+    .re_i   (raw_re),
+    .raddr_i(raw_raddr),
+    .rdata_o(raw_rdata)
+  );
+
+  // The blurred window banks, twice (one read port per pattern point of a test).
   kpa_ram #(.Width(64), .Depth(512)) u_win0 (
     .clk_i,
     .we_i   (win_we),
@@ -277,31 +312,45 @@ module kpa_describe (
       mom_valid |-> busy_q[mom_bank] && !mom_q[mom_bank]);
   a_win_busy: assert property (@(posedge clk_i) disable iff (!rst_ni)
       win_valid |-> busy_q[win_bank] && !win_q[win_bank]);
-  // The window of a bank is not rewritten while its BRIEF may read it.
+  // A bank's raw window is not rewritten while the blur may read it, nor its blurred window
+  // while its BRIEF may read it.
+  a_no_raw_overwrite: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      raw_we |-> busy_q[raw_waddr[9]] && !(blur_busy && raw_waddr[9] == !blur_bank_q));
   a_no_overwrite: assert property (@(posedge clk_i) disable iff (!rst_ni)
       win_we |-> busy_q[win_waddr[8]] && !(brief_busy && win_waddr[8] == !brief_bank_q));
   a_bin_in_order: assert property (@(posedge clk_i) disable iff (!rst_ni)
       bin_done |-> busy_q[!bin_bank_q] && !binned_q[!bin_bank_q]);
+  a_blur_in_order: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      blur_done |-> busy_q[!blur_bank_q] && !blurred_q[!blur_bank_q]);
   a_rec_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       rec_valid_o && !rec_ready_i |=> rec_valid_o && $stable(rec_data_o));
   a_job_stable: assert property (@(posedge clk_i) disable iff (!rst_ni)
       job_valid_i && !job_ready_o |=> job_valid_i);
-  // The BRIEF unit reads only window words that the fetch wrote for the bank's job (the fetch
-  // reads each window row's span of the pattern, not the whole 37x37 square): win_seen_q
-  // marks the words written since the bank took its job.
-  logic [511:0] win_seen_q;
+  // The blur reads only raw words that the fetch wrote for the bank's job, and the BRIEF unit
+  // only blurred words that the blur wrote for it: raw_seen_q and win_seen_q mark the words
+  // written since the bank took its job.
+  logic [1023:0] raw_seen_q;
+  logic [511:0]  win_seen_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
+      raw_seen_q <= '0;
       win_seen_q <= '0;
     end else begin
-      if (accept) win_seen_q[{fill_bank_q, 8'd0} +: 256] <= '0;
+      if (accept) begin
+        raw_seen_q[{fill_bank_q, 9'd0} +: 512] <= '0;
+        win_seen_q[{fill_bank_q, 8'd0} +: 256] <= '0;
+      end
+      if (raw_we) raw_seen_q[raw_waddr] <= 1'b1;
       if (win_we) win_seen_q[win_waddr] <= 1'b1;
     end
   end
+  a_raw_seen: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      raw_re |-> raw_seen_q[raw_raddr]);
   a_win_seen: assert property (@(posedge clk_i) disable iff (!rst_ni)
       win_re |-> win_seen_q[win_raddr0] && win_seen_q[win_raddr1]);
   a_accept_write: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      accept && win_we |-> win_waddr[8] != fill_bank_q);
+      accept && (raw_we && raw_waddr[9] == fill_bank_q || win_we && win_waddr[8] == fill_bank_q)
+      |-> 1'b0);
 `endif
 
 endmodule

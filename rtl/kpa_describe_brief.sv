@@ -7,16 +7,15 @@
 // from a read port of the shared table kpa_describe_pattern (outside this module), and the
 // window has one read port per point (two copies of the window memory, outside too).
 //
-// The window memory holds the 64-bit words of each window row as they came from memory:
-// row r (0..36) at words 6r .. 6r+5 of its bank (bank * 256 + 6r + k), its first pixel
-// (column 0) at byte a_r of word 0, a_r = (align_i + r * stride_i) mod 8 (the row's start
-// address mod 8; stride_i = the row stride mod 8).
+// The window memory holds each blurred window row as kpa_describe_blur wrote it: row r
+// (0..36) at words 6r .. 6r+4 of its bank (bank * 256 + 6r + k), column c at byte c mod 8 of
+// word c / 8.
 //
 // 32 bins use the even bins of the 64-bin table (bin b of 32 is bin 2b of 64; see
 // kpa_describe_pattern), so one table serves both.
 //
 // Pipeline (9 stages; every block RAM output is registered once more before logic uses it):
-// table read, its register, pattern point -> window row and column, byte position in the row,
+// table read, its register, pattern point -> window row and column, the row's first word,
 // word address, window read, its register, byte select, compare and shift. start_i to done_o:
 // 256 + 9 cycles.
 module kpa_describe_brief (
@@ -26,8 +25,6 @@ module kpa_describe_brief (
   input  logic         bins64_i,
   input  logic [5:0]   bin_i,
   input  logic         bank_i,     // window bank
-  input  logic [2:0]   align_i,    // byte offset of window row 0, column 0 in its first word
-  input  logic [2:0]   stride_i,   // row stride mod 8
   output logic         busy_o,
   output logic         done_o,     // one pulse; desc_o valid from then until the next start
   output logic [255:0] desc_o,     // bit t = test t
@@ -51,7 +48,6 @@ module kpa_describe_brief (
   logic [7:0] t_q;
   logic [5:0] pbin_q;  // bin in the 64-bin table
   logic       bank_q;
-  logic [2:0] align_q, stride_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -70,8 +66,6 @@ module kpa_describe_brief (
     if (start_i && !busy_o) begin
       pbin_q   <= bins64_i ? bin_i : {bin_i[4:0], 1'b0};
       bank_q   <= bank_i;
-      align_q  <= align_i;
-      stride_q <= stride_i;
     end
   end
 
@@ -98,11 +92,10 @@ module kpa_describe_brief (
     pt2_q[1] <= pat_data_i[31:16];
   end
 
-  // Per point p: stage 3 window row and column and the row's alignment a_r, stage 4 byte
-  // position in the row and the row's first word, stage 5 word address and byte select,
-  // stage 6 window data (block RAM output), stage 7 registered again, stage 8 the pixel.
+  // Per point p: stage 3 window row and column, stage 4 the row's first word, stage 5 word
+  // address and byte select, stage 6 window data (block RAM output), stage 7 registered again,
+  // stage 8 the pixel.
   logic [5:0]  row3_q [2], col3_q [2];
-  logic [2:0]  ra3_q [2];
   logic [5:0]  pos4_q [2];
   logic [7:0]  word4_q [2];
   logic [8:0]  addr5_q [2];
@@ -114,18 +107,10 @@ module kpa_describe_brief (
   assign rdata6[1] = win_rdata1_i;
 
   for (genvar p = 0; p < 2; p++) begin : g_point
-    logic [2:0] r_lo;     // window row mod 8 = y + 18 mod 8
-    logic [2:0] row_mul;  // r * stride mod 8, as shifts and adds (no multiplier)
-
-    assign r_lo    = pt2_q[p][2:0] + 3'(Radius);
-    assign row_mul = (r_lo[0] ? stride_q : 3'd0) + (r_lo[1] ? {stride_q[1:0], 1'b0} : 3'd0) +
-                     (r_lo[2] ? {stride_q[0], 2'b0} : 3'd0);
-
     always_ff @(posedge clk_i) begin
       row3_q[p]   <= 6'(pt2_q[p][7:0] + 8'(Radius));   // y
       col3_q[p]   <= 6'(pt2_q[p][15:8] + 8'(Radius));  // x
-      ra3_q[p]    <= align_q + row_mul;
-      pos4_q[p]   <= col3_q[p] + 6'(ra3_q[p]);
+      pos4_q[p]   <= col3_q[p];
       word4_q[p]  <= {row3_q[p], 2'b0} + {1'b0, row3_q[p], 1'b0};  // 6r
       addr5_q[p]  <= {bank_q, word4_q[p] + 8'(pos4_q[p][5:3])};
       sel5_q[p]   <= pos4_q[p][2:0];

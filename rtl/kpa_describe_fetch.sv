@@ -1,32 +1,29 @@
 // kpa_describe_fetch: the memory side of the describe engine. For one job it requests the
-// rows of the 31x31 orientation patch (unblurred level image) and of the 37x37 descriptor
-// window (blurred level image), sums ORB's intensity-centroid moments over the circular patch
-// as the words arrive, and writes the window words into the window memory.
+// rows of the 43x43 raw window around the keypoint from the level image, sums ORB's
+// intensity-centroid moments over the circular patch (radius 15, inside the window) as the
+// words arrive, and writes the raw window words into the raw window memory (which
+// kpa_describe_blur blurs into the 37x37 descriptor window).
 //
-// Requests: one a row, 1..6 aligned 64-bit words covering exactly the row's bytes: patch row v
-// (v = -15..15) the bytes x-h..x+h, h = PatchHalfWidth[|v|] (up to 5 words), window row r
-// (r = 0..36) of line y-18+r the bytes x-g..x+g, g = WindowHalfWidth[r], the largest |x| of a
-// rotated pattern point of any bin on that row (up to 6 words; the corners of the 37x37 square
-// hold no point): 68 requests a job. The row addresses walk by the stride from one product
-// y * stride a job.
+// Requests: one a row, 6 or 7 aligned 64-bit words covering exactly the row's bytes: row r
+// (r = 0..42) of line y-21+r the bytes x-21..x+21: 43 requests a job. The row addresses walk
+// by the stride from one product y * stride a job.
 //
 // The data are never back-pressured (rd_data_ready_o is always 1): every word is consumed the
 // cycle it arrives, so there is room for any number of outstanding words. A FIFO of MetaDepth
-// entries remembers what each outstanding request is for (patch or window row, alignment);
+// entries remembers what each outstanding request is for (row, alignment, patch half-width);
 // it bounds the requests in flight.
 //
-// Moments: word k of a patch row holds the bytes at positions p = 8k + i (i = 0..7) from the
-// word-aligned row start; byte p is inside the patch iff a <= p <= a + 2h (a = row start mod
-// 8) and sits at column u = p - a - h. With S = the sum of the word's inside bytes and
-// T = sum of i * I_i over them, the word adds (8k - a - h) * S + T to m10 and v * S to m01:
+// Moments: rows r = 6..36 hold the patch rows v = r - 21 = -15..15. Word k of a row holds the
+// bytes at positions p = 8k + i (i = 0..7) from the word-aligned row start; byte p is inside
+// the patch iff a + 21 - h <= p <= a + 21 + h (a = row start mod 8, h = PatchHalfWidth[|v|])
+// and sits at column u = p - a - 21. With S = the sum of the word's inside bytes and
+// T = sum of i * I_i over them, the word adds (8k - a - 21) * S + T to m10 and v * S to m01:
 // two small products a word, pipelined over 6 stages (mask, two adder levels, products, sum,
 // accumulate).
 //
-// Window: word k of row r, counted from the word that holds column x-18 (the row's first
-// pixel of the 37x37 square), goes to window memory word bank * 256 + 6r + k as it is (the
-// BRIEF unit addresses the row's bytes from its alignment, see kpa_describe_brief); a row's
-// request starts at its word k0 = (a + 18 - g) / 8, a = the alignment of column x-18, and the
-// words before k0 and after the row's last are not read, nor read by the BRIEF unit.
+// Raw window: word k of row r, counted from the word that holds column x-21 (the row's first
+// pixel), goes to raw window memory word bank * 512 + 8r + k as it is (kpa_describe_blur
+// addresses the row's bytes from its alignment).
 module kpa_describe_fetch #(
   parameter int unsigned MetaDepth = 32
 ) (
@@ -39,7 +36,6 @@ module kpa_describe_fetch #(
   input  logic [10:0]  job_y_i,
   input  logic [10:0]  job_stride_i,
   input  logic [63:0]  job_image_addr_i,
-  input  logic [63:0]  job_blur_addr_i,
   input  logic         job_bank_i,
   // Memory reads.
   output logic         rd_req_valid_o,
@@ -51,29 +47,20 @@ module kpa_describe_fetch #(
   input  logic [63:0]  rd_data_i,
   // Window memory writes.
   output logic         win_we_o,
-  output logic [8:0]   win_waddr_o,
+  output logic [9:0]   win_waddr_o,
   output logic [63:0]  win_wdata_o,
   // Results: one pulse each a job, in job order.
   output logic         moments_valid_o,
   output logic         moments_bank_o,
   output logic [21:0]  m10_o,  // s22
   output logic [21:0]  m01_o,
-  output logic         window_valid_o,  // the job's last window word is written this cycle
+  output logic         window_valid_o,  // the job's last raw window word is written this cycle
   output logic         window_bank_o
 );
 
   localparam int unsigned HalfPatch = 15;
-  localparam int unsigned Radius = 18;
-
-  // g of window row r (0 past the last row, whose value is not used).
-  function automatic logic [4:0] WindowHalf(logic [5:0] r);
-    logic [4:0] g;
-    g = '0;
-    for (int i = 0; i <= 2 * Radius; i++) begin
-      if (r == 6'(i)) g = 5'(kpa_tables_pkg::WindowHalfWidth[i]);
-    end
-    return g;
-  endfunction
+  localparam int unsigned Radius = 18;     // kPatternRadius: the blurred window's half side
+  localparam int unsigned RawRadius = 21;  // Radius + the blur's 3: the raw window's half side
 
   // ------------------------------------------------------------------------------------------
   // Request side.
@@ -82,28 +69,26 @@ module kpa_describe_fetch #(
 
   // What an outstanding request is for.
   typedef struct packed {
-    logic       win;    // window row (else patch row)
-    logic       last;   // last patch row / last window row of the job
+    logic       mom;    // a patch row (r = 6..36): its words add to the moments
+    logic       pend;   // the last patch row (r = 36)
+    logic       last;   // the last row of the job (r = 42)
     logic       bank;
-    logic [2:0] beats;  // 1..6
-    logic [1:0] k0;     // window: the row's first word (patch: 0)
+    logic [2:0] beats;  // 6 or 7
     logic [2:0] align;  // first byte's address mod 8
     logic [3:0] half;   // patch row half-width h
-    logic [5:0] row;    // patch: v + 15, window: r
+    logic [5:0] row;    // r
   } meta_t;
-  localparam int unsigned MetaWidth = 1 + 1 + 1 + 3 + 2 + 3 + 4 + 6;  // $bits(meta_t)
+  localparam int unsigned MetaWidth = 1 + 1 + 1 + 1 + 3 + 3 + 4 + 6;  // $bits(meta_t)
 
   rstate_e     rstate_q;
   logic [10:0] x_q, y_q, stride_q;
-  logic [63:0] image_q, blur_q;
+  logic [63:0] image_q;
   logic        bank_q;
   logic [21:0] prod_q;         // y * stride
-  logic [15:0] s15_q, s18_q;   // 15 * stride, 18 * stride
-  logic [10:0] xw_q;           // x - 18
-  logic [23:0] offp_q, offw_q;  // byte offsets of the first patch row's centre, window row 0
-  logic [63:0] cen_q;          // address of the current patch row's centre pixel
-  logic [63:0] wst_q;          // address of the current window row's first pixel
-  logic        win_q;          // requesting window rows
+  logic [15:0] s21_q;          // 21 * stride
+  logic [10:0] xw_q;           // x - 21
+  logic [23:0] offw_q;         // byte offset of row 0's first pixel
+  logic [63:0] wst_q;          // address of the current row's first pixel
   logic [5:0]  row_q;
   logic        req_valid_q;
   logic [63:0] req_addr_q;
@@ -112,46 +97,34 @@ module kpa_describe_fetch #(
   logic        meta_in_ready, meta_valid, meta_pop;
   meta_t       meta_in, meta;
   logic        load;
-  logic [3:0]  half_q;     // h of patch row row_q
-  logic [4:0]  whalf_q;    // g of window row row_q
-  logic [2:0]  wk_lo, wk_hi;  // the window row's first and last word: (a + 18 -/+ g) / 8
+  logic        mom_q;      // row row_q is a patch row
+  logic [3:0]  half_q;     // its h
+  logic [5:0]  wspan;      // a row's align + 42
   logic [5:0]  row_next;
-  logic [3:0]  absv_next;  // |v| of patch row row_q + 1
-  logic [63:0] pstart;
-  logic [5:0]  pspan;  // a patch row's align + bytes - 1
+  logic [5:0]  absv_next;  // |v| of row row_q + 1
 
   assign row_next  = row_q + 1'b1;
-  assign absv_next = (row_next < 6'(HalfPatch)) ? 4'(6'(HalfPatch) - row_next) :
-                                                  4'(row_next - 6'(HalfPatch));
-  assign pstart    = cen_q - 64'(half_q);
-  assign pspan     = 6'(pstart[2:0]) + 6'({half_q, 1'b0});
-  assign wk_lo     = 3'((6'(wst_q[2:0]) + 6'(Radius) - 6'(whalf_q)) >> 3);
-  assign wk_hi     = 3'((6'(wst_q[2:0]) + 6'(Radius) + 6'(whalf_q)) >> 3);
-  assign load   = (rstate_q == RReq) && (!req_valid_q || rd_req_ready_i) && meta_in_ready;
+  assign absv_next = (row_next < 6'(RawRadius)) ? 6'(RawRadius) - row_next :
+                                                  row_next - 6'(RawRadius);
+  assign wspan     = 6'(wst_q[2:0]) + 6'(2 * RawRadius);
+  assign load      = (rstate_q == RReq) && (!req_valid_q || rd_req_ready_i) && meta_in_ready;
 
   always_comb begin
-    meta_in      = '0;
-    meta_in.win  = win_q;
-    meta_in.bank = bank_q;
-    meta_in.row  = row_q;
-    if (win_q) begin
-      meta_in.align = wst_q[2:0];
-      meta_in.k0    = wk_lo[1:0];  // (7 + 18) / 8 at most
-      meta_in.last  = (row_q == 6'(2 * Radius));
-      meta_in.beats = wk_hi - wk_lo + 3'd1;
-    end else begin
-      meta_in.align = pstart[2:0];
-      meta_in.half  = half_q;
-      meta_in.last  = (row_q == 6'(2 * HalfPatch));
-      meta_in.beats = 3'(pspan >> 3) + 3'd1;
-    end
+    meta_in       = '0;
+    meta_in.mom   = mom_q;
+    meta_in.pend  = (row_q == 6'(RawRadius + HalfPatch));
+    meta_in.last  = (row_q == 6'(2 * RawRadius));
+    meta_in.bank  = bank_q;
+    meta_in.beats = 3'(wspan >> 3) + 3'd1;
+    meta_in.align = wst_q[2:0];
+    meta_in.half  = half_q;
+    meta_in.row   = row_q;
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       rstate_q    <= RIdle;
       req_valid_q <= 1'b0;
-      win_q       <= 1'b0;
       row_q       <= '0;
     end else begin
       if (load) req_valid_q <= 1'b1;
@@ -162,18 +135,11 @@ module kpa_describe_fetch #(
         ROff:  rstate_q <= RAddr;
         RAddr: begin
           rstate_q <= RReq;
-          win_q    <= 1'b0;
           row_q    <= '0;
         end
         RReq: if (load) begin
-          if (!win_q && row_q == 6'(2 * HalfPatch)) begin
-            win_q <= 1'b1;
-            row_q <= '0;
-          end else if (win_q && row_q == 6'(2 * Radius)) begin
-            rstate_q <= RIdle;
-          end else begin
-            row_q <= row_q + 1'b1;
-          end
+          if (row_q == 6'(2 * RawRadius)) rstate_q <= RIdle;
+          else row_q <= row_next;
         end
         default: rstate_q <= RIdle;
       endcase
@@ -186,33 +152,25 @@ module kpa_describe_fetch #(
       y_q      <= job_y_i;
       stride_q <= job_stride_i;
       image_q  <= job_image_addr_i;
-      blur_q   <= job_blur_addr_i;
       bank_q   <= job_bank_i;
     end
-    // RMul: y * stride, 15 * stride = 16s - s, 18 * stride = 16s + 2s, x - 18.
+    // RMul: y * stride, 21 * stride = 16s + 4s + s, x - 21. ROff: (y - 21) * stride + x - 21.
     prod_q <= y_q * stride_q;
-    s15_q  <= {1'b0, stride_q, 4'b0} - 16'(stride_q);
-    s18_q  <= {1'b0, stride_q, 4'b0} + 16'({stride_q, 1'b0});
-    xw_q   <= x_q - 11'(Radius);
-    // ROff: (y - 15) * stride + x and (y - 18) * stride + x - 18.
-    offp_q <= 24'(prod_q) + 24'(x_q) - 24'(s15_q);
-    offw_q <= 24'(prod_q) + 24'(xw_q) - 24'(s18_q);
+    s21_q  <= {1'b0, stride_q, 4'b0} + 16'({stride_q, 2'b0}) + 16'(stride_q);
+    xw_q   <= x_q - 11'(RawRadius);
+    offw_q <= 24'(prod_q) + 24'(xw_q) - 24'(s21_q);
     if (rstate_q == RAddr) begin
-      cen_q   <= image_q + 64'(offp_q);
-      wst_q   <= blur_q + 64'(offw_q);
-      half_q  <= 4'(kpa_tables_pkg::PatchHalfWidth[HalfPatch]);
-      whalf_q <= 5'(kpa_tables_pkg::WindowHalfWidth[0]);
+      wst_q  <= image_q + 64'(offw_q);
+      mom_q  <= 1'b0;  // row 0 is 21 from the centre
+      half_q <= '0;
     end else if (load) begin
-      half_q <= 4'(kpa_tables_pkg::PatchHalfWidth[absv_next]);
-      if (win_q) begin
-        wst_q   <= wst_q + 64'(stride_q);
-        whalf_q <= WindowHalf(row_next);
-      end else begin
-        cen_q <= cen_q + 64'(stride_q);
-      end
+      wst_q  <= wst_q + 64'(stride_q);
+      mom_q  <= absv_next <= 6'(HalfPatch);
+      half_q <= (absv_next <= 6'(HalfPatch)) ?
+                4'(kpa_tables_pkg::PatchHalfWidth[4'(absv_next)]) : '0;
     end
     if (load) begin
-      req_addr_q  <= win_q ? {wst_q[63:3] + 61'(wk_lo), 3'b0} : {pstart[63:3], 3'b0};
+      req_addr_q  <= {wst_q[63:3], 3'b0};
       req_beats_q <= 4'(meta_in.beats);
     end
   end
@@ -259,7 +217,6 @@ module kpa_describe_fetch #(
   logic [2:0]  d1_beat_q;
   logic        d1_bank_q;
   logic [2:0]  d1_align_q;
-  logic [1:0]  d1_k0_q;
   logic [3:0]  d1_half_q;
   logic [5:0]  d1_row_q;
 
@@ -270,10 +227,10 @@ module kpa_describe_fetch #(
       d1_pend_q  <= 1'b0;
       d1_wend_q  <= 1'b0;
     end else begin
-      d1_patch_q <= rd_data_valid_i && !meta.win;
-      d1_win_q   <= rd_data_valid_i && meta.win;
-      d1_pend_q  <= rd_data_valid_i && !meta.win && meta.last && last_beat;
-      d1_wend_q  <= rd_data_valid_i && meta.win && meta.last && last_beat;
+      d1_patch_q <= rd_data_valid_i && meta.mom;
+      d1_win_q   <= rd_data_valid_i;
+      d1_pend_q  <= rd_data_valid_i && meta.pend && last_beat;
+      d1_wend_q  <= rd_data_valid_i && meta.last && last_beat;
     end
   end
 
@@ -282,14 +239,12 @@ module kpa_describe_fetch #(
     d1_beat_q <= beat_q;
     d1_bank_q  <= meta.bank;
     d1_align_q <= meta.align;
-    d1_k0_q    <= meta.k0;
     d1_half_q  <= meta.half;
     d1_row_q   <= meta.row;
   end
 
   assign win_we_o       = d1_win_q;
-  assign win_waddr_o    = {d1_bank_q, {d1_row_q, 2'b0} + {1'b0, d1_row_q, 1'b0} + 8'(d1_k0_q) +
-                                      8'(d1_beat_q)};
+  assign win_waddr_o    = {d1_bank_q, d1_row_q, d1_beat_q};
   assign win_wdata_o    = d1_data_q;
   assign window_valid_o = d1_wend_q;
   assign window_bank_o  = d1_bank_q;
@@ -297,7 +252,7 @@ module kpa_describe_fetch #(
   // Stage 2: the bytes inside the patch, the column of byte 0, the row.
   logic              d2_v_q, d2_end_q, d2_bank_q;
   logic [7:0]        d2_byte_q [8];
-  logic signed [7:0] d2_u0_q;  // 8k - a - h
+  logic signed [7:0] d2_u0_q;  // 8k - a - 21
   logic signed [5:0] d2_v0_q;  // v
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -311,8 +266,8 @@ module kpa_describe_fetch #(
   end
 
   logic [5:0] lo_pos, hi_pos;
-  assign lo_pos = 6'(d1_align_q);
-  assign hi_pos = 6'(d1_align_q) + 6'({d1_half_q, 1'b0});
+  assign lo_pos = 6'(d1_align_q) + 6'(RawRadius) - 6'(d1_half_q);
+  assign hi_pos = 6'(d1_align_q) + 6'(RawRadius) + 6'(d1_half_q);
 
   for (genvar i = 0; i < 8; i++) begin : g_mask
     logic [5:0] p;
@@ -325,8 +280,8 @@ module kpa_describe_fetch #(
   always_ff @(posedge clk_i) begin
     d2_bank_q <= d1_bank_q;
     d2_u0_q   <= $signed({2'b0, d1_beat_q, 3'b0}) - $signed(8'(d1_align_q)) -
-                 $signed(8'(d1_half_q));
-    d2_v0_q   <= $signed(d1_row_q) - 6'sd15;
+                 $signed(8'(RawRadius));
+    d2_v0_q   <= $signed(d1_row_q) - 6'sd21;
   end
 
   // Stage 3: half sums. S = sum I_i, T = sum i * I_i = tA + tB + 4 * sB with
@@ -467,14 +422,10 @@ module kpa_describe_fetch #(
   if ($bits(meta_t) != MetaWidth) begin : g_meta_width
     $error("MetaWidth must be $bits(meta_t)");
   end
-  // The window is 37x37 around the keypoint, its rows the table's.
-  if (kpa_tables_pkg::RotatedPatternRadius > Radius ||
-      $size(kpa_tables_pkg::WindowHalfWidth) != 2 * Radius + 1) begin : g_radius
+  // The blurred window is 37x37 around the keypoint.
+  if (kpa_tables_pkg::RotatedPatternRadius > Radius) begin : g_radius
     $error("the rotated pattern must lie within the 37x37 window");
   end
-  // A window row's words lie inside its 6 words of window memory.
-  a_win_words: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      load && win_q |-> whalf_q <= 5'(Radius) && wk_lo <= 3'd3 && wk_hi <= 3'd5);
   // Only words that were asked for arrive.
   a_data_expected: assert property (@(posedge clk_i) disable iff (!rst_ni)
       rd_data_valid_i |-> meta_valid);
@@ -482,7 +433,7 @@ module kpa_describe_fetch #(
       rd_req_valid_o && !rd_req_ready_i |=> rd_req_valid_o && $stable(rd_req_addr_o) &&
       $stable(rd_req_beats_o));
   a_beats_range: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      rd_req_valid_o |-> (rd_req_beats_o >= 4'd1 && rd_req_beats_o <= 4'd6));
+      rd_req_valid_o |-> (rd_req_beats_o >= 4'd1 && rd_req_beats_o <= 4'd7));
   // |m10|, |m01| < 2^21 (the contract bound the bin unit's products are sized for).
   a_moment_bound: assert property (@(posedge clk_i) disable iff (!rst_ni)
       d6_v_q && d6_end_q |-> (sum10 > -24'sd2097152 && sum10 < 24'sd2097152 &&

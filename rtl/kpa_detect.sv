@@ -364,11 +364,11 @@ module kpa_detect #(
 
       // FAST's pixels, a register after the downscaler's output register. The downscaler lies
       // by its line RAM and multipliers, the FAST unit by its own line RAMs, and the output
-      // valid also feeds the next level and the blur: a flip-flop of the downscaler, two LUTs
-      // beside it and a 5.0 ns route into the enable of FAST's row counter set the clock
-      // (on the ECP5, 9.5 ns at level 7). FAST takes the pixels a cycle later than the
-      // next level and the blur do. No other flip-flop takes lvl_valid / lvl_pix alone (the
-      // blur's window and the memory writer's packer take them with enables of their own), so
+      // valid also feeds the next level and the memory writer: a flip-flop of the downscaler,
+      // two LUTs beside it and a 5.0 ns route into the enable of FAST's row counter set the
+      // clock (on the ECP5, 9.5 ns at level 7). FAST takes the pixels a cycle later than the
+      // next level and the writer do. No other flip-flop takes lvl_valid / lvl_pix alone (the
+      // memory writer's packer takes them with enables of its own), so
       // Yosys has nothing to merge these with (see start0_q; (* keep *) on an always_ff does
       // not stop that merge either: a trial with Yosys 0.70 on two such registers gave one).
       logic       fast_valid_q;

@@ -1,7 +1,7 @@
 // kpa_mem_writer: the write half of the kpa_accel memory master (AXI4, 64-bit data, INCR
 // bursts, AWSIZE 3, no IDs, responses in order).
 //
-// NumBytePorts byte streams (the level and blur images), each addressed byte by byte with an
+// NumBytePorts byte streams (the level images), each addressed byte by byte with an
 // OffWidth-bit offset in its buffer, whose 8-aligned byte address (byte_base_i, one for every
 // BasePorts consecutive ports) is added only at AW: a packer
 // (kpa_mem_writer_packer) into 64-bit words with strobes, flushed by flush_i at the stream's end;
@@ -10,19 +10,18 @@
 // burst command a cycle into AW and a queue of the bursts whose W beats are to go; W streams them
 // back to back; the bursts taken and the B responses are counted (taken_o, acked_o, for the top's
 // write fences). It serves round robin, but ports whose data FIFO is at least half full first
-// (round robin among them): plain round robin over 17 ports would let the level-0 streams (a byte a
-// clock each) wait behind 16 full bursts.
+// (round robin among them): plain round robin over all ports would let the level-0 stream (a
+// byte a clock) wait behind a full burst of every other port.
 //
 // Bandwidth: W beats go back to back (8 bytes a cycle while the memory takes them) against
-// about 3.0 + 2.7 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels
-// are 3.0 times the frame, the blurred interiors a little less). The byte ports cannot be
+// about 3.0 bytes a cycle of pass 1 at one pixel a clock (the level images of 8 levels are
+// 3.0 times the frame). The byte ports cannot be
 // stalled once their pixels exist (the detection pipeline has no back-pressure); instead hold_o
 // rises while any byte port has at most Margin (10) words or CmdMargin (4) bursts of room, and
 // the top then stops the input of kpa_detect. hold_o is a flip-flop (the OR over the ports is
 // not on the input handshake's path), so it comes a cycle after the condition: after the
 // input stops, each stream carries at most that cycle's pixel and the pixels in flight in the
-// pipeline (the blur's 42 cycles and the few of the input stages), at most a byte a cycle a
-// port: under 8 words; the ninth word of Margin covers the packer's partial word, the tenth
+// pipeline (the few of the input stages), at most a byte a cycle a port: under 8 words; the ninth word of Margin covers the packer's partial word, the tenth
 // the word in the register between the packer and its burst builder (as the fourth burst of
 // CmdMargin covers the burst that word may close). So a FIFO never
 // overflows (asserted; in hardware fault_o, sticky, sets STATUS.BUS_ERROR of every later

@@ -70,7 +70,6 @@ module kpa_regs
   output logic [MaxLevels*32-1:0] level_features_o,
   output logic [63:0]            frame_addr_o,
   output logic [63:0]            level_addr_o,
-  output logic [63:0]            blur_addr_o,
   output logic [63:0]            cand_addr_o,
   output logic [63:0]            out_addr_o,
   output logic [31:0]            level_bytes_o,
@@ -94,10 +93,10 @@ module kpa_regs
   // Configuration registers, one index a 32-bit word of the window.
   typedef enum logic [4:0] {
     CfgWidth, CfgHeight, CfgLevels, CfgThreshold, CfgFeatures, CfgBins, CfgInput,
-    CfgFrameLo, CfgFrameHi, CfgLevelLo, CfgLevelHi, CfgBlurLo, CfgBlurHi, CfgCandLo, CfgCandHi,
+    CfgFrameLo, CfgFrameHi, CfgLevelLo, CfgLevelHi, CfgCandLo, CfgCandHi,
     CfgOutLo, CfgOutHi, CfgLevelBytes, CfgCandCapacity, CfgOutCapacity, CfgNone
   } cfg_e;
-  localparam int unsigned NumCfg = 20;
+  localparam int unsigned NumCfg = 18;
 
   logic [31:0] cfg_q [NumCfg];
   logic [31:0] lw_q [MaxLevels];
@@ -118,8 +117,6 @@ module kpa_regs
       FrameAddrHiOffset:  cfg_of = CfgFrameHi;
       LevelAddrLoOffset:  cfg_of = CfgLevelLo;
       LevelAddrHiOffset:  cfg_of = CfgLevelHi;
-      BlurAddrLoOffset:   cfg_of = CfgBlurLo;
-      BlurAddrHiOffset:   cfg_of = CfgBlurHi;
       CandAddrLoOffset:   cfg_of = CfgCandLo;
       CandAddrHiOffset:   cfg_of = CfgCandHi;
       OutAddrLoOffset:    cfg_of = CfgOutLo;
@@ -389,7 +386,6 @@ module kpa_regs
   assign input_o         = cfg_q[CfgInput];
   assign frame_addr_o    = {cfg_q[CfgFrameHi], cfg_q[CfgFrameLo]};
   assign level_addr_o    = {cfg_q[CfgLevelHi], cfg_q[CfgLevelLo]};
-  assign blur_addr_o     = {cfg_q[CfgBlurHi], cfg_q[CfgBlurLo]};
   assign cand_addr_o     = {cfg_q[CfgCandHi], cfg_q[CfgCandLo]};
   assign out_addr_o      = {cfg_q[CfgOutHi], cfg_q[CfgOutLo]};
   assign level_bytes_o   = cfg_q[CfgLevelBytes];

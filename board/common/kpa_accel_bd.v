@@ -86,7 +86,7 @@ module kpa_accel_bd #(
   (* X_INTERFACE_INFO = "xilinx.com:interface:axis:1.0 s_axis TREADY" *)
   output wire        s_axis_tready,
 
-  // AXI4 master: frame reads, level and blur images, describe engine 0's reads, records.
+  // AXI4 master: frame reads, level images, describe engine 0's reads, records.
   (* X_INTERFACE_INFO = "xilinx.com:interface:aximm:1.0 m_axi AWADDR" *)
   (* X_INTERFACE_PARAMETER = "PROTOCOL AXI4, READ_WRITE_MODE READ_WRITE, DATA_WIDTH 64, ADDR_WIDTH 64, ID_WIDTH 0" *)
   output wire [63:0] m_axi_awaddr,

@@ -31,6 +31,7 @@ namespace eval kpa {
     kpa_detect.sv
     kpa_blur.sv
     kpa_describe_bin.sv
+    kpa_describe_blur.sv
     kpa_describe_brief.sv
     kpa_describe_fetch.sv
     kpa_describe_pattern.sv

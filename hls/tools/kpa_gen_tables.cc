@@ -27,9 +27,7 @@
 // float overloads; x' = cvRound(x*a - y*b), y' = cvRound(x*b + y*a); this file is compiled
 // with -ffp-contract=off so no product is fused); the float 7-tap Gaussian of sigma 2 that
 // ORB's blur uses (see hls/kpa_blur.h), as exact integers; the row half-widths of the
-// radius-15 orientation patch (kpa::PatchRowHalfWidths); and (SystemVerilog only, for the
-// describe engine's window reads) the half-width of each row of the 37x37 descriptor window
-// that holds a rotated pattern point of some bin.
+// radius-15 orientation patch (kpa::PatchRowHalfWidths).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -60,7 +58,6 @@ struct Tables {
   // Row r of the 37x37 descriptor window (y = r - 18): the largest |x| of a rotated point of
   // any bin of either table on that row (0 for a row without one: its centre pixel alone is
   // read). The RTL reads x - h .. x + h of the row.
-  int win_half[2 * kPatternRadiusLimit + 1];
 };
 
 void RotatePattern(int bins, std::vector<int>* out, int* max_radius) {
@@ -172,13 +169,6 @@ Tables Make() {
                  t.max_radius, kPatternRadiusLimit);
     std::exit(1);
   }
-  for (int& h : t.win_half) h = 0;
-  for (const std::vector<int>* p : {&t.pattern32, &t.pattern64}) {
-    for (size_t i = 0; i < p->size(); i += 2) {
-      int& h = t.win_half[(*p)[i + 1] + kPatternRadiusLimit];
-      h = std::max(h, std::abs((*p)[i]));
-    }
-  }
   return t;
 }
 
@@ -264,10 +254,6 @@ bool WriteSv(const Tables& t, const std::string& path) {
   f << "  localparam int unsigned PatchHalfWidth [" << kpa::kHalfPatch + 1 << "] = '{"
     << List(t.umax, kpa::kHalfPatch + 1) << "};\n";
   f << "  localparam int unsigned RotatedPatternRadius = " << t.max_radius << ";\n";
-  f << "  // Row r = 0..36 of the descriptor window (y - 18 + r): the largest |x| of a rotated\n"
-       "  // pattern point of any bin on it (0 for a row without one).\n";
-  f << "  localparam int unsigned WindowHalfWidth [" << 2 * kPatternRadiusLimit + 1 << "] = '{"
-    << List(t.win_half, 2 * kPatternRadiusLimit + 1) << "};\n";
   f << "endpackage\n";
   return bool(f);
 }

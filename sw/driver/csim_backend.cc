@@ -32,7 +32,7 @@ class CsimBackend : public Backend {
     regs.out_capacity = uint32_t(std::max<uint64_t>(1, out_capacity));
 
     const uint32_t image_bytes = hls::LevelImagesBytes(regs);
-    std::vector<uint8_t> level_mem(image_bytes), blur_mem(image_bytes);
+    std::vector<uint8_t> level_mem(image_bytes);
     std::unique_ptr<uint32_t[]> cand_mem(new uint32_t[size_t(regs.cand_capacity) * params.levels]);
     std::unique_ptr<uint64_t[]> out_mem(new uint64_t[hls::OutMemWords(regs.out_capacity)]);
 
@@ -43,8 +43,7 @@ class CsimBackend : public Backend {
         in->write(hls::AxisPixel{row[x], x == 0 && y == 0, x == grey.cols - 1});
     }
     hls::Status st;
-    hls::kpa_accel(*in, regs, level_mem.data(), blur_mem.data(), cand_mem.get(), out_mem.get(),
-                   &st);
+    hls::kpa_accel(*in, regs, level_mem.data(), cand_mem.get(), out_mem.get(), &st);
     if (st.flags & hls::kFlagBadRegs)
       throw std::runtime_error("csim backend: the kernel refused its registers");
 

@@ -115,7 +115,6 @@ void Device::Configure(int width, int height, const Params& params, const Buffer
   };
   p.frame = take(p.frame_bytes);
   p.level = take(p.level_bytes);
-  p.blur = take(p.level_bytes);
   p.cand = take(uint64_t(p.cand_capacity) * 4 * params.levels);
   p.out = take(hls::OutMemWords(p.out_capacity) * 8);
   p.slots = options.slots;
@@ -163,7 +162,6 @@ void Device::WriteSlotAddresses(int slot) {
   const uint64_t d = plan_.slot_stride * uint64_t(slot);
   Write64(bus_, regmap::kFrameAddrLo, regmap::kFrameAddrHi, plan_.frame + d);
   Write64(bus_, regmap::kLevelAddrLo, regmap::kLevelAddrHi, plan_.level + d);
-  Write64(bus_, regmap::kBlurAddrLo, regmap::kBlurAddrHi, plan_.blur + d);
   Write64(bus_, regmap::kCandAddrLo, regmap::kCandAddrHi, plan_.cand + d);
   Write64(bus_, regmap::kOutAddrLo, regmap::kOutAddrHi, plan_.out + d);
   regs_slot_ = slot;

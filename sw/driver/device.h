@@ -56,13 +56,13 @@ struct BufferOptions {
   uint32_t cand_capacity = 0;     // candidate records per level
   uint32_t guard_bytes = 0;       // unused bytes left after each buffer (for overrun checks)
   bool frame_from_memory = true;  // INPUT.FROM_MEMORY; false: the AXI4-Stream video input
-  int slots = 1;  // 1 or 2 sets of buffers (frame, level, blur, candidates, output), see above
+  int slots = 1;  // 1 or 2 sets of buffers (frame, level, candidates, output), see above
 };
 
 // Device addresses and sizes of the buffers, as written to the registers. The buffers of slot
 // s are those of slot 0 plus s * slot_stride.
 struct BufferPlan {
-  uint64_t frame = 0, level = 0, blur = 0, cand = 0, out = 0;
+  uint64_t frame = 0, level = 0, cand = 0, out = 0;
   uint32_t frame_bytes = 0, level_bytes = 0, cand_capacity = 0, out_capacity = 0;
   int slots = 1;
   uint64_t slot_stride = 0;

@@ -106,13 +106,12 @@ bool RegisterModel::RunFrame() {
   // Widths are checked first so that the range arithmetic cannot overflow.
   bool ok = reg(kWidth) == r.width && reg(kHeight) == r.height && reg(kLevels) == r.levels &&
             hls::RegsValid(r) && reg(kLevelBytes) >= hls::LevelImagesBytes(r);
-  uint8_t *frame = nullptr, *level = nullptr, *blur = nullptr, *cand = nullptr, *out = nullptr;
+  uint8_t *frame = nullptr, *level = nullptr, *cand = nullptr, *out = nullptr;
   if (ok) {
     try {
       const size_t pixels = size_t(r.width) * r.height;
       if (from_memory) frame = bus_.HostPointer(addr(kFrameAddrLo, kFrameAddrHi), pixels);
       level = bus_.HostPointer(addr(kLevelAddrLo, kLevelAddrHi), reg(kLevelBytes));
-      blur = bus_.HostPointer(addr(kBlurAddrLo, kBlurAddrHi), reg(kLevelBytes));
       cand =
           bus_.HostPointer(addr(kCandAddrLo, kCandAddrHi), size_t(r.cand_capacity) * 4 * r.levels);
       out = bus_.HostPointer(addr(kOutAddrLo, kOutAddrHi),
@@ -140,7 +139,7 @@ bool RegisterModel::RunFrame() {
       }
     }
     stream_.clear();
-    hls::kpa_accel(*in, r, level, blur, reinterpret_cast<uint32_t*>(cand),
+    hls::kpa_accel(*in, r, level, reinterpret_cast<uint32_t*>(cand),
                    reinterpret_cast<uint64_t*>(out), &st);
   }
   Set(kStatus, st.flags);

@@ -186,7 +186,7 @@ void AxiMemory::WriteBeat(Burst& b, uint64_t data, uint32_t strb, bool last) {
       continue;
     }
     if (WindowOf(byte) == nullptr) {
-      if (!outside) Violation("write outside the level, blur and output buffers", byte);
+      if (!outside) Violation("write outside the level and output buffers", byte);
       outside = true;
       continue;
     }
@@ -461,21 +461,20 @@ void RtlBus::OnStart() {
   auto reg = [&](uint32_t off) { return uint64_t(shadow_[off / 4]); };
   auto addr = [&](uint32_t lo, uint32_t hi) { return reg(lo) | reg(hi) << 32; };
   const uint64_t level = addr(regmap::kLevelAddrLo, regmap::kLevelAddrHi);
-  const uint64_t blur = addr(regmap::kBlurAddrLo, regmap::kBlurAddrHi);
   const uint64_t out = addr(regmap::kOutAddrLo, regmap::kOutAddrHi);
   const uint64_t level_bytes = reg(regmap::kLevelBytes);
   const uint64_t out_bytes = hls::OutMemWords(uint32_t(reg(regmap::kOutCapacity))) * 8;
   // The frame before this one may still be in its description (kpa_accel overlaps the two):
   // its windows stay open beside this frame's.
   std::vector<WriteWindow> windows = {{"level_mem", level, level + level_bytes},
-                                      {"blur_mem", blur, blur + level_bytes},
                                       {"out_mem", out, out + out_bytes}};
-  for (size_t i = 0; i < 3 && i < last_windows_.size(); ++i) {
+  const size_t own = windows.size();
+  for (size_t i = 0; i < own && i < last_windows_.size(); ++i) {
     WriteWindow w = last_windows_[i];
     w.name = "the previous frame's " + w.name;
     windows.push_back(w);
   }
-  last_windows_.assign(windows.begin(), windows.begin() + 3);
+  last_windows_.assign(windows.begin(), windows.begin() + own);
   memory1_.SetWriteWindows(windows);
   memory_.SetWriteWindows(std::move(windows));
   memory_.ResetCounters();

@@ -6,10 +6,10 @@
 // its own), which check every burst the model issues; the video input is fed from a queue of
 // beats with random tvalid gaps.
 //
-// A protocol violation of the model (a write outside the frame's level, blur or output
-// buffer, a burst across 4 KiB, a wrong WLAST, a size other than 8 bytes, a VALID dropped
-// before its handshake, ...) is recorded and makes the next Bus call throw std::runtime_error
-// naming the first one with its address.
+// A protocol violation of the model (a write outside the frame's level or output buffer, a
+// burst across 4 KiB, a wrong WLAST, a size other than 8 bytes, a VALID dropped before its
+// handshake, ...) is recorded and makes the next Bus call throw std::runtime_error naming the
+// first one with its address.
 #pragma once
 
 #include <cstddef>
@@ -100,8 +100,8 @@ class AxiMemory {
   uint64_t Base() const { return base_; }
   uint64_t Bytes() const { return bytes_; }
 
-  // The ranges the model may write; a read inside one of them (the level and blur images the
-  // describe engine reads back) marks the description phase.
+  // The ranges the model may write; a read inside one of them (the level images the describe
+  // engines read back) marks the description phase.
   void SetWriteWindows(std::vector<WriteWindow> windows) { windows_ = std::move(windows); }
   // Error injection: the n-th write burst (its B) and the n-th read burst (each of its R beats)
   // since the last ResetCounters, counted from 1, are answered SLVERR; 0: none.
@@ -180,7 +180,7 @@ class AxiMemory {
 // What the bus observed of the last started frame.
 struct RtlFrameStats {
   uint64_t start_cycle = 0;          // cycle of the accepted write of CTRL.AP_START
-  uint64_t first_describe_read = 0;  // cycle of the first read of level/blur images; 0: none
+  uint64_t first_describe_read = 0;  // cycle of the first read of the level images; 0: none
   // Memory traffic of the model since the start, both masters (m_axi1 only reads), and of it
   // the bytes m_axi1 read.
   uint64_t bytes_read = 0, bytes_written = 0, bytes_read1 = 0;

@@ -193,9 +193,17 @@ TEST(Driver, BufferAddressesAreProgrammedAndAbove4GiB) {
     return uint64_t(m.bus.Read32(lo)) | uint64_t(m.bus.Read32(hi)) << 32;
   };
   EXPECT_EQ(addr(regmap::kFrameAddrLo, regmap::kFrameAddrHi), plan.frame);
+  EXPECT_EQ(addr(regmap::kLevelAddrLo, regmap::kLevelAddrHi), plan.level);
   EXPECT_EQ(addr(regmap::kOutAddrLo, regmap::kOutAddrHi), plan.out);
   EXPECT_EQ(addr(regmap::kCandAddrLo, regmap::kCandAddrHi), plan.cand);
   EXPECT_GE(plan.frame, kMemBase);
+  // One buffer after the other, 64-byte aligned: the frame, the level images, the candidates,
+  // the header and records.
+  auto align = [](uint64_t v) { return (v + 63) / 64 * 64; };
+  EXPECT_EQ(plan.level, align(plan.frame + plan.frame_bytes));
+  EXPECT_EQ(plan.cand, align(plan.level + plan.level_bytes));
+  EXPECT_EQ(plan.out, align(plan.cand + uint64_t(plan.cand_capacity) * 4 * 8));
+  EXPECT_EQ(plan.end, align(plan.out + hls::OutMemWords(plan.out_capacity) * 8));
   EXPECT_EQ(m.bus.Read32(regmap::kOutAddrHi), 1u);
   EXPECT_EQ(m.bus.Read32(regmap::kOutCapacity), plan.out_capacity);
 }

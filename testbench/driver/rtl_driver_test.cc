@@ -213,7 +213,7 @@ TEST(RtlMemoryModel, EveryBadWriteIsRecordedWithItsAddress) {
       {"WLAST early", kBase + 0x100, 4, 1, 3, 1, "WLAST set on beat 1 of a 4-beat burst"},
       {"WLAST missing", kBase + 0x100, 4, 9, 3, 1, "WLAST missing on beat 3"},
       {"past the window", kBase + 0x7fe8, 2, -1, 3, 1,
-       "outside the level, blur and output buffers at 0x10007ff0"},
+       "outside the level and output buffers at 0x10007ff0"},
       {"outside memory", kBase + (1 << 20), 1, -1, 3, 1, "outside the device memory at 0x10100000"},
   };
   for (const Bad& c : cases) {
@@ -264,10 +264,9 @@ TEST(RtlMemoryModel, ReadsOutsideMemoryAndDroppedValidAreRecorded) {
 // ---------------------------------------------------------------------------------------------
 // The model.
 
-// Ready stalls and gaps of the memory and the video source in the frame tests: the first pass
-// writes some 5.8 bytes a level-0 pixel (level and blur images of every level) through an
-// 8-byte bus, so a memory that refused a quarter of the cycles could not keep up with any
-// writer; one in ten leaves room.
+// Ready stalls and gaps of the memory and the video source in the frame tests, on one cycle in
+// ten: the first pass writes some 3.1 bytes a level-0 pixel (the image of every level, 8
+// levels) through an 8-byte bus, about 0.39 beats a clock, which leaves the memory room.
 constexpr double kStall = 0.1;
 
 cv::Mat Resized(const std::string& name, int width, int height) {
@@ -276,14 +275,12 @@ cv::Mat Resized(const std::string& name, int width, int height) {
   return out;
 }
 
-// Bytes the model must write for a frame: every level image, the blurred interior of each
-// (3 pixels of FAST margin dropped on each side), the header and the records.
+// Bytes the model must write for a frame: every level image, the header and the records.
 uint64_t ExpectedWrites(int width, int height, const Params& p, uint32_t records) {
   const hls::Regs r = hls::MakeRegs(width, height, p);
   uint64_t bytes = (hls::kHeaderWords + uint64_t(records) * hls::kRecordWords) * 8;
   for (int k = 0; k < p.levels; ++k) {
-    const uint64_t w = r.level_width[k], h = r.level_height[k];
-    bytes += w * h + (w - 6) * (h - 6);
+    bytes += uint64_t(r.level_width[k]) * r.level_height[k];
   }
   return bytes;
 }

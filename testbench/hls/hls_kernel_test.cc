@@ -260,7 +260,7 @@ TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {
     Status st;
     uint64_t out[kHeaderWords + kRecordWords];
     std::fill(std::begin(out), std::end(out), 0xCDCDCDCDCDCDCDCDull);
-    kpa_accel(in, bad[i], nullptr, nullptr, nullptr, out, &st);
+    kpa_accel(in, bad[i], nullptr, nullptr, out, &st);
     EXPECT_EQ(st.flags, kFlagBadRegs) << "case " << i;
     EXPECT_EQ(st.out_count, 0u) << "case " << i;
     EXPECT_EQ(std::count(std::begin(out), std::end(out), 0xCDCDCDCDCDCDCDCDull),

@@ -20,7 +20,7 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
                                              : uint32_t(std::max<uint64_t>(1, out_bound));
 
   const uint32_t image_bytes = LevelImagesBytes(r);
-  std::vector<uint8_t> level_mem(image_bytes), blur_mem(image_bytes);
+  std::vector<uint8_t> level_mem(image_bytes);
   std::vector<uint32_t> cand_mem(size_t(r.cand_capacity) * params.levels + 1);
   // Filled with 0xCD, as host memory would hold anything: only what the kernel writes is read.
   const size_t out_words = size_t(OutMemWords(r.out_capacity));
@@ -36,7 +36,7 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
       p.last = (x == grey.cols - 1) && !(options.drop_tlast && y == 1);
       in->write(p);
     }
-  kpa_accel(*in, r, level_mem.data(), blur_mem.data(), cand_mem.data(), out_mem.get(), &out.status);
+  kpa_accel(*in, r, level_mem.data(), cand_mem.data(), out_mem.get(), &out.status);
 
   for (uint32_t i = 0; i < out.status.out_count && i < r.out_capacity; ++i)
     out.records.push_back(UnpackRecord(&out_mem[kHeaderWords + size_t(i) * kRecordWords]));
@@ -47,8 +47,6 @@ RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions&
       const uint32_t off = LevelOffset(r, k);
       out.levels.push_back(
           cv::Mat(r.level_height[k], r.level_width[k], CV_8UC1, level_mem.data() + off).clone());
-      out.blurred.push_back(
-          cv::Mat(r.level_height[k], r.level_width[k], CV_8UC1, blur_mem.data() + off).clone());
     }
   }
   return out;

@@ -26,9 +26,8 @@ struct RunOutput {
   Status status;
   std::vector<Record> records;                  // status.out_count of them, in the order written
   uint8_t header_bytes[8 * kHeaderWords] = {};  // the first 16 bytes of out_mem after the run
-  Header header;                 // those bytes unpacked (0xCD bytes when nothing was written)
-  std::vector<cv::Mat> levels;   // what the kernel wrote to level_mem, per level
-  std::vector<cv::Mat> blurred;  // what it wrote to blur_mem, per level
+  Header header;                // those bytes unpacked (0xCD bytes when nothing was written)
+  std::vector<cv::Mat> levels;  // what the kernel wrote to level_mem, per level
 };
 
 RunOutput RunKernel(const cv::Mat& grey, const Params& params, const RunOptions& options = {});

@@ -1,9 +1,11 @@
 // The HLS kernels stage by stage, each bit for bit against the OpenCV call it stands for:
-// downscale == cv::resize(INTER_LINEAR_EXACT), FAST + NMS == cv::FAST, blur ==
-// cv::GaussianBlur(7x7, 2, BORDER_REFLECT_101), moments == ORB's integer moments (ICAngles'
-// sum, written here), descriptors == cv::ORB::compute at the binned angles (via the golden
-// model, which calls it), the histogram cut-off == KeyPointsFilter::retainBest; plus the
-// bounded stream's loud failures.
+// downscale == cv::resize(INTER_LINEAR_EXACT), FAST + NMS == cv::FAST, the describe engine's
+// window blur == cv::GaussianBlur(7x7, 2, BORDER_REFLECT_101) as ORB applies it (and the golden
+// model's golden::DescriptorImage) on the 37x37 window of every keypoint, moments == ORB's
+// integer moments (ICAngles' sum, written here), descriptors == cv::ORB::compute at the binned
+// angles (via the golden model, which calls it) also at the border distance from every edge,
+// the histogram cut-off == KeyPointsFilter::retainBest; plus the bounded stream's loud
+// failures.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,6 +25,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "golden/golden.h"
+#include "hls/kpa_blur.h"
 #include "hls/kpa_describe.h"
 #include "hls/kpa_level.h"
 #include "hls/kpa_pyramid.h"
@@ -121,17 +124,13 @@ void CollectCorner(void* ctx, int x, int y, int score) {
   static_cast<std::set<Corner>*>(ctx)->insert({x, y, score});
 }
 
-// Runs one level unit over an image; returns the NMS survivors (before the border drop) and
-// the blurred image it wrote.
-std::set<Corner> RunLevel(const cv::Mat& img, int threshold, cv::Mat* blurred,
-                          uint32_t* after_border = nullptr, bool blur = true) {
+// Runs one level unit over an image; returns the NMS survivors (before the border drop).
+std::set<Corner> RunLevel(const cv::Mat& img, int threshold, uint32_t* after_border) {
   auto unit = std::make_unique<LevelUnit>();
   cv::Mat image(img.size(), CV_8UC1, cv::Scalar(0));
-  blurred->create(img.size(), CV_8UC1);
   std::vector<uint32_t> cand(CandidateBound(img.cols, img.rows) + 1);
   LevelPorts p;
   p.image = image.data;
-  p.blurred = blur ? blurred->data : nullptr;
   p.cand = cand.data();
   p.capacity = uint32_t(cand.size());
   unit->Configure(img.cols, img.rows, threshold, p);
@@ -152,9 +151,8 @@ TEST(FastNms, EqualsCvFast) {
       std::set<Corner> want;
       for (const cv::KeyPoint& k : kps)
         want.insert({cvRound(k.pt.x), cvRound(k.pt.y), cvRound(k.response)});
-      cv::Mat blurred;
       uint32_t inside = 0;
-      const std::set<Corner> got = RunLevel(frame, t, &blurred, &inside, false);
+      const std::set<Corner> got = RunLevel(frame, t, &inside);
       ASSERT_EQ(got.size(), want.size()) << name << " t " << t;
       auto g = got.begin();
       for (auto w = want.begin(); w != want.end(); ++w, ++g)
@@ -220,17 +218,90 @@ cv::Mat OrbBlur(const cv::Mat& level) {
   return inner.clone();
 }
 
-TEST(Blur, EqualsOrbsGaussianBlurOnTheInterior) {
-  for (const auto& [name, frame] : Frames()) {
-    cv::Mat got;
-    RunLevel(frame, 20, &got);
-    const cv::Mat want = OrbBlur(frame);
-    // The contract needs the interior; the unit reflects the border as ORB's buffer does, so
-    // the whole image is compared too.
-    EXPECT_EQ(FirstDiff(got, want, kBlurRadius), "") << name << " interior";
-    EXPECT_EQ(FirstDiff(got, want), "") << name << " whole image";
-    EXPECT_EQ(FirstDiff(got, golden::DescriptorImage(frame)), "") << name << " vs golden";
+// The describe engine's window blur around (x, y) of a level: BlurWindow on the 43x43 raw
+// window, the 37x37 blurred window centred on (x, y).
+cv::Mat WindowBlur(const cv::Mat& level, int x, int y) {
+  uint8_t raw[kRawWindowSide][kRawWindowSide];
+  for (int r = 0; r < kRawWindowSide; ++r)
+    for (int c = 0; c < kRawWindowSide; ++c)
+      raw[r][c] = level.at<uint8_t>(y - kRawWindowRadius + r, x - kRawWindowRadius + c);
+  uint8_t out[kBriefSide][kBriefSide];
+  BlurWindow(raw, out);
+  return cv::Mat(kBriefSide, kBriefSide, CV_8UC1, out).clone();
+}
+
+// Keypoint positions whose descriptor windows cover every pixel a descriptor of a w x h level
+// can sample: a grid of step kBriefSide from the border distance kBorder, its last column and
+// row at the border distance from the far edges (so the four corner positions are in it).
+std::vector<cv::Point> WindowTiling(int w, int h) {
+  auto steps = [](int n) {
+    std::vector<int> v;
+    for (int i = kBorder; i < n - 1 - kBorder; i += kBriefSide) v.push_back(i);
+    v.push_back(n - 1 - kBorder);
+    return v;
+  };
+  std::vector<cv::Point> points;
+  if (w <= 2 * kBorder || h <= 2 * kBorder) return points;
+  for (int y : steps(h))
+    for (int x : steps(w)) points.emplace_back(x, y);
+  return points;
+}
+
+// Random frames and the blur's extremes: uniform noise (every rounding case), a random scene,
+// saturated white (the saturation of the column pass), a 0/255 checkerboard.
+std::vector<std::pair<std::string, cv::Mat>> RandomFrames() {
+  std::vector<std::pair<std::string, cv::Mat>> frames;
+  for (uint64_t seed : {61, 62, 63})
+    frames.emplace_back("noise 203x157 seed " + std::to_string(seed),
+                        testutil::RandomNoise(203, 157, seed));
+  frames.emplace_back("scene 320x240", testutil::RandomScene(320, 240, 64));
+  frames.emplace_back("white 96x96", cv::Mat(96, 96, CV_8UC1, cv::Scalar(255)));
+  cv::Mat checker(97, 101, CV_8UC1);
+  for (int y = 0; y < checker.rows; ++y)
+    for (int x = 0; x < checker.cols; ++x) checker.at<uint8_t>(y, x) = ((x + y) & 1) ? 255 : 0;
+  frames.emplace_back("checkerboard 101x97", checker);
+  return frames;
+}
+
+// On every level of the frames, at every golden keypoint and at every position of the tiling,
+// the window blur equals ORB's blurred level (OrbBlur, and golden::DescriptorImage) on every
+// byte of the 37x37 window.
+TEST(Blur, WindowEqualsOrbsBlurAtEveryKeypoint) {
+  std::vector<std::pair<std::string, cv::Mat>> frames = Frames();
+  for (auto& f : RandomFrames()) frames.push_back(f);
+  int64_t windows = 0, keypoint_windows = 0;
+  for (const auto& [name, frame] : frames) {
+    ASSERT_FALSE(frame.empty()) << name;
+    Params p;
+    p.features = 2000;
+    const golden::Result g = golden::Run(frame, p);
+    for (int k = 0; k < int(g.levels.size()); ++k) {
+      const cv::Mat& level = g.levels[k];
+      const cv::Mat want = golden::DescriptorImage(level);
+      ASSERT_EQ(FirstDiff(OrbBlur(level), want), "") << name << " level " << k;
+      std::vector<cv::Point> points = WindowTiling(level.cols, level.rows);
+      for (const golden::Keypoint& kp : g.kept)
+        if (kp.level == k) points.emplace_back(kp.x, kp.y);
+      for (const cv::Point& pt : points) {
+        const cv::Rect rect(pt.x - kPatternRadius, pt.y - kPatternRadius, kBriefSide, kBriefSide);
+        ASSERT_EQ(FirstDiff(WindowBlur(level, pt.x, pt.y), want(rect)), "")
+            << name << " level " << k << " window at (" << pt.x << ", " << pt.y
+            << "), window coordinates";
+      }
+      windows += int64_t(points.size());
+    }
+    keypoint_windows += int64_t(g.kept.size());
   }
+  std::cout << "[ figures  ] window blur == ORB's blur on " << windows << " windows ("
+            << keypoint_windows << " at keypoints)\n";
+  EXPECT_GT(keypoint_windows, 2000);
+}
+
+// BORDER_REFLECT_101 index into [0, n): -1 -> 1, n -> n-2. Valid for |overhang| < n.
+int Reflect101(int i, int n) {
+  if (i < 0) return -i;
+  if (i >= n) return 2 * n - 2 - i;
+  return i;
 }
 
 // The same float filter with each product rounded before it is added (no FMA, as on a CPU
@@ -336,6 +407,26 @@ TEST(Moments, EqualOrbIntegerMoments) {
   }
 }
 
+// DescribeKeypoint at the golden model's kept keypoint i, against its record: "" when the
+// moments, the bin and every descriptor byte are equal, else the first difference.
+std::string RecordVsGolden(const golden::Result& g, size_t i, int bins) {
+  const golden::Keypoint& k = g.kept[i];
+  const cv::Mat& level = g.levels[k.level];
+  Record rec;
+  DescribeKeypoint(level.data, level.cols, k.x, k.y, bins, &rec);
+  const std::string at = "keypoint " + std::to_string(i) + " (level " + std::to_string(k.level) +
+                         ", " + std::to_string(k.x) + ", " + std::to_string(k.y) + ", bin " +
+                         std::to_string(k.bin) + ")";
+  if (rec.x != k.x || rec.y != k.y) return at + ": position";
+  if (rec.m10 != k.m10 || rec.m01 != k.m01)
+    return at + ": moments " + std::to_string(rec.m10) + ", " + std::to_string(rec.m01);
+  if (rec.bin != k.bin) return at + ": bin " + std::to_string(rec.bin);
+  for (int b = 0; b < kpa::kDescriptorBytes; ++b)
+    if (rec.desc[b] != g.descriptors.at<uint8_t>(int(i), b))
+      return at + ": descriptor byte " + std::to_string(b);
+  return "";
+}
+
 TEST(Describe, EqualsOrbComputeAtBinnedAngles) {
   // The golden model's descriptors come from cv::ORB::compute with angle = bin * 360 / B.
   for (const auto& [name, frame] : Frames()) {
@@ -345,22 +436,58 @@ TEST(Describe, EqualsOrbComputeAtBinnedAngles) {
       p.features = 300;
       const golden::Result g = golden::Run(frame, p);
       ASSERT_EQ(g.descriptors.rows, int(g.kept.size())) << name;
-      for (size_t i = 0; i < g.kept.size(); ++i) {
-        const golden::Keypoint& k = g.kept[i];
-        const cv::Mat& level = g.levels[k.level];
-        const cv::Mat blurred = OrbBlur(level);
-        Record rec;
-        DescribeKeypoint(level.data, blurred.data, level.cols, k.x, k.y, bins, &rec);
-        ASSERT_EQ(rec.m10, k.m10) << name << " keypoint " << i;
-        ASSERT_EQ(rec.m01, k.m01) << name << " keypoint " << i;
-        ASSERT_EQ(rec.bin, k.bin) << name << " bins " << bins << " keypoint " << i;
-        for (int b = 0; b < kpa::kDescriptorBytes; ++b)
-          ASSERT_EQ(int(rec.desc[b]), int(g.descriptors.at<uint8_t>(int(i), b)))
-              << name << " bins " << bins << " keypoint " << i << " (level " << k.level << ", "
-              << k.x << ", " << k.y << ", bin " << k.bin << ") byte " << b;
-      }
+      for (size_t i = 0; i < g.kept.size(); ++i)
+        ASSERT_EQ(RecordVsGolden(g, i, bins), "") << name << " bins " << bins;
     }
   }
+}
+
+// Keypoints at exactly the border distance kBorder from each edge (the nearest the border drop
+// lets through, their raw windows 10 px from the edges): bright dots planted at the four corner
+// positions, the middle of each side and the centre, on a background squeezed into [80, 150]
+// (noise, a real image, a scene), at threshold 50. A dot scores at least 104 and every pixel
+// next to it at most 69, so each dot is a kept keypoint of level 0; every kept keypoint's
+// record equals the golden model's.
+TEST(Describe, EqualsGoldenAtTheBorderDistanceFromEachEdge) {
+  const cv::Mat graf = testutil::SampleGrey("graf1.png");
+  ASSERT_FALSE(graf.empty());
+  const std::vector<std::pair<std::string, cv::Mat>> backgrounds = {
+      {"noise 97x131", testutil::RandomNoise(97, 131, 71)},
+      {"graf1.png 160x120", graf(cv::Rect(200, 150, 160, 120)).clone()},
+      {"scene 641x479", testutil::RandomScene(641, 479, 72)}};
+  int border_keypoints = 0;
+  for (const auto& [name, background] : backgrounds) {
+    cv::Mat frame;
+    background.convertTo(frame, CV_8U, 70.0 / 255.0, 80.0);
+    const int w = frame.cols, h = frame.rows;
+    std::vector<cv::Point> dots;
+    for (int y : {kBorder, h / 2, h - 1 - kBorder})
+      for (int x : {kBorder, w / 2, w - 1 - kBorder}) {
+        frame.at<uint8_t>(y, x) = 255;
+        dots.emplace_back(x, y);
+      }
+    for (int bins : {64, 32}) {
+      Params p;
+      p.levels = 1;
+      p.threshold = 50;
+      p.bins = bins;
+      p.features = 10000;
+      const golden::Result g = golden::Run(frame, p);
+      for (const cv::Point& d : dots) {
+        const auto it = std::find_if(g.kept.begin(), g.kept.end(), [&](const golden::Keypoint& k) {
+          return k.level == 0 && k.x == d.x && k.y == d.y;
+        });
+        ASSERT_NE(it, g.kept.end()) << name << ": no golden keypoint at (" << d.x << ", " << d.y
+                                    << ")";
+        const bool at_border = d.x == kBorder || d.y == kBorder || d.x == w - 1 - kBorder ||
+                               d.y == h - 1 - kBorder;
+        border_keypoints += at_border;
+      }
+      for (size_t i = 0; i < g.kept.size(); ++i)
+        ASSERT_EQ(RecordVsGolden(g, i, bins), "") << name << " bins " << bins;
+    }
+  }
+  EXPECT_EQ(border_keypoints, 3 * 2 * 8);
 }
 
 // Bin b of 32 is the float angle of bin 2b of 64, so hardware needs the 64-bin table only.

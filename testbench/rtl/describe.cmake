@@ -1,5 +1,5 @@
-# The describe engine rtl/kpa_describe.sv (moments, angle bin, rotated BRIEF, output record) on
-# its own: its lint test and a Verilator model (kpa_describe_tb: the engine and the pattern
+# The describe engine rtl/kpa_describe.sv (moments, angle bin, window blur, rotated BRIEF,
+# output record) on its own: its lint test and a Verilator model (kpa_describe_tb: the engine and the pattern
 # table it reads) co-simulated against hls::DescribeKeypoint + PackRecord and the golden model
 # (docs/rtl.md, "Describe engine").
 
@@ -11,6 +11,8 @@ set(KPA_RTL_DESCRIBE_SOURCES
   ${PROJECT_SOURCE_DIR}/rtl/kpa_fifo.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_fetch.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_bin.sv
+  ${PROJECT_SOURCE_DIR}/rtl/kpa_blur.sv
+  ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_blur.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_brief.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe_pattern.sv
   ${PROJECT_SOURCE_DIR}/rtl/kpa_describe.sv)
@@ -32,8 +34,8 @@ gtest_discover_tests(rtl_describe_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rt
 
 # Lint: every module of the engine as its own top under -Wall, with all the sources
 # (rtl/lint.cmake cannot take the package: it lints every .sv file as a top).
-foreach(_top kpa_describe kpa_describe_fetch kpa_describe_bin kpa_describe_brief
-             kpa_describe_pattern)
+foreach(_top kpa_describe kpa_describe_fetch kpa_describe_bin kpa_describe_blur
+             kpa_describe_brief kpa_describe_pattern)
   string(REPLACE "kpa_describe" "rtl_lint_describe" _name ${_top})
   add_test(NAME ${_name}
     COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module ${_top} ${KPA_RTL_DESCRIBE_SOURCES})

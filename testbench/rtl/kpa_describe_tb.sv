@@ -17,7 +17,6 @@ module kpa_describe_tb #(
   input  logic         job_bins64_i,
   input  logic [10:0]  job_stride_i,
   input  logic [63:0]  job_image_addr_i,
-  input  logic [63:0]  job_blur_addr_i,
   output logic         rd_req_valid_o,
   input  logic         rd_req_ready_i,
   output logic [63:0]  rd_req_addr_o,

@@ -2,8 +2,7 @@
 // backend's bus (sw/driver/rtl_bus.h: AXI4-Lite master, checked AXI4 memory with random stalls
 // and latency, video source): every frame is compared by == with the HLS C-sim kernel
 // hls::kpa_accel run on the same registers — the header and the output records word for word,
-// every status register, the unblurred level images and the interior of the blurred ones —
-// and its keypoints and descriptors with the golden model.
+// every status register and the level images — and its keypoints and descriptors with the golden model.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -52,7 +51,7 @@ RtlBusOptions Timing(uint64_t seed) {
 struct Csim {
   hls::Regs regs;
   hls::Status status;
-  std::vector<uint8_t> level, blur;
+  std::vector<uint8_t> level;
   std::vector<uint64_t> out;
 };
 
@@ -67,13 +66,12 @@ Csim RunCsim(const cv::Mat& grey, const Params& params, const driver::BufferPlan
   c.regs.cand_capacity = plan.cand_capacity;
   c.regs.out_capacity = plan.out_capacity;
   c.level.assign(plan.level_bytes, 0);
-  c.blur.assign(plan.level_bytes, 0);
   c.out.assign(size_t(hls::OutMemWords(plan.out_capacity)), 0);
   std::vector<uint32_t> cand(size_t(plan.cand_capacity) * params.levels, 0);
   if (beats.empty()) beats = testdriver::Beats(grey);
   auto in = std::make_unique<hls::FrameStream>("frame");
   for (const hls::AxisPixel& b : beats) in->write(b);
-  hls::kpa_accel(*in, c.regs, c.level.data(), c.blur.data(), cand.data(), c.out.data(), &c.status);
+  hls::kpa_accel(*in, c.regs, c.level.data(), cand.data(), c.out.data(), &c.status);
   return c;
 }
 
@@ -92,8 +90,8 @@ void ExpectStatus(const FrameStatus& st, const hls::Status& want, int levels,
   }
 }
 
-// The header and the output records, the level images and the blurred interiors in device
-// memory equal the kernel's.
+// The header and the output records and the level images in device memory equal the
+// kernel's.
 void ExpectMemory(RtlBus& bus, const driver::BufferPlan& plan, const Csim& c, uint32_t records,
                   const std::string& what) {
   std::vector<uint64_t> out(hls::kHeaderWords + size_t(records) * hls::kRecordWords);
@@ -109,23 +107,14 @@ void ExpectMemory(RtlBus& bus, const driver::BufferPlan& plan, const Csim& c, ui
       break;
     }
   }
-  std::vector<uint8_t> level(plan.level_bytes), blur(plan.level_bytes);
+  std::vector<uint8_t> level(plan.level_bytes);
   bus.ReadMemory(plan.level, level.data(), level.size());
-  bus.ReadMemory(plan.blur, blur.data(), blur.size());
   for (int k = 0; k < c.regs.levels; ++k) {
     const int w = c.regs.level_width[k], h = c.regs.level_height[k];
     const uint32_t off = hls::LevelOffset(c.regs, k);
-    int bad_level = 0, bad_blur = 0;
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const size_t i = off + size_t(y) * w + x;
-        bad_level += level[i] != c.level[i];
-        const bool interior = x >= 3 && x < w - 3 && y >= 3 && y < h - 3;
-        if (interior) bad_blur += blur[i] != c.blur[i];
-      }
-    }
+    int bad_level = 0;
+    for (size_t i = off; i < off + size_t(w) * h; ++i) bad_level += level[i] != c.level[i];
     EXPECT_EQ(bad_level, 0) << what << ": level " << k << " image bytes differ";
-    EXPECT_EQ(bad_blur, 0) << what << ": level " << k << " blurred interior bytes differ";
   }
 }
 
@@ -159,11 +148,11 @@ void RunAndCompare(const cv::Mat& grey, const Params& params, uint64_t seed, boo
   ExpectMemory(bus, dev.Plan(), c, std::min(st.out_count, c.status.out_count), what);
   EXPECT_GT(c.status.out_count, 0u) << what << ": a frame without keypoints tests little";
   testdriver::ExpectExact(dev.ReadResults(st), golden::Run(grey, params), what);
-  // Describe engine 1 (m_axi1) takes every second record's job: 261 to 319 words each (106..133
-  // of the patch and 155..186 of the window a keypoint, docs/rtl.md, "Memory traffic").
+  // Describe engine 1 (m_axi1) takes every second record's job: 258 to 301 words each (43 rows
+  // of the raw window, 6 or 7 words each: docs/rtl.md, "Memory traffic").
   const uint64_t engine1 = st.out_count / 2;
-  EXPECT_GE(bus.FrameStats().bytes_read1, engine1 * 261 * 8) << what;
-  EXPECT_LE(bus.FrameStats().bytes_read1, engine1 * 319 * 8) << what;
+  EXPECT_GE(bus.FrameStats().bytes_read1, engine1 * 258 * 8) << what;
+  EXPECT_LE(bus.FrameStats().bytes_read1, engine1 * 301 * 8) << what;
 }
 
 TEST(RtlAccel, RandomScene97x131FromMemory) {

@@ -148,16 +148,20 @@ std::string TracePath() {
 }
 
 // The blurred level as hls/kpa_blur.h computes it, on the interior (0 elsewhere): the row
-// pass of every line, then the column pass of rows y-3..y+3.
+// value of every interior column of every line, then the column pass of rows y-3..y+3.
 cv::Mat HlsBlurInterior(const cv::Mat& level) {
   const int w = level.cols, h = level.rows;
-  std::vector<std::vector<uint64_t>> rows(static_cast<size_t>(h), std::vector<uint64_t>(w));
-  for (int y = 0; y < h; ++y) hls::BlurRowPass(level.ptr<uint8_t>(y), w, rows[size_t(y)].data());
+  std::vector<std::vector<uint64_t>> rows(static_cast<size_t>(h), std::vector<uint64_t>(w, 0));
+  for (int y = 0; y < h; ++y)
+    for (int x = kRadius; x < w - kRadius; ++x)
+      rows[size_t(y)][size_t(x)] = hls::BlurRowValue(level.ptr<uint8_t>(y) + x - kRadius);
   cv::Mat out = cv::Mat::zeros(h, w, CV_8U);
   for (int y = kRadius; y < h - kRadius; ++y) {
-    const uint64_t* taps[hls::kBlurTaps];
-    for (int j = 0; j < hls::kBlurTaps; ++j) taps[j] = rows[size_t(y + j - kRadius)].data();
-    for (int x = kRadius; x < w - kRadius; ++x) out.at<uint8_t>(y, x) = hls::BlurColumn(taps, x);
+    for (int x = kRadius; x < w - kRadius; ++x) {
+      uint64_t column[hls::kBlurTaps];
+      for (int j = 0; j < hls::kBlurTaps; ++j) column[j] = rows[size_t(y + j - kRadius)][size_t(x)];
+      out.at<uint8_t>(y, x) = hls::BlurColumnValue(column);
+    }
   }
   return out;
 }

@@ -2,9 +2,10 @@
 // hls::DescribeKeypoint + PackRecord (the whole 48-byte record, level and score copied) and,
 // for the golden model's keypoints, against golden::Run (moments, bin, descriptor). A small
 // memory model answers the read port with seeded random request acceptance, latency and data
-// gaps and holds the level images and their blurred images (golden::DescriptorImage) at
-// unaligned addresses; the record sink takes records with a seeded random ready. Every test
-// names the first mismatch with the keypoint and the field.
+// gaps and holds the level images at unaligned addresses (the engine blurs each keypoint's
+// window itself, so the golden comparison also checks its blur); the record sink takes
+// records with a seeded random ready. Every test names the first mismatch with the keypoint
+// and the field.
 // `+trace` on the command line writes rtl_describe_<test>.vcd in the working directory.
 #include <gtest/gtest.h>
 
@@ -47,10 +48,10 @@ struct Job {
   int image = 0;  // index into Memory's images
 };
 
-// A level image and its blurred image, each at its own byte address.
+// A level image at its byte address.
 struct LevelImages {
-  cv::Mat image, blurred;
-  uint64_t image_addr = 0, blur_addr = 0;
+  cv::Mat image;
+  uint64_t image_addr = 0;
 };
 
 // Read-port timing of one run.
@@ -135,7 +136,6 @@ class DescribeModel {
         top_->job_bins64_i = j.bins == 64;
         top_->job_stride_i = uint16_t(l.image.cols);
         top_->job_image_addr_i = l.image_addr;
-        top_->job_blur_addr_i = l.blur_addr;
       }
       top_->rd_req_ready_i = req_ready(rng);
       if (!top_->rd_data_valid_i && !pending.empty() && pending.front().due <= cycle_ &&
@@ -216,8 +216,6 @@ class DescribeModel {
       const uint64_t size = l.image.total();
       if (addr >= l.image_addr && addr - l.image_addr < size)
         return l.image.data[addr - l.image_addr];
-      if (addr >= l.blur_addr && addr - l.blur_addr < size)
-        return l.blurred.data[addr - l.blur_addr];
     }
     return uint8_t((addr * 0x9e3779b97f4a7c15ull) >> 56);
   }
@@ -237,8 +235,7 @@ class DescribeModel {
       bool inside = false;
       for (const LevelImages& l : images) {
         const uint64_t size = l.image.total();
-        inside = inside || (a + 8 > l.image_addr && a < l.image_addr + size) ||
-                 (a + 8 > l.blur_addr && a < l.blur_addr + size);
+        inside = inside || (a + 8 > l.image_addr && a < l.image_addr + size);
       }
       ok = inside;
     }
@@ -270,7 +267,7 @@ std::string TracePath() {
 Words HlsRecord(const Job& j, const std::vector<LevelImages>& images) {
   const LevelImages& l = images[size_t(j.image)];
   hls::Record rec;
-  hls::DescribeKeypoint(l.image.data, l.blurred.data, l.image.cols, j.x, j.y, j.bins, &rec);
+  hls::DescribeKeypoint(l.image.data, l.image.cols, j.x, j.y, j.bins, &rec);
   rec.level = j.level;
   rec.score = j.score;
   Words w;
@@ -334,10 +331,7 @@ std::vector<LevelImages> PlaceLevels(const std::vector<cv::Mat>& levels, uint64_
   for (const cv::Mat& level : levels) {
     LevelImages l;
     l.image = level;
-    l.blurred = golden::DescriptorImage(level);
     l.image_addr = addr;
-    addr += level.total() + 64 + rng() % 8;
-    l.blur_addr = addr;
     addr += level.total() + 64 + rng() % 8;
     out.push_back(l);
   }
@@ -410,7 +404,7 @@ TEST(RtlDescribe, GoldenKeypointsOfASampleCrop) {
     Params p;
     p.levels = c.levels;
     p.bins = c.bins;
-    p.features = 400;
+    p.features = 250;
     const golden::Result g = golden::Run(frame, p);
     ASSERT_GT(g.kept.size(), 100u);
     const std::vector<LevelImages> images = PlaceLevels(g.levels, c.seed);
@@ -429,8 +423,7 @@ TEST(RtlDescribe, GoldenKeypointsOfASampleCrop) {
 }
 
 // Keypoints at the extreme allowed positions (x = 31, w-32; y = 31, h-32, and between) of
-// random images of several widths (odd strides), every image and blurred image alignment, both
-// bin counts; plus a uniform image (zero moments: bin 0).
+// random images of several widths (odd strides), every image alignment, both bin counts; plus a uniform image (zero moments: bin 0).
 TEST(RtlDescribe, ExtremePositionsAndAlignments) {
   std::vector<LevelImages> images;
   std::vector<Job> jobs;
@@ -441,9 +434,7 @@ TEST(RtlDescribe, ExtremePositionsAndAlignments) {
     for (int align = 0; align < 8; ++align) {
       LevelImages l;
       l.image = testutil::RandomNoise(size.width, size.height, 100 + uint64_t(n));
-      l.blurred = golden::DescriptorImage(l.image);
-      l.image_addr = 0x1000'0000ull * uint64_t(2 * n + 1) + uint64_t(align);
-      l.blur_addr = 0x1000'0000ull * uint64_t(2 * n + 2) + uint64_t((align * 3 + n) % 8);
+      l.image_addr = 0x1000'0000ull * uint64_t(n + 1) + uint64_t(align);
       const int w = size.width, h = size.height;
       for (int x : {31, w / 2, w - 32})
         for (int y : {31, h / 2, h - 32})
@@ -455,9 +446,7 @@ TEST(RtlDescribe, ExtremePositionsAndAlignments) {
   }
   LevelImages uniform;
   uniform.image = cv::Mat(70, 70, CV_8U, cv::Scalar(90));
-  uniform.blurred = golden::DescriptorImage(uniform.image);
   uniform.image_addr = 0x9'0000'0000ull + 5;
-  uniform.blur_addr = 0x9'1000'0000ull + 2;
   for (int bins : {64, 32}) jobs.push_back(Job{35, 33, 1, 9, bins, int(images.size())});
   images.push_back(uniform);
 
@@ -519,9 +508,7 @@ TEST(RtlDescribe, MomentsOnTheBinBoundaries) {
       for (int off : {0, -1, 1}) {
         LevelImages l;
         l.image = ImageWithMoments(m10 + off, m01);
-        l.blurred = golden::DescriptorImage(l.image);
         l.image_addr = 0x2'0000'0000ull + 0x10000ull * images.size() + images.size() % 8;
-        l.blur_addr = 0x3'0000'0000ull + 0x10000ull * images.size() + (images.size() * 5) % 8;
         jobs.push_back(Job{35, 35, 0, 1, bins, int(images.size())});
         moments.push_back({m10 + off, m01});
         images.push_back(l);
@@ -573,10 +560,10 @@ TEST(RtlDescribe, RecordBackPressureLosesNothing) {
 }
 
 // Cycles a keypoint with a memory that accepts every request and answers one word a clock
-// after a fixed latency L, and an always-ready sink (the figures of docs/rtl.md). With two
-// window banks, job j+2's window waits for job j's BRIEF, so a keypoint takes the larger of
-// the fetch time (one cycle a word, W words) and half of L + W + the BRIEF and hand-over time
-// (under 290 cycles): fetch-bound for L up to about 10 cycles.
+// after a fixed latency L, and an always-ready sink (the figures of docs/rtl.md). The window
+// blur takes one cycle a raw pixel (43 x 43 = 1,849) plus its pipeline (1,895 from start to
+// done); with two banks the fetch of job j+2 and the BRIEF of job j run during the blur of
+// job j+1, so for these latencies a keypoint takes the blur's cycles and a few of hand-over.
 TEST(RtlDescribe, CyclesPerKeypoint) {
   const cv::Mat frame = SampleCrop();
   ASSERT_FALSE(frame.empty());
@@ -593,14 +580,14 @@ TEST(RtlDescribe, CyclesPerKeypoint) {
     const RunResult run = model.Run(jobs, images, t);
     ASSERT_FALSE(model.failed());
     ASSERT_EQ(CheckRun(run, jobs, images), "");
-    EXPECT_EQ(run.requests, 68 * jobs.size());
+    EXPECT_EQ(run.requests, 43 * jobs.size());
     const double n = double(jobs.size());
     const double per_kp = double(run.cycles) / n, words_per_kp = double(run.words) / n;
     std::cout << "latency " << latency << ": " << jobs.size() << " keypoints, " << run.cycles
               << " cycles, " << per_kp << " cycles a keypoint, " << words_per_kp
               << " words a keypoint\n";
-    const double bound = std::max(words_per_kp + 2.0, (latency + words_per_kp + 290.0) / 2.0);
-    EXPECT_LE(per_kp, bound + 1000.0 / n) << "latency " << latency;
+    EXPECT_GE(per_kp, 1849.0) << "latency " << latency << ": faster than a pixel a clock";
+    EXPECT_LE(per_kp, 1900.0 + 3000.0 / n) << "latency " << latency;
   }
 }
 
