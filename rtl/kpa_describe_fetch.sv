@@ -6,7 +6,8 @@
 //
 // Requests: one a row, 6 or 7 aligned 64-bit words covering exactly the row's bytes: row r
 // (r = 0..42) of line y-21+r the bytes x-21..x+21: 43 requests a job. The row addresses walk
-// by the stride from one product y * stride a job.
+// by the stride from one product y * stride a job, made by shifts and adds over 11 cycles (a
+// job takes some 1,900 cycles of the engine's blur: a multiplier block would idle).
 //
 // The data are never back-pressured (rd_data_ready_o is always 1): every word is consumed the
 // cycle it arrives, so there is room for any number of outstanding words. A FIFO of MetaDepth
@@ -84,7 +85,10 @@ module kpa_describe_fetch #(
   logic [10:0] x_q, y_q, stride_q;
   logic [63:0] image_q;
   logic        bank_q;
-  logic [21:0] prod_q;         // y * stride
+  logic [21:0] prod_q;         // y * stride, summed in RMul
+  logic [21:0] mcand_q;        // stride << i in RMul's step i
+  logic [10:0] mplier_q;       // y >> i
+  logic [3:0]  mstep_q;        // RMul's step i = 0..10
   logic [15:0] s21_q;          // 21 * stride
   logic [10:0] xw_q;           // x - 21
   logic [23:0] offw_q;         // byte offset of row 0's first pixel
@@ -126,12 +130,19 @@ module kpa_describe_fetch #(
       rstate_q    <= RIdle;
       req_valid_q <= 1'b0;
       row_q       <= '0;
+      mstep_q     <= '0;
     end else begin
       if (load) req_valid_q <= 1'b1;
       else if (rd_req_ready_i) req_valid_q <= 1'b0;
       unique case (rstate_q)
-        RIdle: if (job_valid_i) rstate_q <= RMul;
-        RMul:  rstate_q <= ROff;
+        RIdle: if (job_valid_i) begin
+          rstate_q <= RMul;
+          mstep_q  <= '0;
+        end
+        RMul: begin
+          mstep_q <= mstep_q + 1'b1;
+          if (mstep_q == 4'd10) rstate_q <= ROff;
+        end
         ROff:  rstate_q <= RAddr;
         RAddr: begin
           rstate_q <= RReq;
@@ -153,9 +164,16 @@ module kpa_describe_fetch #(
       stride_q <= job_stride_i;
       image_q  <= job_image_addr_i;
       bank_q   <= job_bank_i;
+      prod_q   <= '0;
+      mcand_q  <= 22'(job_stride_i);
+      mplier_q <= job_y_i;
+    end else if (rstate_q == RMul) begin
+      if (mplier_q[0]) prod_q <= prod_q + mcand_q;
+      mcand_q  <= {mcand_q[20:0], 1'b0};
+      mplier_q <= {1'b0, mplier_q[10:1]};
     end
-    // RMul: y * stride, 21 * stride = 16s + 4s + s, x - 21. ROff: (y - 21) * stride + x - 21.
-    prod_q <= y_q * stride_q;
+    // RMul: y * stride (above), 21 * stride = 16s + 4s + s, x - 21. ROff: (y - 21) * stride +
+    // x - 21.
     s21_q  <= {1'b0, stride_q, 4'b0} + 16'({stride_q, 2'b0}) + 16'(stride_q);
     xw_q   <= x_q - 11'(RawRadius);
     offw_q <= 24'(prod_q) + 24'(xw_q) - 24'(s21_q);
@@ -439,6 +457,9 @@ module kpa_describe_fetch #(
       d6_v_q && d6_end_q |-> (sum10 > -24'sd2097152 && sum10 < 24'sd2097152 &&
                               sum01 > -24'sd2097152 && sum01 < 24'sd2097152));
   // The keypoint is at least 31 pixels from the level's top and left borders.
+  // RMul's shifts and adds made y * stride.
+  a_prod: assert property (@(posedge clk_i) disable iff (!rst_ni)
+      rstate_q == ROff |-> prod_q == 22'(y_q) * 22'(stride_q));
   a_job_inside: assert property (@(posedge clk_i) disable iff (!rst_ni)
       rstate_q == RIdle && job_valid_i |-> (job_x_i >= 11'd31 && job_y_i >= 11'd31 &&
                                              job_x_i + 11'd32 <= job_stride_i));
