@@ -22,11 +22,9 @@
 // decoded into flip-flops the cycle after AW is taken (one select a register), and the write is
 // done when both are held, the decode is in and no B is pending, so no address decode runs in
 // series with the registers' enables. A read takes its address into a register with AR, is
-// decoded the cycle after (that is when the values are taken, CTRL's read clears AP_DONE and
-// AP_READY and CYCLES_LO's latches CYCLES_HI) into one register a kind of register (the
-// configuration word, the element of each per-level array, the control and status word), and
-// the cycle after that their OR is the answer: no address decode runs from the AR pins, and
-// the decode and the multiplexer over every readable register are in separate cycles.
+// decoded the cycle after (that is when CTRL's read clears AP_DONE and AP_READY and CYCLES_LO's
+// latches CYCLES_HI) and answers the cycle after that: no address decode runs from the AR
+// pins, so the read mux is register to register.
 module kpa_regs
   import kpa_regmap_pkg::*;
 #(
@@ -296,115 +294,66 @@ module kpa_regs
   assign interrupt_o = gie_q && ((isr_q & ier_q) != '0);
 
   // ------------------------------------------------------------------------------------------
-  // Read channel: AR into araddr_q; the decode cycle (rd_do) takes the value of each kind of
-  // register the address may name into a register of its own (the configuration word, the
-  // element of each per-level array, the control and status word) with a one-hot of the kind;
-  // the cycle after, their OR goes into rdata_q. Side effects and samples are of the decode
-  // cycle: a read of CTRL clears AP_DONE and AP_READY as it takes them, a read of CYCLES_LO
-  // latches CYCLES_HI as it takes the low half.
+  // Read channel.
   // ------------------------------------------------------------------------------------------
-  localparam int unsigned NumKinds = 9;  // configuration, 7 level arrays, the others
-  typedef enum logic [3:0] {
-    KCfg, KLw, KLh, KLf, KCandCount, KCandDropped, KCutoff, KKept, KOther
-  } kind_e;
-
-  logic        rvalid_q, rd_pend_q, rd_out_q;
+  logic        rvalid_q, rd_pend_q;
   logic [9:0]  araddr_q;
   logic [31:0] rdata_q;
   logic [1:0]  rresp_q;
   logic [31:0] cycles_hi_q;
   logic        rd_do;
-  logic [31:0] kval [NumKinds];           // the value of each kind at araddr_q
-  logic [NumKinds-1:0] kind;              // the kind araddr_q names (one-hot, or none)
-  logic [31:0] kval_q [NumKinds];
-  logic [NumKinds-1:0] kind_q;
-  logic        known_q;
+  logic [31:0] rd_val;
 
-  assign arready_o = !rvalid_q && !rd_pend_q && !rd_out_q;
+  assign arready_o = !rvalid_q && !rd_pend_q;
   assign rd_do     = rd_pend_q;   // the decode cycle of the read in araddr_q
   assign rd_ctrl   = rd_do && (araddr_q == CtrlOffset);
   assign rvalid_o  = rvalid_q;
   assign rdata_o   = rdata_q;
   assign rresp_o   = rresp_q;
 
-  // The element of a per-level array at araddr_q (0 when araddr_q is not in that array).
-  function automatic logic [31:0] level_word(logic [9:0] a, logic [9:0] base,
-                                             logic [MaxLevels*32-1:0] arr);
-    level_word = in_level(a, base) ? arr[32*elem(a, base) +: 32] : '0;
-  endfunction
-
-  logic [MaxLevels*32-1:0] lw_flat, lh_flat, lf_flat;
-  for (genvar k = 0; k < MaxLevels; k++) begin : g_flat
-    assign lw_flat[32*k +: 32] = lw_q[k];
-    assign lh_flat[32*k +: 32] = lh_q[k];
-    assign lf_flat[32*k +: 32] = lf_q[k];
-  end
-
   always_comb begin
     cfg_e c;
-    c                   = cfg_of(araddr_q);
-    kval[KCfg]          = (c != CfgNone) ? cfg_q[c] : '0;
-    kval[KLw]           = level_word(araddr_q, LevelWidthOffset, lw_flat);
-    kval[KLh]           = level_word(araddr_q, LevelHeightOffset, lh_flat);
-    kval[KLf]           = level_word(araddr_q, LevelFeaturesOffset, lf_flat);
-    kval[KCandCount]    = level_word(araddr_q, CandCountOffset, cand_count_i);
-    kval[KCandDropped]  = level_word(araddr_q, CandDroppedOffset, cand_dropped_i);
-    kval[KCutoff]       = level_word(araddr_q, CutoffOffset, cutoff_i);
-    kval[KKept]         = level_word(araddr_q, KeptOffset, kept_i);
-    kval[KOther]        = '0;
+    c      = cfg_of(araddr_q);
+    rd_val = '0;
+    if (c != CfgNone) rd_val = cfg_q[c];
+    if (in_level(araddr_q, LevelWidthOffset)) rd_val = lw_q[elem(araddr_q, LevelWidthOffset)];
+    if (in_level(araddr_q, LevelHeightOffset)) rd_val = lh_q[elem(araddr_q, LevelHeightOffset)];
+    if (in_level(araddr_q, LevelFeaturesOffset))
+      rd_val = lf_q[elem(araddr_q, LevelFeaturesOffset)];
+    if (in_level(araddr_q, CandCountOffset))
+      rd_val = cand_count_i[32*elem(araddr_q, CandCountOffset) +: 32];
+    if (in_level(araddr_q, CandDroppedOffset))
+      rd_val = cand_dropped_i[32*elem(araddr_q, CandDroppedOffset) +: 32];
+    if (in_level(araddr_q, CutoffOffset)) rd_val = cutoff_i[32*elem(araddr_q, CutoffOffset) +: 32];
+    if (in_level(araddr_q, KeptOffset)) rd_val = kept_i[32*elem(araddr_q, KeptOffset) +: 32];
     unique case (araddr_q)
       CtrlOffset: begin
-        kval[KOther][CtrlApStartBit]     = ap_start_q;
-        kval[KOther][CtrlApDoneBit]      = ap_done_q;
-        kval[KOther][CtrlApIdleBit]      = core_idle_i;
-        kval[KOther][CtrlApReadyBit]     = ap_ready_q;
-        kval[KOther][CtrlAutoRestartBit] = auto_restart_q;
+        rd_val[CtrlApStartBit]     = ap_start_q;
+        rd_val[CtrlApDoneBit]      = ap_done_q;
+        rd_val[CtrlApIdleBit]      = core_idle_i;
+        rd_val[CtrlApReadyBit]     = ap_ready_q;
+        rd_val[CtrlAutoRestartBit] = auto_restart_q;
       end
-      GieOffset:          kval[KOther][GieEnableBit] = gie_q;
-      IerOffset:          kval[KOther][1:0] = ier_q;
-      IsrOffset:          kval[KOther][1:0] = isr_q;
-      IdOffset:           kval[KOther] = KpaId;
-      VersionOffset:      kval[KOther] = KpaVersion;
-      MaxFrameOffset:     kval[KOther] = {16'(MaxHeight), 16'(MaxWidth)};
-      MaxLevelsOffset:    kval[KOther] = 32'(MaxLevels);
-      StatusOffset:       kval[KOther] = status_i;
-      OutCountOffset:     kval[KOther] = out_count_i;
-      OutDroppedOffset:   kval[KOther] = out_dropped_i;
-      StreamErrorsOffset: kval[KOther] = stream_errors_i;
-      CyclesLoOffset:     kval[KOther] = cycles_i[31:0];
-      CyclesHiOffset:     kval[KOther] = cycles_hi_q;
+      GieOffset:          rd_val[GieEnableBit] = gie_q;
+      IerOffset:          rd_val[1:0] = ier_q;
+      IsrOffset:          rd_val[1:0] = isr_q;
+      IdOffset:           rd_val = KpaId;
+      VersionOffset:      rd_val = KpaVersion;
+      MaxFrameOffset:     rd_val = {16'(MaxHeight), 16'(MaxWidth)};
+      MaxLevelsOffset:    rd_val = 32'(MaxLevels);
+      StatusOffset:       rd_val = status_i;
+      OutCountOffset:     rd_val = out_count_i;
+      OutDroppedOffset:   rd_val = out_dropped_i;
+      StreamErrorsOffset: rd_val = stream_errors_i;
+      CyclesLoOffset:     rd_val = cycles_i[31:0];
+      CyclesHiOffset:     rd_val = cycles_hi_q;
       default: ;
     endcase
-    kind               = '0;
-    kind[KCfg]         = (c != CfgNone);
-    kind[KLw]          = in_level(araddr_q, LevelWidthOffset);
-    kind[KLh]          = in_level(araddr_q, LevelHeightOffset);
-    kind[KLf]          = in_level(araddr_q, LevelFeaturesOffset);
-    kind[KCandCount]   = in_level(araddr_q, CandCountOffset);
-    kind[KCandDropped] = in_level(araddr_q, CandDroppedOffset);
-    kind[KCutoff]      = in_level(araddr_q, CutoffOffset);
-    kind[KKept]        = in_level(araddr_q, KeptOffset);
-    kind[KOther]       = (kind[KOther-1:0] == '0);  // the rest (zero where not one of them)
-  end
-
-  logic [31:0] rd_or;
-  always_comb begin
-    rd_or = '0;
-    for (int i = 0; i < int'(NumKinds); i++) if (kind_q[i]) rd_or = rd_or | kval_q[i];
-  end
-
-  always_ff @(posedge clk_i) begin
-    if (rd_do) begin
-      for (int i = 0; i < int'(NumKinds); i++) kval_q[i] <= kval[i];
-      kind_q  <= kind;
-      known_q <= known(araddr_q);
-    end
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       rd_pend_q   <= 1'b0;
-      rd_out_q    <= 1'b0;
       araddr_q    <= '0;
       rvalid_q    <= 1'b0;
       rdata_q     <= '0;
@@ -416,15 +365,12 @@ module kpa_regs
         araddr_q  <= araddr_i;
       end
       if (rvalid_q && rready_i) rvalid_q <= 1'b0;
-      rd_out_q <= rd_do;
       if (rd_do) begin
         rd_pend_q <= 1'b0;
+        rvalid_q  <= 1'b1;
+        rdata_q   <= known(araddr_q) ? rd_val : '0;
+        rresp_q   <= known(araddr_q) ? RespOkay : RespSlvErr;
         if (araddr_q == CyclesLoOffset) cycles_hi_q <= cycles_i[63:32];
-      end
-      if (rd_out_q) begin
-        rvalid_q <= 1'b1;
-        rdata_q  <= known_q ? rd_or : '0;
-        rresp_q  <= known_q ? RespOkay : RespSlvErr;
       end
     end
   end
