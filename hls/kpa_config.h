@@ -29,6 +29,20 @@ constexpr int LevelMaxWidth(int k) {
   return int(num / den) + 2;
 }
 
+// The level chain the accelerator takes: level k at most 5/6 of level k-1 plus 2 pixels in
+// each direction (6 n_k <= 5 n_(k-1) + 12). ORB's pyramid (kpa::LevelExtent) is within 5/6
+// plus one (tested); the rule bounds the pixel rates of the levels that share a FAST score
+// unit. A chain off it is refused (RegsValid), here as in the RTL.
+constexpr bool LevelChainStep(int from, int to) {
+  return 6 * to <= 5 * from + 12;
+}
+
+// FAST score units and the levels they serve: levels 0 and 1 have one each, levels {2, 7},
+// {3, 5} and {4, 6} share one (the RTL's kpa_detect: the secondary level's pixels wait in a
+// FIFO for the cycles the primary's do not take; docs/sharing.md).
+constexpr int kScoreUnits = 5;
+constexpr int kScoreUnitOfLevel[kMaxLevels] = {0, 1, 2, 3, 4, 3, 4, 2};
+
 // FAST-9/16 on a 7x7 window: 6 stored lines plus the incoming one.
 constexpr int kFastWindow = 2 * kpa::kFastRadius + 1;  // 7
 // NMS needs the scores of 3 lines: 2 stored plus the line being scored.

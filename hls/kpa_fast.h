@@ -100,4 +100,30 @@ nms_rows:
   return keep;
 }
 
+// A FAST score unit: one window scored a clock, serving one level or two (kScoreUnitOfLevel;
+// the RTL's kpa_fast_score instances in kpa_detect). Level units score their windows through
+// the unit of their group. C-sim counts the pixels the unit's levels bring in a frame: more
+// than the frame's input pixels (one a clock) would be a unit that falls behind the stream,
+// which the level chain's rule (LevelChainStep) excludes; the top checks it.
+class ScoreUnit {
+ public:
+  void Clear() {
+    pixels_ = 0;
+  }
+  // A level line of w pixels passes the unit (every pixel takes its cycle, scored or not).
+  void Take(int w) {
+    pixels_ += uint32_t(w);
+  }
+  uint8_t Score(const Window<uint8_t, kFastWindow>& w, int t) const {
+#pragma HLS INLINE
+    return FastScore(w, t);
+  }
+  uint32_t Pixels() const {
+    return pixels_;
+  }
+
+ private:
+  uint32_t pixels_ = 0;
+};
+
 }  // namespace kpa::hls

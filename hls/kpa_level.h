@@ -1,6 +1,7 @@
 // The per-level streaming unit of the detect pass: one a level, fed its level's lines in
 // order. It holds the 7-line pixel ring of FAST, a 3-line score ring for NMS and the level's
-// score histogram; it writes each line to the level image in memory and appends candidates
+// score histogram, and scores its windows on the FAST score unit of its group (ScoreUnit,
+// shared by two levels for levels 2 to 7); it writes each line to the level image in memory and appends candidates
 // (after the border drop) to the level's candidate region, counting what does not fit.
 //
 // Line timing (line y has just arrived): FAST scores line y-3, NMS decides line y-4. Finish()
@@ -25,7 +26,9 @@ struct LevelPorts {
 
 class LevelUnit {
  public:
-  void Configure(int w, int h, int threshold, const LevelPorts& ports) {
+  // unit: the FAST score unit of the level's group (kScoreUnitOfLevel).
+  void Configure(int w, int h, int threshold, const LevelPorts& ports, ScoreUnit* unit) {
+    unit_ = unit;
     w_ = w;
     h_ = h;
     t_ = threshold;
@@ -48,6 +51,7 @@ class LevelUnit {
         ports_.image[y * w_ + x] = line[x];
       }
     }
+    unit_->Take(w_);
     if (y >= 2 * kpa::kFastRadius) ScoreLine(y - kpa::kFastRadius);
     if (y >= 2 * kpa::kFastRadius + 1) NmsLine(y - kpa::kFastRadius - 1);
     ++next_row_;
@@ -96,7 +100,7 @@ class LevelUnit {
             y < h_ - kpa::kFastRadius) {
           Window<uint8_t, kFastWindow> win;
           LoadWindow<uint8_t, kFastWindow>(rows, x, &win);
-          s = FastScore(win, t_);
+          s = unit_->Score(win, t_);
         }
         out[x] = s;
       }
@@ -140,6 +144,7 @@ class LevelUnit {
   LineRing<uint8_t, kFastWindow, kMaxWidth> ring_;  // 7 x 1920 x u8
   LineRing<uint8_t, kNmsLines, kMaxWidth> scores_;  // 3 x 1920 x u8
   ScoreHistogram hist_;                             // 256 x u20
+  ScoreUnit* unit_ = nullptr;
   int w_ = 0, h_ = 0, t_ = 0;
   LevelPorts ports_;
   int next_row_ = 0;

@@ -23,6 +23,11 @@ check_levels:
       if (r.level_width[k] > LevelMaxWidth(k)) return false;  // wider than its line buffers
       if (r.level_height[k] >= r.level_height[k - 1] || r.level_height[k] < kFastWindow)
         return false;
+      // At most 5/6 of the level before plus 2 pixels in each direction (ORB's pyramid is
+      // within 5/6 plus one): the level rates the shared FAST score units are sized for.
+      if (!LevelChainStep(r.level_width[k - 1], r.level_width[k]) ||
+          !LevelChainStep(r.level_height[k - 1], r.level_height[k]))
+        return false;
     }
   }
   return true;
@@ -38,11 +43,13 @@ void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint32_t* 
 #pragma HLS INTERFACE s_axilite port = status bundle = control
 #pragma HLS INTERFACE s_axilite port = return bundle = control
   static LevelUnit units[kMaxLevels];
+  static ScoreUnit score_units[kScoreUnits];  // levels {2, 7}, {3, 5}, {4, 6} share one
   static Downscaler down[kMaxLevels];  // down[k] makes level k from level k-1 (k >= 1)
   static Stream<uint8_t, kLineStreamDepth> lines[kMaxLevels];
   static uint8_t line[kMaxLevels][kMaxWidth];  // the line a unit is working on
 #pragma HLS STREAM variable = lines depth = kLineStreamDepth
 #pragma HLS ARRAY_PARTITION variable = units complete
+#pragma HLS ARRAY_PARTITION variable = score_units complete
 #pragma HLS ARRAY_PARTITION variable = down complete
 
   Status st;
@@ -54,6 +61,7 @@ void kpa_accel(FrameStream& in, const Regs& regs, uint8_t* level_mem, uint32_t* 
   const int levels = regs.levels;
 
 configure:
+  for (int u = 0; u < kScoreUnits; ++u) score_units[u].Clear();
   for (int k = 0; k < kMaxLevels; ++k) {
     if (k < levels) {
       LevelPorts p;
@@ -61,7 +69,8 @@ configure:
       p.image = level_mem + off;
       p.cand = cand_mem + uint32_t(k) * regs.cand_capacity;
       p.capacity = regs.cand_capacity;
-      units[k].Configure(regs.level_width[k], regs.level_height[k], regs.threshold, p);
+      units[k].Configure(regs.level_width[k], regs.level_height[k], regs.threshold, p,
+                         &score_units[kScoreUnitOfLevel[k]]);
       if (k >= 1)
         down[k].Configure(regs.level_width[k - 1], regs.level_height[k - 1], regs.level_width[k],
                           regs.level_height[k]);
@@ -111,6 +120,13 @@ finish:
       units[k].Finish();
     }
   }
+#ifndef __SYNTHESIS__
+  for (int u = 0; u < kScoreUnits; ++u) {
+    if (score_units[u].Pixels() > uint32_t(regs.width) * uint32_t(regs.height))
+      CsimFail("a FAST score unit has more level pixels than the frame has input pixels",
+               "score unit");
+  }
+#endif
   if (st.stream_errors != 0) st.flags |= kFlagBadStream;
 
   // ---- Pass 2: select + describe. ---------------------------------------------------------

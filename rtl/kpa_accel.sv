@@ -11,7 +11,9 @@
 //           than the design's 8: MAX_LEVELS says how many, and the per-level registers of the
 //           others read 0, kpa_regs), the frame within MaxWidth x MaxHeight, OUT_ADDR 8-aligned and
 //           CAND_ADDR 4-aligned (as the register model), then the level offsets
-//           (sum of the areas of the levels below, one multiplier, three cycles a level) and
+//           (sum of the areas of the levels below, one multiplier, three cycles a level),
+//           each level at most 5/6 of the one before plus 2 pixels (6 w_k <= 5 w_(k-1) + 12,
+//           the same for heights: the rates the shared FAST score units are sized for) and
 //           LEVEL_BYTES >= their sum. Refused: STATUS.BAD_REGS, done, nothing read or written.
 //   Pass 1  the frame streams into kpa_detect, from the AXI4-Stream input (INPUT.FROM_MEMORY
 //           = 0; s_axis_tready is low outside this pass) or from memory (kpa_frame_reader).
@@ -231,7 +233,8 @@ module kpa_accel #(
       for (int k = 0; k < MaxLevels; k++) lvl_on_q[k] <= (32'(k) < c_levels_q);
   end
 
-  // hls::RegsValid and the frame limits, on the taken configuration (registered in StCheck).
+  // hls::RegsValid and the frame limits, on the taken configuration (registered in StCheck;
+  // the level chain's rates are checked in the area loop, chain_ok_q).
   logic regs_ok;
   always_comb begin
     regs_ok = (c_width_q >= 32'(MinSize)) && (c_width_q <= 32'(MaxWidth)) &&
@@ -286,6 +289,18 @@ module kpa_accel #(
   logic        valid_q;
   logic [21:0] area_q;
   logic [31:0] sum_q;             // sum of the areas of the levels below chk_k_q
+  // The level chain's rates (hls::RegsValid): each enabled level k >= 1 at most 5/6 of level
+  // k-1 plus 2 pixels in each direction, 6 w_k <= 5 w_(k-1) + 12 (ORB's pyramid is within
+  // 5/6 plus one), so that the levels sharing a FAST score unit (kpa_detect) bring it at most
+  // the pixels they bring on ORB's pyramid. Checked a level at a time over the area loop: the
+  // level's size is registered in StArea (cur_*), compared with the level before's (prev_*)
+  // in StOffset; chain_ok_q is final in StPtr of the last level.
+  logic [10:0] cur_w_q, cur_h_q, prev_w_q, prev_h_q;
+  logic        chain_ok_q;
+
+  function automatic logic chain_over(logic [10:0] cur, logic [10:0] prev);  // 6c > 5p + 12
+    chain_over = (14'(cur) << 2) + (14'(cur) << 1) > (14'(prev) << 2) + 14'(prev) + 14'd12;
+  endfunction
   logic        fits_q;            // LEVEL_BYTES >= sum_q, a cycle late: the levels fit in
                                   // StDecide (sum_q is final from StPtr of the last level)
   logic [OffWidth-1:0] lvl_tmp_q; // level k's first offset
@@ -311,6 +326,11 @@ module kpa_accel #(
       state_q        <= StIdle;
       chk_k_q        <= '0;
       valid_q        <= 1'b0;
+      chain_ok_q     <= 1'b0;
+      cur_w_q        <= '0;
+      cur_h_q        <= '0;
+      prev_w_q       <= '0;
+      prev_h_q       <= '0;
       area_q         <= '0;
       sum_q          <= '0;
       lvl_tmp_q      <= '0;
@@ -362,6 +382,7 @@ module kpa_accel #(
         end
         StCheck: begin
           valid_q      <= regs_ok;
+          chain_ok_q   <= 1'b1;
           chk_k_q      <= '0;
           sum_q        <= '0;
           p1_refused_q <= 1'b0;
@@ -372,6 +393,8 @@ module kpa_accel #(
           // Only levels in use add to the sum (unused sizes may be anything).
           area_q  <= lvl_on_q[chk_lvl] ? 22'(c_lw_q[chk_lvl][10:0]) * 22'(c_lh_q[chk_lvl][10:0])
                                      : '0;
+          cur_w_q <= c_lw_q[chk_lvl][10:0];
+          cur_h_q <= c_lh_q[chk_lvl][10:0];
           state_q <= StOffset;
         end
         StOffset: begin
@@ -379,6 +402,11 @@ module kpa_accel #(
           lvl_area_q[chk_lvl] <= area_q;
           lvl_tmp_q           <= OffWidth'(c_level_addr_q[2:0]) + OffWidth'(sum_q);
           sum_q               <= sum_q + 32'(area_q);
+          prev_w_q            <= cur_w_q;
+          prev_h_q            <= cur_h_q;
+          if (chk_k_q != '0 && lvl_on_q[chk_lvl] &&
+              (chain_over(cur_w_q, prev_w_q) || chain_over(cur_h_q, prev_h_q)))
+            chain_ok_q <= 1'b0;
           state_q             <= StPtr;
         end
         StPtr: begin
@@ -386,7 +414,7 @@ module kpa_accel #(
           state_q <= (chk_k_q == 3'(MaxLevels - 1)) ? StDecide : StArea;
         end
         StDecide: begin
-          if (!(valid_q && fits_q)) begin
+          if (!(valid_q && fits_q && chain_ok_q)) begin
             p1_refused_q <= 1'b1;
             state_q      <= StHand;
           end else if (!p2_busy || (!c_from_mem_q && !conflict_q)) begin
@@ -476,7 +504,7 @@ module kpa_accel #(
   logic [63:0] rd_araddr;
   logic [7:0]  rd_arlen;
 
-  assign rd_start = (state_q == StDecide) && valid_q && fits_q &&
+  assign rd_start = (state_q == StDecide) && valid_q && fits_q && chain_ok_q &&
                     c_from_mem_q && !p2_busy;
   // The frame reader has AR/R from the start of its pass 1 to its end; pass 2 is idle then
   // (asserted: a_ar_exclusive).
@@ -598,6 +626,9 @@ module kpa_accel #(
     .kept_count_o   (det_kept_count),
     .cutoff_o       (det_cutoff),
     .out_fifo_max_o (det_fifo_max),
+    /* verilator lint_off PINCONNECTEMPTY */
+    .share_max_o    (),  // the share FIFOs' largest use, for the detection harness
+    /* verilator lint_on PINCONNECTEMPTY */
     .frame_start_o  (det_frame_start),
     .lvl_valid_o    (det_lvl_valid),
     .lvl_pix_o      (det_lvl_pix),

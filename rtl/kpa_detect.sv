@@ -74,6 +74,7 @@ module kpa_detect #(
   output logic [31:0]                      kept_count_o,    // records of the last frame
   output logic [MaxLevels*9-1:0]           cutoff_o,        // per level; 256: keep none
   output logic [UsageWidth-1:0]            out_fifo_max_o,  // largest output FIFO use (groups)
+  output logic [MaxLevels*5-1:0]           share_max_o,     // largest share FIFO use, a level
   // Observation of the frame start, level streams and candidates (verification; no effect on
   // function). frame_start_o pulses two cycles after the start-of-frame beat entered.
   output logic                             frame_start_o,
@@ -84,9 +85,11 @@ module kpa_detect #(
 );
 
   // Longer than the pixel path: video_in (2) + level 0's input registers (2) + 7 times (input
-  // registers (2) + downscaler (10)) + FAST's input register (1, levels 1 to 7) + kpa_fast (19)
-  // + kpa_select's input register (1) = 109.
-  localparam int unsigned FlushCycles = 110;
+  // registers (2) + downscaler (10)) + FAST's input register (1, levels 1 to 7) + a shared
+  // unit's FIFO (ShareDepth + 1, see "FAST score units") + kpa_fast (19) + kpa_select's input
+  // register (1) = 109 + ShareDepth + 1.
+  localparam int unsigned ShareDepth  = 16;
+  localparam int unsigned FlushCycles = 110 + ShareDepth + 1;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);
 
   // Largest size of level k (ORB's rounding of extent / 1.2^k, plus margin).
@@ -99,6 +102,39 @@ module kpa_detect #(
       den = den * 6;
     end
     level_max = int'(num / den) + 2;
+  endfunction
+
+  // FAST score units. Level k's pixel rate is about (1/1.44)^k of the input's, and levels
+  // {2, 7}, {3, 5} and {4, 6} share a score unit (kpa_fast_score), levels 0 and 1 have one each:
+  // five units for eight levels. The grouping is the one of the five-unit groupings whose
+  // FIFOs are smallest in docs/sharing.md's cycle model of the level streams (a backlog of 3, 3
+  // and 4 pixels for levels 5, 6 and 7 at 1920x1080, none added to the frame). In a group the
+  // lower level (the primary) has priority: its pixels go into its kpa_fast as they come; the
+  // other level's (the secondary's) wait in a FIFO of ShareDepth pixels and enter its kpa_fast
+  // in the cycles when the primary's do not, so the two windows reach the score unit in
+  // different cycles. A secondary pixel that finds its FIFO full is lost and flags the level
+  // (share_lost_q), which fails the frame as a level fault (err_o[3]): never silently. The
+  // register check upstream (kpa_accel: each level at most 5/6 of the one it is made from plus
+  // 2 pixels, hls::RegsValid) keeps the level chain to ORB's rates.
+  function automatic int unsigned share_secondary(int unsigned k);  // MaxLevels: none
+    int unsigned s;
+    unique case (k)
+      2: s = 7;
+      3: s = 5;
+      4: s = 6;
+      default: s = MaxLevels;
+    endcase
+    share_secondary = (s < MaxLevels) ? s : MaxLevels;
+  endfunction
+  function automatic int unsigned share_primary(int unsigned k);  // MaxLevels: k is a primary
+    int unsigned p;
+    unique case (k)
+      7: p = 2;
+      5: p = 3;
+      6: p = 4;
+      default: p = MaxLevels;
+    endcase
+    share_primary = (k < MaxLevels) ? p : MaxLevels;
   endfunction
 
   typedef enum logic [2:0] {
@@ -226,6 +262,18 @@ module kpa_detect #(
   logic [MaxLevels-1:0]          lvl_ready_ahead;  // ... next cycle, from flip-flops
   logic                          taps_ready;
   logic [MaxLevels-1:0]          fast_complete, fast_overrun;
+  /* verilator lint_off UNUSEDSIGNAL */  // read only for primaries (none below 6 levels)
+  logic [MaxLevels-1:0]          fast_arrive;      // a pixel of the level arrives at FAST
+  /* verilator lint_on UNUSEDSIGNAL */
+  logic [MaxLevels-1:0]          share_lost;       // a secondary pixel met a full FIFO
+  logic [4:0]                    share_max [MaxLevels];  // a secondary's largest FIFO use
+  // Each level's score port (kpa_fast) and the scores back (the unit of its group).
+  logic [MaxLevels-1:0]          sc_valid, sc_mask, t_valid;
+  logic [7:0]                    sc_centre [MaxLevels];
+  logic [16*8-1:0]               sc_circle [MaxLevels];
+  logic [2*CoordWidth:0]         sc_tag [MaxLevels];
+  logic [7:0]                    t_score [MaxLevels];
+  logic [2*CoordWidth:0]         t_tag [MaxLevels];
   logic [MaxLevels-1:0]          cand_valid;
   logic [CoordWidth-1:0]         cand_x [MaxLevels];
   logic [CoordWidth-1:0]         cand_y [MaxLevels];
@@ -394,16 +442,82 @@ module kpa_detect #(
       assign fast_pix           = in_pix_q;
     end
 
+    // A secondary level's pixels wait in its FIFO for the cycles without a pixel of its
+    // group's primary (whose pixels go in at once); the others go in as they come.
+    logic       take_valid;
+    logic [7:0] take_pix;
+
+    if (share_primary(k) != MaxLevels) begin : g_secondary
+      localparam int unsigned P = share_primary(k);
+      logic       q_valid, q_room, lost_q;
+      logic [4:0] q_usage, q_max_q;
+
+      kpa_fifo #(.Width(8), .Depth(ShareDepth)) u_share_fifo (
+        .clk_i,
+        .rst_ni,
+        .in_valid_i (fast_valid),
+        .in_ready_o (q_room),
+        .in_data_i  (fast_pix),
+        .out_valid_o(q_valid),
+        .out_ready_i(!fast_arrive[P]),
+        .out_data_o (take_pix),
+        .usage_o    (q_usage)
+      );
+
+      // A primary has no FIFO: its pixels enter its kpa_fast as they arrive.
+      assign take_valid = q_valid && !fast_arrive[P];
+
+      // The loss flag and the largest use, from the level's start (no pixel is queued then:
+      // the level before was complete, asserted below).
+      always_ff @(posedge clk_i or negedge rst_ni) begin
+        if (!rst_ni) begin
+          lost_q  <= 1'b0;
+          q_max_q <= '0;
+        end else if (lvl_start[k]) begin
+          lost_q  <= 1'b0;
+          q_max_q <= '0;
+        end else begin
+          if (fast_valid && !q_room) lost_q <= 1'b1;
+          if (q_usage > q_max_q) q_max_q <= q_usage;
+        end
+      end
+
+      assign share_lost[k] = lost_q;
+      assign share_max[k]  = q_max_q;
+
+`ifndef SYNTHESIS
+      // The FIFO always has room (the cycle model's backlog is far below ShareDepth); the
+      // loss flag is what the hardware has when it has not.
+      a_share_room: assert property (@(posedge clk_i) disable iff (!rst_ni)
+          fast_valid |-> q_room);
+      a_share_empty_at_start: assert property (@(posedge clk_i) disable iff (!rst_ni)
+          lvl_start[k] |-> !q_valid);
+`endif
+    end else begin : g_direct
+      assign take_valid    = fast_valid;
+      assign take_pix      = fast_pix;
+      assign share_lost[k] = 1'b0;
+      assign share_max[k]  = '0;
+    end
+
+    assign fast_arrive[k] = fast_valid;
+
     kpa_fast #(.MaxWidth(LvlWidth)) u_fast (
       .clk_i,
       .rst_ni,
       .width_i     (c_width[CoordWidth*k +: CoordWidth]),
       .height_i    (c_height[CoordWidth*k +: CoordWidth]),
-      .threshold_i (lvl_threshold_in),
-      .threshold_o (lvl_threshold[k]),
       .start_i     (lvl_start[k]),
-      .in_valid_i  (fast_valid),
-      .in_pix_i    (fast_pix),
+      .in_valid_i  (take_valid),
+      .in_pix_i    (take_pix),
+      .sc_valid_o  (sc_valid[k]),
+      .sc_centre_o (sc_centre[k]),
+      .sc_circle_o (sc_circle[k]),
+      .sc_mask_o   (sc_mask[k]),
+      .sc_tag_o    (sc_tag[k]),
+      .t_valid_i   (t_valid[k]),
+      .t_score_i   (t_score[k]),
+      .t_tag_i     (t_tag[k]),
       .cand_valid_o(cand_valid[k]),
       .cand_x_o    (cand_x[k]),
       .cand_y_o    (cand_y[k]),
@@ -411,6 +525,72 @@ module kpa_detect #(
       .complete_o  (fast_complete[k]),
       .overrun_o   (fast_overrun[k])
     );
+
+    // The score unit of a primary or unshared level (FAST's threshold chain: the unit's copy is
+    // level k's); a secondary level's link of the chain is a register.
+    if (share_primary(k) == MaxLevels) begin : g_unit
+      localparam int unsigned S = share_secondary(k);
+      if (S != MaxLevels) begin : g_shared
+        // The two levels' windows never come in one cycle (the FIFO's pop above); the tag's top
+        // bit says whose window it is.
+        logic                  u_valid, u_mask, o_valid, o_sec;
+        logic [7:0]            u_centre, o_score;
+        logic [16*8-1:0]       u_circle;
+        logic [2*CoordWidth:0] u_tag, o_tag;
+
+        assign u_valid  = sc_valid[k] || sc_valid[S];
+        assign u_mask   = sc_valid[S] ? sc_mask[S] : sc_mask[k];
+        assign u_centre = sc_valid[S] ? sc_centre[S] : sc_centre[k];
+        assign u_circle = sc_valid[S] ? sc_circle[S] : sc_circle[k];
+        assign u_tag    = sc_valid[S] ? sc_tag[S] : sc_tag[k];
+
+        kpa_fast_score #(.TagWidth(2 * CoordWidth + 2)) u_score (
+          .clk_i,
+          .rst_ni,
+          .in_valid_i (u_valid),
+          .in_centre_i(u_centre),
+          .in_circle_i(u_circle),
+          .in_mask_i  (u_mask),
+          .in_tag_i   ({sc_valid[S], u_tag}),
+          .threshold_i(lvl_threshold_in),
+          .threshold_o(lvl_threshold[k]),
+          .out_valid_o(o_valid),
+          .out_score_o(o_score),
+          .out_tag_o  ({o_sec, o_tag})
+        );
+
+        assign t_valid[k] = o_valid && !o_sec;
+        assign t_valid[S] = o_valid && o_sec;
+        assign t_score[k] = o_score;
+        assign t_score[S] = o_score;
+        assign t_tag[k]   = o_tag;
+        assign t_tag[S]   = o_tag;
+
+`ifndef SYNTHESIS
+        a_share_one: assert property (@(posedge clk_i) disable iff (!rst_ni)
+            !(sc_valid[k] && sc_valid[S]));
+`endif
+      end else begin : g_alone
+        kpa_fast_score #(.TagWidth(2 * CoordWidth + 1)) u_score (
+          .clk_i,
+          .rst_ni,
+          .in_valid_i (sc_valid[k]),
+          .in_centre_i(sc_centre[k]),
+          .in_circle_i(sc_circle[k]),
+          .in_mask_i  (sc_mask[k]),
+          .in_tag_i   (sc_tag[k]),
+          .threshold_i(lvl_threshold_in),
+          .threshold_o(lvl_threshold[k]),
+          .out_valid_o(t_valid[k]),
+          .out_score_o(t_score[k]),
+          .out_tag_o  (t_tag[k])
+        );
+      end
+    end else begin : g_thr_link
+      logic [7:0] thr_q;
+      always_ff @(posedge clk_i) thr_q <= lvl_threshold_in;
+      assign lvl_threshold[k] = thr_q;
+    end
 
     kpa_select #(.CandDepth(CandDepth), .Lanes(EmitLanes)) u_select (
       .clk_i,
@@ -446,6 +626,7 @@ module kpa_detect #(
     assign lvl_valid_o[k]                      = lvl_valid[k];
     assign lvl_pix_o[8*k +: 8]                 = lvl_pix[k];
     assign cand_valid_o[k]                     = cand_valid[k];
+    assign share_max_o[5*k +: 5]               = share_max[k];
     assign cand_data_o[RecWidth*k +: RecWidth] = {cand_score[k], cand_y[k], cand_x[k]};
     assign cand_count_o[32*k +: 32] = sel_counted[k];
     assign cand_stored_o[CountWidth*k +: CountWidth] = sel_count[k];
@@ -510,10 +691,10 @@ module kpa_detect #(
   logic                  em_done;
   logic                  levels_ok, levels_ok_q;
 
-  // Every enabled level received exactly its programmed size (pyramid tables and sizes agree),
-  // registered: it is read as the flush ends, long after the last pixel reached every level
+  // Every enabled level received exactly its programmed size (pyramid tables and sizes agree)
+  // and lost no pixel to a full share FIFO, registered: it is read as the flush ends, long after the last pixel reached every level
   // (asserted: a_levels_ok).
-  assign levels_ok = &((fast_complete & ~fast_overrun) | ~lvl_on_q);
+  assign levels_ok = &((fast_complete & ~fast_overrun & ~share_lost) | ~lvl_on_q);
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) levels_ok_q <= 1'b0;
     else levels_ok_q <= levels_ok;

@@ -81,6 +81,7 @@ module kpa_detect_synth_top #(
   logic [MaxLevels*CountWidth-1:0] cand_stored;
   logic [MaxLevels*9-1:0]          cutoff;
   logic [2:0]                      out_fifo_max;
+  logic [MaxLevels*5-1:0]          share_max;
   logic                            frame_start;
   logic [MaxLevels-1:0]            lvl_valid, cand_valid;
   logic [MaxLevels*8-1:0]          lvl_pix;
@@ -121,6 +122,7 @@ module kpa_detect_synth_top #(
     .kept_count_o  (kept_count),
     .cutoff_o      (cutoff),
     .out_fifo_max_o(out_fifo_max),
+    .share_max_o   (share_max),
     .frame_start_o (frame_start),
     .lvl_valid_o   (lvl_valid),
     .lvl_pix_o     (lvl_pix),
@@ -133,7 +135,7 @@ module kpa_detect_synth_top #(
   // Status and observation outputs that the register file would read; unused here.
   logic unused_status;
   assign unused_status = ^{drop_count, cand_dropped, kept_count, cand_count, cand_stored,
-                           cutoff, out_fifo_max, frame_start, lvl_valid, lvl_pix, cand_valid,
+                           cutoff, out_fifo_max, share_max, frame_start, lvl_valid, lvl_pix, cand_valid,
                            cand_data, cfg_q[8*CfgBytes-1:CfgBits]};
 
 endmodule

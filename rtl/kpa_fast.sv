@@ -1,12 +1,15 @@
-// kpa_fast: FAST-9 score, 3x3 non-maximum suppression and the ORB border drop on one level.
+// kpa_fast: the window, NMS and ORB border drop of FAST-9 on one level, around a score unit.
 //
 // The level's pixels arrive in raster order, at most one a cycle, with no back-pressure. A
-// 7-line window (six line buffers in one 48-bit RAM plus a 7x7 register window) feeds
-// kpa_fast_score for the window centre. Scores form a second raster, T(x, y) = score of pixel
-// (x-3, y-3) (0 outside the FAST margin of 3 pixels, and for non-corners), which goes through a
-// 3-line window (two score line buffers in one 16-bit RAM). A candidate is the centre of that
-// window when its score is strictly greater than its eight neighbours' (cv::FAST's rule) and it
-// lies at least 31 pixels from every level border (KeyPointsFilter::runByImageBorder with 31).
+// 7-line window (six line buffers in one 48-bit RAM plus a 7x7 register window) gives the
+// window centre and its circle on the score port (sc_*), a FAST score unit's input
+// (kpa_fast_score, outside: kpa_detect gives some score units two levels, see there); the
+// scores come back on the t_* port a fixed latency later, with the tag they were sent with.
+// Scores form a second raster, T(x, y) = score of pixel (x-3, y-3) (0 outside the FAST margin
+// of 3 pixels, and for non-corners), which goes through a 3-line window (two score line
+// buffers in one 16-bit RAM). A candidate is the centre of that window when its score is
+// strictly greater than its eight neighbours' (cv::FAST's rule) and it lies at least 31 pixels
+// from every level border (KeyPointsFilter::runByImageBorder with 31).
 //
 // Both RAMs' outputs are registered before any use (read latency 2), so that a block RAM's
 // clock-to-output and its route are the whole of a path. A column is read again a row after it
@@ -14,11 +17,12 @@
 // time for widths of 3 or more (narrower levels have no FAST score and no candidate).
 //
 // Candidates leave in raster order, at most one every two cycles (two horizontal neighbours
-// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 19 cycles.
-// The last candidate of a level (y <= H-32) is complete 28 rows before the level ends, so no
-// flush is needed. complete_o tells that exactly width*height pixels arrived since start_i.
-// width_i and height_i are held from start_i to the end of the level (kpa_raster_pos takes
-// them at start_i; the border drop's limits are registered from them on every cycle).
+// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 19 cycles
+// with kpa_fast_score's 11. The last candidate of a level (y <= H-32) is complete 28 rows
+// before the level ends, so no flush is needed. complete_o tells that exactly width*height
+// pixels arrived since start_i. width_i and height_i are held from start_i to the end of the
+// level (kpa_raster_pos takes them at start_i; the border drop's limits are registered from
+// them on every cycle).
 module kpa_fast #(
   parameter int unsigned MaxWidth = 1920,
   localparam int unsigned CoordWidth = 11
@@ -27,11 +31,19 @@ module kpa_fast #(
   input  logic                  rst_ni,
   input  logic [CoordWidth-1:0] width_i,
   input  logic [CoordWidth-1:0] height_i,
-  input  logic [7:0]            threshold_i,
-  output logic [7:0]            threshold_o,  // the score unit's copy: threshold_i a cycle later
   input  logic                  start_i,
   input  logic                  in_valid_i,
   input  logic [7:0]            in_pix_i,
+  // To the score unit: a window centre, its circle, the FAST margin mask, the tag.
+  output logic                  sc_valid_o,
+  output logic [7:0]            sc_centre_o,
+  output logic [16*8-1:0]       sc_circle_o,  // circle pixel j at [8*j +: 8]
+  output logic                  sc_mask_o,
+  output logic [2*CoordWidth:0] sc_tag_o,     // {border, y, x}
+  // From the score unit: the score of a window sent, and its tag.
+  input  logic                  t_valid_i,
+  input  logic [7:0]            t_score_i,
+  input  logic [2*CoordWidth:0] t_tag_i,
   output logic                  cand_valid_o,
   output logic [CoordWidth-1:0] cand_x_o,
   output logic [CoordWidth-1:0] cand_y_o,
@@ -191,20 +203,14 @@ module kpa_fast #(
   logic [CoordWidth-1:0] t_x, t_y;
   logic                  t_border;
 
-  kpa_fast_score #(.TagWidth(2 * CoordWidth + 1)) u_score (
-    .clk_i,
-    .rst_ni,
-    .in_valid_i (b_valid_q),
-    .in_centre_i(win_q[3][3]),
-    .in_circle_i(circle),
-    .in_mask_i  (b_mask),
-    .in_tag_i   ({b_border_q, b_y_q, b_x_q}),
-    .threshold_i,
-    .threshold_o,
-    .out_valid_o(t_valid),
-    .out_score_o(t_score),
-    .out_tag_o  ({t_border, t_y, t_x})
-  );
+  assign sc_valid_o  = b_valid_q;
+  assign sc_centre_o = win_q[3][3];
+  assign sc_circle_o = circle;
+  assign sc_mask_o   = b_mask;
+  assign sc_tag_o    = {b_border_q, b_y_q, b_x_q};
+  assign t_valid     = t_valid_i;
+  assign t_score     = t_score_i;
+  assign {t_border, t_y, t_x} = t_tag_i;
 
   // ------------------------------------------------------------------------------------------
   // Score raster T: two score line buffers, read at the arriving column; the RAM's output

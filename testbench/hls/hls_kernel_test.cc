@@ -229,18 +229,76 @@ TEST(KernelErrors, MalformedStreamIsFlaggedAndCounted) {
 }
 
 // Every level size the driver programs (ORB's pyramid of a frame up to kMaxWidth) fits the
-// level units; one pixel wider than the largest is refused.
+// level units; with the levels up to k at their widest (each within the chain rule of the one
+// before), one pixel wider than the largest is refused.
 TEST(KernelErrors, PyramidLevelsFitTheLevelUnits) {
   for (int k = 1; k < kMaxLevels; ++k) {
     EXPECT_LE(kpa::LevelExtent(kMaxWidth, k), LevelMaxWidth(k)) << "level " << k;
     Regs r = MakeRegs(kMaxWidth, kMaxHeight, MakeParams(kMaxLevels, 64));
     EXPECT_TRUE(RegsValid(r));
     ASSERT_LT(LevelMaxWidth(k), r.level_width[k - 1]) << "level " << k;
-    r.level_width[k] = uint16_t(LevelMaxWidth(k));
+    for (int j = 1; j <= k; ++j) r.level_width[j] = uint16_t(LevelMaxWidth(j));
     EXPECT_TRUE(RegsValid(r)) << "level " << k;
     r.level_width[k] = uint16_t(LevelMaxWidth(k) + 1);
     EXPECT_FALSE(RegsValid(r)) << "level " << k;
   }
+}
+
+// ORB's pyramid steps by at most 5/6 plus one pixel (6 n_k - 5 n_(k-1) <= 5 over every extent
+// up to twice the largest frame), inside the chain rule's 5/6 plus two.
+TEST(KernelErrors, PyramidIsInsideTheLevelChainRule) {
+  int worst = -(1 << 20);
+  for (int n = kFastWindow; n <= 2 * kMaxWidth; ++n) {
+    for (int k = 1; k < kMaxLevels; ++k) {
+      const int from = kpa::LevelExtent(n, k - 1), to = kpa::LevelExtent(n, k);
+      worst = std::max(worst, 6 * to - 5 * from);
+      EXPECT_TRUE(LevelChainStep(from, to)) << "extent " << n << " level " << k;
+    }
+  }
+  EXPECT_LE(worst, 5);
+}
+
+// A level more than 5/6 of the one before plus 2 pixels, in width or in height, is refused;
+// exactly at the rule it is taken.
+TEST(KernelErrors, LevelChainOffTheRuleIsRefused) {
+  const Regs good = MakeRegs(640, 480, MakeParams(kMaxLevels, 64));
+  ASSERT_TRUE(RegsValid(good));
+  for (int k = 1; k < kMaxLevels; ++k) {
+    for (int axis = 0; axis < 2; ++axis) {
+      Regs r = good;
+      uint16_t* n = axis == 0 ? r.level_width : r.level_height;
+      // The largest n_k of the rule (6 n_k <= 5 n_(k-1) + 12), below the level before.
+      const int at_rule = (5 * n[k - 1] + 12) / 6;
+      ASSERT_LT(at_rule, n[k - 1]);
+      n[k] = uint16_t(at_rule);
+      if (k + 1 < kMaxLevels) n[k + 1] = uint16_t(std::min<int>(n[k + 1], (5 * at_rule + 12) / 6));
+      EXPECT_TRUE(RegsValid(r)) << "level " << k << " axis " << axis;
+      n[k] = uint16_t(at_rule + 1);
+      EXPECT_FALSE(RegsValid(r)) << "level " << k << " axis " << axis;
+    }
+  }
+}
+
+// Two levels at most on a FAST score unit, every level on one, and on the fastest chain the
+// rule allows from the largest frame (each level at its rule's largest) no unit's levels bring
+// more pixels than the frame has: a unit that takes one a clock keeps up.
+TEST(KernelErrors, ScoreUnitsKeepUpOnTheFastestLevelChain) {
+  int levels_of[kScoreUnits] = {};
+  for (int k = 0; k < kMaxLevels; ++k) {
+    ASSERT_GE(kScoreUnitOfLevel[k], 0);
+    ASSERT_LT(kScoreUnitOfLevel[k], kScoreUnits);
+    ++levels_of[kScoreUnitOfLevel[k]];
+  }
+  for (int u = 0; u < kScoreUnits; ++u) EXPECT_TRUE(levels_of[u] == 1 || levels_of[u] == 2);
+  int64_t w = kMaxWidth, h = kMaxHeight;
+  int64_t pixels[kScoreUnits] = {};
+  for (int k = 0; k < kMaxLevels; ++k) {
+    pixels[kScoreUnitOfLevel[k]] += w * h;
+    w = (5 * w + 12) / 6;
+    h = (5 * h + 12) / 6;
+  }
+  for (int u = 0; u < kScoreUnits; ++u)
+    EXPECT_LE(pixels[u], int64_t(kMaxWidth) * kMaxHeight) << "unit " << u;
 }
 
 TEST(KernelErrors, BadRegistersAreRefusedWithoutReadingOrWriting) {

@@ -133,12 +133,14 @@ std::set<Corner> RunLevel(const cv::Mat& img, int threshold, uint32_t* after_bor
   p.image = image.data;
   p.cand = cand.data();
   p.capacity = uint32_t(cand.size());
-  unit->Configure(img.cols, img.rows, threshold, p);
+  ScoreUnit score;
+  unit->Configure(img.cols, img.rows, threshold, p, &score);
   std::set<Corner> corners;
   unit->SetNmsSink(CollectCorner, &corners);
   for (int y = 0; y < img.rows; ++y) unit->PushLine(img.ptr<uint8_t>(y));
   unit->Finish();
   EXPECT_EQ(FirstDiff(image, img), "") << "level image written to memory";
+  EXPECT_EQ(score.Pixels(), uint32_t(img.total())) << "every pixel passes the score unit";
   if (after_border) *after_border = unit->Count();
   return corners;
 }

@@ -262,6 +262,41 @@ TEST(RtlAccel, LevelWidthsOffThePyramidRunAsCsimUpToTheLevelUnitsWidth) {
   ExpectRefused(bus, st);
 }
 
+// A level more than 5/6 of the one before plus 2 pixels (hls::LevelChainStep: the rates the
+// shared FAST score units are sized for), in width or in height, with room in LEVEL_BYTES for
+// it: refused by both, BAD_REGS, nothing read or written; exactly at the rule the frame runs.
+TEST(RtlAccel, LevelChainOffTheRuleIsRefused) {
+  const cv::Mat grey = testutil::RandomScene(320, 240, 33);
+  RtlBus bus(Timing(12));
+  Device dev(bus);
+  BufferOptions opt;
+  opt.guard_bytes = 4096;
+  dev.Configure(grey.cols, grey.rows, Params{}, opt);
+  const uint32_t roomy = dev.Plan().level_bytes + 4096;
+  constexpr int k = 3;
+  for (bool width : {true, false}) {
+    const int extent = width ? grey.cols : grey.rows;
+    const int before = LevelExtent(extent, k - 1), pyramid = LevelExtent(extent, k);
+    const int at_rule = (5 * before + 12) / 6;
+    ASSERT_GT(at_rule, pyramid);
+    ASSERT_TRUE(hls::LevelChainStep(before, at_rule));
+    ASSERT_FALSE(hls::LevelChainStep(before, at_rule + 1));
+    ASSERT_TRUE(hls::LevelChainStep(at_rule, LevelExtent(extent, k + 1)));
+    const uint32_t reg = width ? regmap::LevelWidth(k) : regmap::LevelHeight(k);
+    bus.Write32(regmap::kLevelBytes, roomy);
+    bus.Write32(reg, uint32_t(at_rule + 1));
+    dev.Submit(grey);
+    FrameStatus st = dev.Wait(kTimeout);
+    ExpectRefused(bus, st);
+    bus.Write32(reg, uint32_t(at_rule));
+    dev.Submit(grey);
+    st = dev.Wait(kTimeout);
+    EXPECT_EQ(st.flags, 0u) << (width ? "width" : "height") << " at the rule";
+    EXPECT_GT(st.out_count, 0u);
+    bus.Write32(reg, uint32_t(pyramid));
+  }
+}
+
 // A frame wider than the synthesized MaxWidth written straight into the registers (the driver
 // refuses it before): BAD_REGS, done, nothing read or written; a frame that fits runs after.
 TEST(RtlAccel, OversizeFrameInTheRegistersIsRefused) {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <sstream>
@@ -206,6 +207,62 @@ TEST(RtlDetect, FullHd) {
   RtlDetect dut(TracePath());
   ExpectExact(dut, testutil::RandomScene(1920, 1080, 12), MakeParams(8, 20, 2000), Random(13),
               "scene");
+}
+
+// The shared FAST score units at the worst level arrival: the largest frame, every level, the
+// input offered every cycle and the output always taken (docs/sharing.md: the level streams'
+// timing does not depend on the image). Exact, the input never stalled, and each secondary
+// level's FIFO holds a few pixels at most: the cycle model of the level streams gives a backlog
+// of 3, 3 and 4 pixels for levels 5, 6 and 7; half the FIFO's 16 is the bound asserted here,
+// and a level that had to wait at all shows a use of at least 1.
+TEST(RtlDetect, SharedScoreUnitsAtTheFullRateOfTheLargestFrame) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::RandomScene(1920, 1080, 15);
+  const Params params = MakeParams(8, 20, 2000);
+  dut.Configure(MakeConfig(grey, params));
+  const golden::Result want = golden::Run(grey, params);
+  const FrameRun run = dut.Stream(FrameBeats(grey), 1, Traffic{16, 1.0, 1.0}).front();
+  ASSERT_TRUE(run.done);
+  EXPECT_EQ(run.err, 0u);
+  EXPECT_EQ(run.input_stalls, 0u);
+  EXPECT_EQ(CompareWithGolden(want, run), "");
+  ASSERT_EQ(run.share_max.size(), size_t(kMaxLevels));
+  for (int k = 0; k < kMaxLevels; ++k) {
+    const bool secondary = k == 5 || k == 6 || k == 7;
+    std::printf("level %d: share FIFO use at most %d\n", k, run.share_max[k]);
+    if (secondary) {
+      EXPECT_GE(run.share_max[k], 1) << "level " << k;
+      EXPECT_LE(run.share_max[k], 8) << "level " << k;
+    } else {
+      EXPECT_EQ(run.share_max[k], 0) << "level " << k << " has no share FIFO";
+    }
+  }
+}
+
+// A level chain that overloads a shared unit (every level one pixel smaller than the one
+// before, so levels 2 and 7 each bring nearly a pixel a clock to their unit; the registers of
+// kpa_accel and hls::RegsValid refuse such a chain): a secondary pixel finds its FIFO full, and
+// the frame fails as a level fault (err bit 3), with no records, instead of running on with a
+// pixel lost. The design's assertions are off for that frame (one of them is that the FIFO
+// always has room); the next frame on ORB's pyramid runs exact.
+TEST(RtlDetect, OverloadedScoreUnitFailsTheFrame) {
+  RtlDetect dut(TracePath());
+  const cv::Mat grey = testutil::RandomScene(160, 120, 17);
+  const Params params = MakeParams(8, 20, 500);
+  Config over = MakeConfig(grey, params);
+  for (int k = 1; k < kMaxLevels; ++k) {
+    over.level_width.push_back(grey.cols - k);
+    over.level_height.push_back(grey.rows - k);
+  }
+  dut.SetAssertions(false);
+  dut.Configure(over);
+  const FrameRun bad = dut.Stream(FrameBeats(grey), 1, Traffic{18, 1.0, 1.0}).front();
+  EXPECT_NE(bad.err & 8u, 0u) << "the lost pixel is a level fault";
+  EXPECT_TRUE(bad.records.empty());
+  EXPECT_FALSE(bad.done) << "an aborted frame has no done";
+  dut.SetAssertions(true);
+  dut.ClearErrors();
+  ExpectExact(dut, grey, params, Traffic{19, 1.0, 1.0}, "after the overload");
 }
 
 TEST(RtlDetect, FeatureCounts) {

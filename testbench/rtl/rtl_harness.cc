@@ -103,13 +103,18 @@ void RtlDetect::SetPorts(const Config& config) {
   top_->threshold_i = config.params.threshold;
   for (int k = 0; k < kMaxLevels; ++k) {
     const bool on = k < levels;
-    SetField(top_->level_width_i, kCoordBits * k, kCoordBits,
-             on ? LevelExtent(config.width, k) : 0);
-    SetField(top_->level_height_i, kCoordBits * k, kCoordBits,
-             on ? LevelExtent(config.height, k) : 0);
+    const bool given = k >= 1 && size_t(k - 1) < config.level_width.size();
+    const int w = given ? config.level_width[k - 1] : LevelExtent(config.width, k);
+    const int h = given ? config.level_height.at(k - 1) : LevelExtent(config.height, k);
+    SetField(top_->level_width_i, kCoordBits * k, kCoordBits, on ? w : 0);
+    SetField(top_->level_height_i, kCoordBits * k, kCoordBits, on ? h : 0);
     SetField(top_->features_i, 16 * k, 16, on ? per_level[k] : 0);
   }
   top_->capacity_i = config.capacity < 0 ? CandDepth() : config.capacity;
+}
+
+void RtlDetect::SetAssertions(bool on) {
+  context_->assertOn(on);
 }
 
 void RtlDetect::ClearErrors() {
@@ -164,6 +169,9 @@ std::vector<FrameRun> RtlDetect::Stream(const std::vector<Beat>& beats, int fram
       run.cand_dropped = top_->cand_dropped_o;
       run.drop_count = top_->drop_count_o;
       run.out_fifo_max = top_->out_fifo_max_o;
+      run.share_max.clear();
+      for (int k = 0; k < kMaxLevels; ++k)
+        run.share_max.push_back(int(GetField(top_->share_max_o, 5 * k, 5)));
       run.cand_count.clear();
       run.cutoff.clear();
       for (int k = 0; k < kMaxLevels; ++k)

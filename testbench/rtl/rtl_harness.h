@@ -65,6 +65,7 @@ struct FrameRun {
   std::vector<uint32_t> cand_stored;  // per level: of them in the candidate memory
   std::vector<int> cutoff;  // per level, 256 = keep none
   int out_fifo_max = 0;
+  std::vector<int> share_max;  // per level: the largest use of its share FIFO (secondaries)
   bool done = false;  // done_o was seen
 };
 
@@ -73,6 +74,8 @@ struct Config {
   int width = 0, height = 0;
   Params params;
   int capacity = -1;  // candidate memory entries per level; -1: all of CandDepth
+  // Level sizes from level 1 on, when not ORB's pyramid of the frame (empty: the pyramid).
+  std::vector<int> level_width, level_height;
 };
 
 // The program's command line, handed to every model's VerilatedContext (plusargs such as
@@ -104,6 +107,9 @@ class RtlDetect {
   FrameRun RunFrame(const cv::Mat& grey, const Traffic& traffic);
 
   void ClearErrors();
+  // The design's assertions on or off (on by default): off only for a run that breaks an
+  // assumption on purpose, to see what the hardware does then.
+  void SetAssertions(bool on);
   uint64_t total_cycles() const { return cycles_; }
   const Config& config() const { return config_; }
 
