@@ -2,7 +2,8 @@
 //
 // AXI4-Stream video in (8-bit pixels, tuser = start of frame, tlast = end of line) ->
 // kpa_video_in (frame checks) -> pyramid: level 0 is the frame, level k is kpa_downscale of
-// level k-1's stream -> per level kpa_fast (FAST-9 score, 3x3 NMS, border drop) ->
+// level k-1's stream -> per level kpa_fast (7x7 window, 3x3 NMS, border drop) around a FAST-9
+// score unit (kpa_fast_score; five for eight levels, see "FAST score units") ->
 // per level kpa_select (candidate memory, score histogram, cut-off) -> at the end of the
 // frame, the kept candidates leave on the output stream, level by level in raster order
 // (the canonical order), one 64-bit record a beat, tlast on the last one, laid out as word 0
