@@ -14,7 +14,10 @@
 // their max and B the max over the arcs of their min. The arc from j (pixels j..j+8) is pixel
 // j and the run of 8 from j+1 for even j, the run of 8 from j and pixel j+8 for odd j, so the
 // runs of 8 are needed from the odd positions only; they come by doubling (runs of 2, 4, 8
-// from odd positions, one compare-and-select each).
+// from odd positions, one compare-and-select each). Arcs 2k and 2k+1 share the run from 2k+1
+// (max hi, min lo) and add e = pixel 2k and o = pixel 2k+9: the smaller of their maxima is
+// max(min(e, o), hi), the larger of their minima min(max(e, o), lo) (max distributes over
+// min), so one ordering of e and o and two compare-and-selects take a pair of arcs into A and B.
 // NMS keeps a corner only if its score is strictly greater than its 8 neighbours'.
 #pragma once
 
@@ -70,13 +73,14 @@ fast_double:
 fast_arcs:
   for (int k = 0; k < 8; ++k) {
 #pragma HLS UNROLL
-    const uint8_t e = ring[2 * k], o = ring[(2 * k + 9) & 15];  // arcs 2k and 2k+1
-    const int hi_even = e > hi[k] ? e : hi[k], lo_even = e < lo[k] ? e : lo[k];
-    const int hi_odd = o > hi[k] ? o : hi[k], lo_odd = o < lo[k] ? o : lo[k];
-    if (hi_even < a) a = hi_even;
-    if (hi_odd < a) a = hi_odd;
-    if (lo_even > b) b = lo_even;
-    if (lo_odd > b) b = lo_odd;
+    // Arcs 2k and 2k+1: the run of 8 from 2k+1 and e = pixel 2k, o = pixel 2k+9. The smaller
+    // of their maxima is max(min(e, o), hi), the larger of their minima min(max(e, o), lo).
+    const uint8_t e = ring[2 * k], o = ring[(2 * k + 9) & 15];
+    const uint8_t eo_min = e > o ? o : e, eo_max = e > o ? e : o;
+    const int pair_hi = eo_min > hi[k] ? eo_min : hi[k];
+    const int pair_lo = eo_max < lo[k] ? eo_max : lo[k];
+    if (pair_hi < a) a = pair_hi;
+    if (pair_lo > b) b = pair_lo;
   }
   const int best = c - a > b - c ? c - a : b - c;
   return best > t ? uint8_t(best - 1) : uint8_t(0);

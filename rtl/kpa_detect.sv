@@ -87,8 +87,8 @@ module kpa_detect #(
 
   // Longer than the pixel path: video_in (2) + level 0's input registers (2) + 7 times (input
   // registers (2) + downscaler (10)) + FAST's input register (1, levels 1 to 7) + a shared
-  // unit's FIFO (ShareDepth + 1, see "FAST score units") + kpa_fast (19) + kpa_select's input
-  // register (1) = 109 + ShareDepth + 1.
+  // unit's FIFO (ShareDepth + 1, see "FAST score units") + kpa_fast (18) + kpa_select's input
+  // register (1) = 108 + ShareDepth + 1.
   localparam int unsigned ShareDepth  = 16;
   localparam int unsigned FlushCycles = 110 + ShareDepth + 1;
   localparam int unsigned FlushWidth  = $clog2(FlushCycles + 1);

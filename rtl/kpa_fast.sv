@@ -17,8 +17,8 @@
 // time for widths of 3 or more (narrower levels have no FAST score and no candidate).
 //
 // Candidates leave in raster order, at most one every two cycles (two horizontal neighbours
-// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 19 cycles
-// with kpa_fast_score's 11. The last candidate of a level (y <= H-32) is complete 28 rows
+// cannot both be strict maxima). Latency from a pixel to the candidate it completes: 18 cycles
+// with kpa_fast_score's 10. The last candidate of a level (y <= H-32) is complete 28 rows
 // before the level ends, so no flush is needed. complete_o tells that exactly width*height
 // pixels arrived since start_i. width_i and height_i are held from start_i to the end of the
 // level (kpa_raster_pos takes them at start_i; the border drop's limits are registered from
