@@ -993,11 +993,14 @@ module kpa_accel #(
   // Bursts of up to 8 beats, not 16: a byte port's command is pushed after its burst's last
   // word, so a 16-beat burst of level 0 (a byte a clock) would sit 128 cycles in its FIFO
   // before it could go. FIFOs of 128 words and 16 bursts a byte port, for the bursts of all
-  // levels' lines in flight at once; the cycles the writer holds the input are measured by
+  // levels' lines in flight at once; levels 3 and up have FIFOs of 64 words (their streams
+  // bring at most 0.58 of level 0's bytes in any input row, docs/sharing.md's "peak in W
+  // cycles"); the cycles the writer holds the input are measured by
   // rtl_accel_bench (docs/rtl.md, "Memory traffic of a frame"). The word port (records and
   // header) has back-pressure and at most 6 words a record every few hundred cycles: 32/8.
   kpa_mem_writer #(
-    .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .CmdDepth(16),
+    .NumBytePorts(NumStreams), .MaxBeats(8), .DataDepth(128), .SmallFrom(3),
+    .SmallDataDepth(64), .CmdDepth(16),
     .WordDataDepth(32), .WordCmdDepth(8), .OffWidth(OffWidth), .BasePorts(MaxLevels)
   ) u_writer (
     .clk_i,

@@ -37,6 +37,8 @@
 module kpa_mem_writer #(
   parameter int unsigned NumBytePorts  = 16,
   parameter int unsigned DataDepth     = 32,  // FIFO words of a byte port
+  parameter int unsigned SmallFrom     = 16,  // byte ports from this one on have SmallDataDepth
+  parameter int unsigned SmallDataDepth = 32, // (in the top: the smaller levels, slower streams)
   parameter int unsigned CmdDepth      = 8,   // FIFO bursts of a byte port
   parameter int unsigned WordDataDepth = 32,  // the same of the word port (back-pressure,
   parameter int unsigned WordCmdDepth  = 8,   // no hold margin)
@@ -163,9 +165,11 @@ module kpa_mem_writer #(
 
   for (genvar i = 0; i < NumPorts; i++) begin : g_burst
     localparam int unsigned Waddr = (i == NumBytePorts) ? 61 : OffWidth - 3;
+    localparam int unsigned Depth = (i == NumBytePorts) ? WordDataDepth :
+                                    (i >= SmallFrom)    ? SmallDataDepth : DataDepth;
     logic [Waddr-1:0] bw;
     kpa_mem_writer_burst #(
-      .DataDepth((i == NumBytePorts) ? WordDataDepth : DataDepth),
+      .DataDepth(Depth),
       .CmdDepth ((i == NumBytePorts) ? WordCmdDepth : CmdDepth),
       .MaxBeats(MaxBeats), .Margin(Margin), .CmdMargin(CmdMargin), .WaddrWidth(Waddr)
     ) u_burst (
