@@ -83,7 +83,10 @@ CommandSpec DepthSpec() {
       {"ratio", "R", "Lowe's ratio test: best < R * second best, 0 = off (default 0)"},
       {"max-distance", "BITS", "drop matches further than BITS, 0..256 (default 256 = off)"},
       {"one-to-one", "on|off", "one query a train keypoint, the closest (default on)"},
-      {"subpixel", "on|off", "sub-pixel refinement of the matches (default on)"},
+      {"subpixel", "on|strict|off",
+       "sub-pixel refinement of the matches (default on: a pair whose alignment fails is\n"
+       "dropped, unless too few align for the pose: then such pairs keep their keypoint\n"
+       "positions; strict: always dropped)"},
       {"undistort", "WHAT", "keypoints (default: the matched points) or images (before detection)"},
       {"fit", "on|off",
        "scale frames over " + std::to_string(kMaxWidth) + "x" + std::to_string(kMaxHeight) +
@@ -241,9 +244,18 @@ int Report(const depth::Result& r, const std::string& out, bool written) {
   std::printf(
       "counts: %d/%d keypoints, %d matches, %d refined, %d pose inliers, %d points "
       "(dropped: %d behind, %d reprojection, %d parallax)\n",
-      r.counts.keypoints1, r.counts.keypoints2, r.counts.matches, r.counts.refined,
+      r.counts.keypoints1, r.counts.keypoints2, r.counts.matches, r.subpixel_report.kept,
       r.counts.pose_inliers, r.counts.points, r.counts.dropped_behind,
       r.counts.dropped_reprojection, r.counts.dropped_parallax);
+  const match::SubpixelReport& sp = r.subpixel_report;
+  if (sp.fell_back > 0 || sp.dropped > 0)
+    std::printf(
+        "sub-pixel: %d of %d pairs not aligned (%d lost by the tracker, %d moved over the "
+        "limit, %d failed forward-backward): %s\n",
+        sp.fell_back + sp.dropped, sp.pairs, sp.failed, sp.moved_far, sp.fb_failed,
+        sp.dropped > 0 ? "dropped"
+                       : "too few aligned, so kept at their keypoint positions (--subpixel "
+                         "strict drops them)");
   if (written)
     std::printf("wrote %s/{points.csv, points.ply, depth.png, summary.json}\n", out.c_str());
   else
@@ -396,7 +408,11 @@ int RunDepth(const std::vector<std::string>& raw) {
       throw UsageError("--" + flag + " must be on or off, got '" + v + "'");
     return v == "on";
   };
-  s.options.subpixel.enabled = on_off("subpixel");
+  const std::string subpixel = args.String("subpixel", "on");
+  if (subpixel != "on" && subpixel != "strict" && subpixel != "off")
+    throw UsageError("--subpixel must be on, strict or off, got '" + subpixel + "'");
+  s.options.subpixel.enabled = subpixel != "off";
+  s.options.subpixel.fallback = subpixel == "on";  // strict: never
   s.options.match.cross_check = on_off("cross-check");
   s.options.match.one_to_one = on_off("one-to-one");
   s.options.match.ratio = args.Double("ratio", 0);

@@ -238,7 +238,10 @@ struct Estimation {
       p2[i] = f2.points[matches[i].train];
     }
     std::vector<bool> keep;
-    match::RefineMatches(img1, img2, p1, &p2, &keep, options.subpixel, &res.subpixel_report);
+    // Fewer aligned pairs than the pose needs: the failed ones stay at their keypoints.
+    match::SubpixelOptions sub = options.subpixel;
+    sub.fallback_below = std::max(sub.fallback_below, options.min_matches);
+    match::RefineMatches(img1, img2, p1, &p2, &keep, sub, &res.subpixel_report);
     for (size_t i = 0; i < matches.size(); ++i)
       if (keep[i]) {
         q1.push_back(p1[i]);
@@ -250,7 +253,9 @@ struct Estimation {
     if (res.counts.refined < options.min_matches)
       return Fail(Status::kTooFewMatches,
                   std::to_string(res.counts.refined) + " matches survived sub-pixel refinement, " +
-                      "at least " + std::to_string(options.min_matches) + " are needed");
+                      "at least " + std::to_string(options.min_matches) +
+                      " are needed (--subpixel on keeps the pairs that do not align at their "
+                      "keypoint positions when too few align)");
     return true;
   }
 

@@ -165,7 +165,9 @@ std::string SummaryJson(const Result& r, const std::string& backend) {
     << ", \"failed\": " << r.subpixel_report.failed
     << ", \"moved_far\": " << r.subpixel_report.moved_far
     << ", \"forward_backward_failed\": " << r.subpixel_report.fb_failed
-    << ", \"kept\": " << r.subpixel_report.kept << "},\n";
+    << ", \"kept\": " << r.subpixel_report.kept
+    << ", \"fell_back\": " << r.subpixel_report.fell_back
+    << ", \"dropped\": " << r.subpixel_report.dropped << "},\n";
   j << "  \"R\": [";
   for (int i = 0; i < 3; ++i) {
     j << (i ? ", " : "") << "[";

@@ -14,6 +14,7 @@ std::string SubpixelOptions::Check() const {
   if (pyramid_levels < 0 || pyramid_levels > 6)
     return "subpixel: pyramid levels must be 0..6, got " + std::to_string(pyramid_levels);
   if (iterations < 1) return "subpixel: iterations must be >= 1";
+  if (fallback_below < 0) return "subpixel: fallback_below must be >= 0";
   if (!(max_shift > 0) || !(max_fb_error > 0))
     return "subpixel: max shift and max forward-backward error must be > 0";
   return {};
@@ -50,19 +51,29 @@ void RefineMatches(const cv::Mat& img1, const cv::Mat& img2, const std::vector<c
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   cv::calcOpticalFlowPyrLK(pyr2, pyr1, fwd, back, st2, e2, win, levels, crit,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<bool> aligned(pts1.size(), false);
   for (size_t i = 0; i < pts1.size(); ++i) {
-    if (!st1[i] || !st2[i]) {
-      (*keep)[i] = false;
+    if (!st1[i] || !st2[i])
       ++rep.failed;
-    } else if (std::hypot(fwd[i].x - (*pts2)[i].x, fwd[i].y - (*pts2)[i].y) > options.max_shift) {
-      (*keep)[i] = false;
+    else if (std::hypot(fwd[i].x - (*pts2)[i].x, fwd[i].y - (*pts2)[i].y) > options.max_shift)
       ++rep.moved_far;
-    } else if (std::hypot(back[i].x - pts1[i].x, back[i].y - pts1[i].y) > options.max_fb_error) {
-      (*keep)[i] = false;
+    else if (std::hypot(back[i].x - pts1[i].x, back[i].y - pts1[i].y) > options.max_fb_error)
       ++rep.fb_failed;
-    } else {
+    else
+      aligned[i] = true;
+    rep.kept += aligned[i];
+  }
+  // A failed alignment is also evidence against the match (a mismatch rarely aligns), so the
+  // failed pairs go unless too few pairs align; then they all stay at their keypoints.
+  const bool fall_back = options.fallback && rep.kept < options.fallback_below;
+  for (size_t i = 0; i < pts1.size(); ++i) {
+    if (aligned[i]) {
       (*pts2)[i] = fwd[i];
-      ++rep.kept;
+    } else if (fall_back) {
+      ++rep.fell_back;  // pts2[i] stays the matched keypoint
+    } else {
+      (*keep)[i] = false;
+      ++rep.dropped;
     }
   }
   if (report) *report = rep;
