@@ -12,7 +12,6 @@
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "golden/constants.h"
 #include "sw/calib/calib.h"
@@ -23,8 +22,8 @@
 #include "sw/depth/depth.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
+#include "sw/io/frame_source.h"
 #include "sw/io/image.h"
-#include "sw/io/input_file.h"
 #include "sw/io/output_file.h"
 
 namespace kpa::cli {
@@ -74,6 +73,8 @@ CommandSpec DepthSpec() {
       {"baseline", "METERS", "how far the camera moved between the frames (or --pose/--poses)"},
       {"pose", "FILE.yml", "known relative pose: YAML R (3x3), t (3x1, m), X2 = R X1 + t"},
       {"video", "FILE", "a video instead of two frames: every consecutive pair"},
+      {"camera", "N", "a camera (/dev/videoN, V4L2) instead of a video; until --frames or SIGINT"},
+      {"frames", "N", "with --video or --camera: read at most N frames, 2..1000000"},
       {"stride", "N", "with --video: pair frames N apart, 1..10000 (default 1)"},
       {"points", "on|off", "with --video: each pair's points, DIR/points_F1_F2.csv (default off)"},
       {"poses", "FILE", "with --video: camera-to-world pose a frame, KITTI's 12 numbers a line"},
@@ -103,7 +104,8 @@ CommandSpec DepthSpec() {
       "flagged low_parallax. summary.json names the status and says what to do.\n"
       "Outputs: the four files are replaced together or not at all; a run that fails (1, 3)\n"
       "writes them only into a folder that holds none of them, never over earlier results.\n"
-      "--video: 3 when no pair gave depth (pairs.csv then only into a folder without one);\n"
+      "--video, --camera: 3 when no pair gave depth (pairs.csv then only into a folder without\n"
+      "one);\n"
       "interrupted (SIGINT, SIGTERM), pairs.csv keeps the complete rows done so far.\n"
       "example: kpaccel depth a.png b.png --calib camera.yml --baseline 0.1 --out depth-ab";
   return spec;
@@ -268,15 +270,17 @@ int Report(const depth::Result& r, const std::string& out, bool written) {
 }
 
 int RunVideo(const Args& args, Setup& s, const std::string& out) {
-  const std::string path = args.String("video", "");
-  // Refused before OpenCV opens it: a named pipe would block the open.
-  const std::string bad = io::CheckInputFile(path, "a video file");
-  if (!bad.empty()) throw std::invalid_argument("video " + path + ": " + bad);
-  cv::VideoCapture cap(path);
-  if (!cap.isOpened()) throw std::runtime_error("video " + path + ": cannot open");
+  // A video file (refused before OpenCV opens it when it is not a regular file: a named pipe
+  // would block the open) or a camera, read by the same code.
+  const std::unique_ptr<io::FrameSource> src =
+      args.Has("camera") ? io::FrameSource::Camera(args.Int("camera", 0))
+                         : io::FrameSource::Video(args.String("video", ""));
+  const std::string path = src->name();
   std::vector<geometry::Pose> poses;
   if (args.Has("poses")) poses = ReadPoseLines(args.String("poses", ""));
-  const int total = int(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  const int limit = args.Int("frames", 0);  // 0: no limit
+  const int total = limit > 0 && (src->count() < 0 || src->count() > limit) ? limit
+                                                                            : src->count();
   // pairs.csv grows a complete row a pair at a temporary name; it replaces the earlier file at
   // the end, or, on SIGINT or SIGTERM, with the rows done so far.
   io::OutputSet set;
@@ -290,20 +294,13 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
   cv::Mat prev, frame;
   int index = 0, pairs = 0, ok = 0, usable = 0;
   std::map<std::string, int> failed;  // status -> pairs
-  auto grey_of = [](const cv::Mat& f) {
-    cv::Mat g;
-    if (f.channels() == 3)
-      cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
-    else
-      g = f;
-    return g.clone();
-  };
+  auto more = [&]() { return (limit <= 0 || src->index() < limit) && src->Read(&frame); };
   Progress progress("pairs", total > stride ? (total - 1) / stride : 0, 0);
-  if (cap.read(frame)) prev = Prepare(grey_of(frame), s);
-  while (cap.read(frame)) {
+  if (more()) prev = Prepare(frame, s);
+  while (more()) {
     ++index;
     if (index % stride != 0) continue;  // frames between the pairs are only read
-    const cv::Mat cur = Prepare(grey_of(frame), s);
+    const cv::Mat cur = Prepare(frame, s);
     const int first = index - stride;
     if (!poses.empty()) {
       if (index >= int(poses.size()))
@@ -369,9 +366,16 @@ int RunDepth(const std::vector<std::string>& raw) {
     std::fputs(HelpText(spec).c_str(), stdout);
     return 0;
   }
-  const bool video = args.Has("video");
+  if (args.Has("video") && args.Has("camera"))
+    throw UsageError("give either --video FILE or --camera N, not both");
+  const bool video = args.Has("video") || args.Has("camera");
   if (video && !args.positional().empty())
-    throw UsageError("give either FRAME1 FRAME2 or --video FILE, not both");
+    throw UsageError("give either FRAME1 FRAME2 or --video FILE (--camera N), not both");
+  if (args.Has("frames") && !video) throw UsageError("--frames goes with --video or --camera");
+  if (args.Has("frames") && (args.Int("frames", 0) < 2 || args.Int("frames", 0) > 1000000))
+    throw UsageError("--frames must be 2..1000000, got " + args.String("frames", ""));
+  if (args.Has("camera") && (args.Int("camera", -1) < 0 || args.Int("camera", -1) > 63))
+    throw UsageError("--camera must be 0..63, got " + args.String("camera", ""));
   if (!video && args.positional().size() != 2)
     throw UsageError("give two frames FRAME1 FRAME2 (or --video FILE)");
   if (args.Has("poses") && !video) throw UsageError("--poses goes with --video; use --pose");

@@ -11,6 +11,7 @@
 #include "sw/cli/detect_options.h"
 #include "sw/driver/backend.h"
 #include "sw/io/detection_yaml.h"
+#include "sw/io/frame_source.h"
 #include "sw/io/image.h"
 
 namespace kpa::cli {
@@ -21,7 +22,8 @@ CommandSpec DetectSpec() {
   CommandSpec spec;
   spec.name = "detect";
   spec.positional = "IMAGE";
-  spec.min_positional = spec.max_positional = 1;
+  spec.min_positional = 0;  // IMAGE or --camera N
+  spec.max_positional = 1;
   spec.description =
       "Detects ORB keypoints (FAST-9 on a 1.2 pyramid, 31-pixel border, best N by score with\n"
       "ties kept, intensity-centroid angle in B bins) and their 256-bit rotated BRIEF\n"
@@ -36,8 +38,11 @@ CommandSpec DetectSpec() {
       " pixels. IMAGE must be a regular file (a\n"
       "pipe or a device is refused without being opened); its size is read from its header\n"
       "and a larger one is refused before decoding; a PNG or JPEG that is cut short or\n"
-      "corrupt (a bad chunk CRC, a missing end marker) is refused.";
+      "corrupt (a bad chunk CRC, a missing end marker) is refused.\n"
+      "With --camera N instead of IMAGE: the first frame of the camera /dev/videoN (V4L2\n"
+      "through OpenCV), converted to grey.";
   spec.flags = DetectionOptions{}.Flags();
+  spec.flags.push_back({"camera", "N", "detect on a frame of a camera (/dev/videoN) instead of IMAGE"});
   spec.flags.push_back({"threshold", "t",
                         "FAST threshold in grey levels, " + std::to_string(kMinThreshold) + ".." +
                             std::to_string(kMaxThreshold) + " (default " +
@@ -67,7 +72,14 @@ int RunDetect(const std::vector<std::string>& raw) {
     std::fputs(HelpText(spec).c_str(), stdout);
     return 0;
   }
-  const std::string image_path = args.positional()[0];
+  if (!args.Has("camera") && args.positional().empty())
+    throw UsageError("missing IMAGE (or --camera N)");
+  if (args.Has("camera") && !args.positional().empty())
+    throw UsageError("give either IMAGE or --camera N, not both");
+  if (args.Has("camera") && (args.Int("camera", -1) < 0 || args.Int("camera", -1) > 63))
+    throw UsageError("--camera must be 0..63, got " + args.String("camera", ""));
+  const std::string image_path =
+      args.Has("camera") ? "camera " + args.String("camera", "") : args.positional()[0];
   Params params;
   params.threshold = args.Int("threshold", params.threshold);
   params.bins = args.Int("bins", params.bins);
@@ -82,7 +94,13 @@ int RunDetect(const std::vector<std::string>& raw) {
   if (!folder.empty() && !std::filesystem::is_directory(folder))
     throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
 
-  const cv::Mat grey = io::ReadGreyImage(image_path, cv::Size(kMaxWidth, kMaxHeight));
+  cv::Mat grey;
+  if (args.Has("camera")) {
+    const std::unique_ptr<io::FrameSource> cam = io::FrameSource::Camera(args.Int("camera", 0));
+    if (!cam->Read(&grey)) throw std::runtime_error(image_path + ": gave no frame");
+  } else {
+    grey = io::ReadGreyImage(image_path, cv::Size(kMaxWidth, kMaxHeight));
+  }
   const std::string size_error = CheckFrameSize(grey.cols, grey.rows);
   if (!size_error.empty()) throw std::invalid_argument(image_path + ": " + size_error);
 

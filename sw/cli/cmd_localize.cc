@@ -28,6 +28,7 @@
 #include "sw/cli/progress.h"
 #include "sw/depth/output.h"
 #include "sw/driver/backend.h"
+#include "sw/io/frame_source.h"
 #include "sw/io/image.h"
 #include "sw/io/input_file.h"
 #include "sw/io/output_file.h"
@@ -56,7 +57,7 @@ CommandSpec LocalizeSpec() {
   CommandSpec spec;
   spec.name = "localize";
   spec.positional = "INPUT...";
-  spec.min_positional = 1;
+  spec.min_positional = 0;  // INPUT... or --camera N
   spec.max_positional = 1000000;
   spec.description =
       "Finds the camera pose of every frame in a map (kpaccel map build). INPUT is image files\n"
@@ -110,6 +111,8 @@ CommandSpec LocalizeSpec() {
        "invalid frames in a row before global matching (default " + std::to_string(d.max_invalid) +
            ")"},
       {"flow", "N", "detect every N-th frame, optical flow between (default 1: every frame)"},
+      {"camera", "N", "frames from a camera (/dev/videoN, V4L2) instead of INPUT, until --frames"},
+      {"frames", "N", "localize at most N frames, 1..1000000 (a camera: until SIGINT without it)"},
   };
   const std::vector<Flag> detection = DetectionOptions{}.Flags();
   spec.flags.insert(spec.flags.end(), detection.begin(), detection.end());
@@ -123,40 +126,36 @@ CommandSpec LocalizeSpec() {
   return spec;
 }
 
-// Frames from image files or one video.
+// Frames from image files, one video or a camera (the video and the camera through one
+// reader, io::FrameSource), at most `limit` of them (0: all).
 class Frames {
  public:
-  explicit Frames(const std::vector<std::string>& inputs) : inputs_(inputs) {
-    if (inputs.size() == 1 && IsVideo(inputs[0])) {
-      const std::string bad = io::CheckInputFile(inputs[0], "a video file");
-      if (!bad.empty()) throw std::invalid_argument(inputs[0] + ": " + bad);
-      video_.open(inputs[0]);
-      if (!video_.isOpened())
-        throw std::invalid_argument(inputs[0] + ": OpenCV cannot open it as a video");
-      const double n = video_.get(cv::CAP_PROP_FRAME_COUNT);
-      total_ = n > 0 ? int(n) : -1;
+  Frames(const std::vector<std::string>& inputs, int camera, int limit)
+      : inputs_(inputs), limit_(limit) {
+    if (camera >= 0) {
+      source_ = io::FrameSource::Camera(camera);
+    } else if (inputs.size() == 1 && IsVideo(inputs[0])) {
+      source_ = io::FrameSource::Video(inputs[0]);
     } else {
       for (const std::string& p : inputs)
         if (IsVideo(p)) throw std::invalid_argument(p + ": a video must be the only INPUT");
-      total_ = int(inputs.size());
     }
+    const int n = source_ ? source_->count() : int(inputs.size());
+    total_ = limit_ > 0 && (n < 0 || n > limit_) ? limit_ : n;
   }
-  int total() const { return total_; }  // -1 when a video does not say
-  bool video() const { return video_.isOpened(); }
+  int total() const { return total_; }  // -1 when a video does not say (a camera)
+  bool video() const { return source_ != nullptr; }
+  // What the frames are, for messages: the video's path, "camera N", or the first image.
+  std::string what() const { return source_ ? source_->name() : inputs_.at(0); }
   // The video's position of the frame just read (CAP_PROP_POS_MSEC), milliseconds; -1 for
   // image files.
-  double msec() const { return msec_; }
+  double msec() const { return source_ ? source_->msec() : -1; }
   // False at the end; throws std::invalid_argument for an unreadable frame.
   bool Next(cv::Mat* grey, std::string* name) {
-    if (video_.isOpened()) {
-      cv::Mat f;
-      if (!video_.read(f) || f.empty()) return false;
-      msec_ = video_.get(cv::CAP_PROP_POS_MSEC);
-      if (f.channels() == 3)
-        cv::cvtColor(f, *grey, cv::COLOR_BGR2GRAY);
-      else
-        *grey = f;
-      *name = inputs_[0] + "#" + std::to_string(index_++);
+    if (limit_ > 0 && index_ >= limit_) return false;
+    if (source_) {
+      if (!source_->Read(grey)) return false;
+      *name = source_->name() + "#" + std::to_string(index_++);
       return true;
     }
     if (index_ >= int(inputs_.size())) return false;
@@ -167,9 +166,9 @@ class Frames {
 
  private:
   std::vector<std::string> inputs_;
-  cv::VideoCapture video_;
+  std::unique_ptr<io::FrameSource> source_;
+  int limit_ = 0;
   int total_ = 0, index_ = 0;
-  double msec_ = -1;
 };
 
 enum class Format { kCsv, kTum, kKitti };
@@ -526,10 +525,20 @@ int RunLocalize(const std::vector<std::string>& raw) {
     throw std::invalid_argument(args.String("calib", "") + " does not fit " + map_path + ": " +
                                 differs);
   map::Localizer loc(m, s.localize);
-  Frames frames(args.positional());
+  if (args.Has("camera") && !args.positional().empty())
+    throw UsageError("give either INPUT... or --camera N, not both");
+  if (!args.Has("camera") && args.positional().empty())
+    throw UsageError("give the frames: INPUT... (image files or one video) or --camera N");
+  const int device = args.Has("camera") ? args.Int("camera", -1) : -1;
+  if (args.Has("camera") && (device < 0 || device > 63))
+    throw UsageError("--camera must be 0..63, got " + args.String("camera", ""));
+  const int limit = args.Int("frames", 0);
+  if (args.Has("frames") && (limit < 1 || limit > 1000000))
+    throw UsageError("--frames must be 1..1000000, got " + args.String("frames", ""));
+  Frames frames(args.positional(), device, limit);
   Outputs outputs(args, out, s.format, m);
   const Tally t = LocalizeFrames(frames, loc, *backend, params, s, m, camera, outputs);
-  if (t.n == 0) throw std::invalid_argument(args.positional()[0] + ": no frame could be read");
+  if (t.n == 0) throw std::invalid_argument(frames.what() + ": no frame could be read");
   outputs.Commit(t.n);
   std::printf(
       "%d frames, %d valid (%.1f%%): %d global, %d tracking, %d flow; map %d points; median "

@@ -378,6 +378,24 @@ TEST_F(DepthCli, VideoStrideAndPoints) {
   EXPECT_NE(err_.find("fewer than 8 frames"), std::string::npos) << err_;
 }
 
+// --frames limits what is read of a video (and of a camera, which has no end); --camera N opens
+// /dev/videoN through the reader a video has (io::FrameSource): a camera that is not there is
+// an input error naming the device, and --video with --camera a wrong command line.
+TEST_F(DepthCli, VideoFramesLimitAndCamera) {
+  ASSERT_NO_FATAL_FAILURE(WriteMovingVideo(7, 0.02, 20));
+  ASSERT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.02 --frames 4 --out four"), 0)
+      << err_;
+  EXPECT_EQ(Lines(Slurp(dir_ / "four" / "pairs.csv")), 1 + 3);  // header, pairs 0-1, 1-2, 2-3
+  EXPECT_NE(err_.find("3/3 pairs"), std::string::npos) << err_;
+  EXPECT_EQ(Run("depth --camera 63 --calib camera.yml --baseline 0.02 --out cam"), 1);
+  EXPECT_NE(err_.find("camera 63 (/dev/video63): no such device"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(dir_ / "cam" / "pairs.csv"));
+  EXPECT_EQ(Run("depth --video v.avi --camera 0 --calib camera.yml --baseline 0.02 --out x"), 2);
+  EXPECT_EQ(Run("depth --video v.avi --calib camera.yml --baseline 0.02 --frames 1 --out x"), 2);
+  EXPECT_EQ(Run("depth a.png b.png --calib camera.yml --baseline 0.02 --frames 4 --out x"), 2);
+  EXPECT_EQ(Run("depth --camera 64 --calib camera.yml --baseline 0.02 --out x"), 2);
+}
+
 // Frames larger than the accelerator's limit: refused with a hint, or with --fit on scaled
 // to 1920x1080 with the camera. The result equals a run on the frames scaled by hand
 // (cv::resize, INTER_AREA) with the camera scaled by hand: f by 0.75, c' = (c + 0.5) 0.75 - 0.5.

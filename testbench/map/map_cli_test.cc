@@ -295,6 +295,36 @@ TEST_F(MapCli, VideoInputAndVideoOverlay) {
   cv::VideoCapture r((files->dir / "overlay.avi").string());
   ASSERT_TRUE(r.isOpened());
   EXPECT_EQ(int(r.get(cv::CAP_PROP_FRAME_COUNT)), 30);
+  // --frames: the first 12 frames only, the rows of the run above.
+  ASSERT_EQ(Run("localize --map map.yml --calib camera.yml seq.avi --out twelve.csv --frames 12",
+                &out, &err),
+            0)
+      << err;
+  const std::string all = Slurp(files->dir / "video.csv"), first = Slurp(files->dir / "twelve.csv");
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 13);  // the header and 12 rows
+  // The same rows but their last five columns (the four times in milliseconds, the reason).
+  auto no_ms = [](const std::string& csv, int rows) {
+    std::istringstream in(csv);
+    std::string line, outs;
+    for (int i = 0; i <= rows && std::getline(in, line); ++i) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      std::string c;
+      while (std::getline(ss, c, ',')) cells.push_back(c);
+      for (size_t k = 0; k + 5 < cells.size(); ++k) outs += cells[k] + ",";
+      outs += "\n";
+    }
+    return outs;
+  };
+  EXPECT_EQ(no_ms(first, 12), no_ms(all, 12));
+  // A camera that is not there: an input error naming the device; INPUT and --camera: usage.
+  EXPECT_EQ(Run("localize --map map.yml --calib camera.yml --camera 63 --out cam.csv", &out, &err),
+            1);
+  EXPECT_NE(err.find("camera 63 (/dev/video63): no such device"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(files->dir / "cam.csv"));
+  EXPECT_EQ(Run("localize --map map.yml --calib camera.yml seq.avi --camera 0 --out x.csv"), 2);
+  EXPECT_EQ(Run("localize --map map.yml --calib camera.yml --out x.csv"), 2);
+  EXPECT_EQ(Run("localize --map map.yml --calib camera.yml seq.avi --frames 0 --out x.csv"), 2);
 }
 
 // Every file of `dir` (dot files too) with its bytes.
