@@ -110,7 +110,12 @@ module kpa_fast_score #(
       v4_q[0][k] <= max2(eo_q[2][0][k], r8_q[0][k]);
       v4_q[1][k] <= min2(eo_q[2][1][k], r8_q[1][k]);
     end
-    for (int s = 1; s < 3; s++) eo_q[s] <= eo_q[s-1];
+    for (int s = 1; s < 3; s++) begin
+      for (int k = 0; k < 8; k++) begin
+        eo_q[s][0][k] <= eo_q[s-1][0][k];
+        eo_q[s][1][k] <= eo_q[s-1][1][k];
+      end
+    end
     for (int g = 0; g < 4; g++) begin
       a4_q[0][g] <= min2(v4_q[0][2*g], v4_q[0][2*g+1]);
       a4_q[1][g] <= max2(v4_q[1][2*g], v4_q[1][2*g+1]);
