@@ -227,8 +227,11 @@ TEST(RtlDetect, SharedScoreUnitsAtTheFullRateOfTheLargestFrame) {
   EXPECT_EQ(run.input_stalls, 0u);
   EXPECT_EQ(CompareWithGolden(want, run), "");
   ASSERT_EQ(run.share_max.size(), size_t(kMaxLevels));
+  // The secondaries, from the HLS kernel's table of the units (the RTL has its own copy of
+  // the grouping: a level whose unit also serves a lower level waits in a FIFO).
   for (int k = 0; k < kMaxLevels; ++k) {
-    const bool secondary = k == 5 || k == 6 || k == 7;
+    bool secondary = false;
+    for (int j = 0; j < k; ++j) secondary |= hls::kScoreUnitOfLevel[j] == hls::kScoreUnitOfLevel[k];
     std::printf("level %d: share FIFO use at most %d\n", k, run.share_max[k]);
     if (secondary) {
       EXPECT_GE(run.share_max[k], 1) << "level " << k;
