@@ -273,7 +273,7 @@ int RunVideo(const Args& args, Setup& s, const std::string& out) {
   // A video file (refused before OpenCV opens it when it is not a regular file: a named pipe
   // would block the open) or a camera, read by the same code.
   const std::unique_ptr<io::FrameSource> src =
-      args.Has("camera") ? io::FrameSource::Camera(args.Int("camera", 0))
+      args.Has("camera") ? io::FrameSource::Camera(CameraFlag(args))
                          : io::FrameSource::Video(args.String("video", ""));
   const std::string path = src->name();
   std::vector<geometry::Pose> poses;
@@ -374,8 +374,7 @@ int RunDepth(const std::vector<std::string>& raw) {
   if (args.Has("frames") && !video) throw UsageError("--frames goes with --video or --camera");
   if (args.Has("frames") && (args.Int("frames", 0) < 2 || args.Int("frames", 0) > 1000000))
     throw UsageError("--frames must be 2..1000000, got " + args.String("frames", ""));
-  if (args.Has("camera") && (args.Int("camera", -1) < 0 || args.Int("camera", -1) > 63))
-    throw UsageError("--camera must be 0..63, got " + args.String("camera", ""));
+  CameraFlag(args);  // checked before anything is read
   if (!video && args.positional().size() != 2)
     throw UsageError("give two frames FRAME1 FRAME2 (or --video FILE)");
   if (args.Has("poses") && !video) throw UsageError("--poses goes with --video; use --pose");

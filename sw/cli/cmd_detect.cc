@@ -76,10 +76,9 @@ int RunDetect(const std::vector<std::string>& raw) {
     throw UsageError("missing IMAGE (or --camera N)");
   if (args.Has("camera") && !args.positional().empty())
     throw UsageError("give either IMAGE or --camera N, not both");
-  if (args.Has("camera") && (args.Int("camera", -1) < 0 || args.Int("camera", -1) > 63))
-    throw UsageError("--camera must be 0..63, got " + args.String("camera", ""));
+  const int camera = CameraFlag(args);
   const std::string image_path =
-      args.Has("camera") ? "camera " + args.String("camera", "") : args.positional()[0];
+      camera >= 0 ? "camera " + std::to_string(camera) : args.positional()[0];
   Params params;
   params.threshold = args.Int("threshold", params.threshold);
   params.bins = args.Int("bins", params.bins);
@@ -95,8 +94,8 @@ int RunDetect(const std::vector<std::string>& raw) {
     throw std::runtime_error(out + ": folder '" + folder.string() + "' does not exist");
 
   cv::Mat grey;
-  if (args.Has("camera")) {
-    const std::unique_ptr<io::FrameSource> cam = io::FrameSource::Camera(args.Int("camera", 0));
+  if (camera >= 0) {
+    const std::unique_ptr<io::FrameSource> cam = io::FrameSource::Camera(camera);
     if (!cam->Read(&grey)) throw std::runtime_error(image_path + ": gave no frame");
   } else {
     grey = io::ReadGreyImage(image_path, cv::Size(kMaxWidth, kMaxHeight));

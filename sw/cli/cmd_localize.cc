@@ -529,9 +529,7 @@ int RunLocalize(const std::vector<std::string>& raw) {
     throw UsageError("give either INPUT... or --camera N, not both");
   if (!args.Has("camera") && args.positional().empty())
     throw UsageError("give the frames: INPUT... (image files or one video) or --camera N");
-  const int device = args.Has("camera") ? args.Int("camera", -1) : -1;
-  if (args.Has("camera") && (device < 0 || device > 63))
-    throw UsageError("--camera must be 0..63, got " + args.String("camera", ""));
+  const int device = CameraFlag(args);
   const int limit = args.Int("frames", 0);
   if (args.Has("frames") && (limit < 1 || limit > 1000000))
     throw UsageError("--frames must be 1..1000000, got " + args.String("frames", ""));

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sw/io/frame_source.h"
+
 namespace kpa::cli {
 
 std::vector<Flag> DetectionOptions::Flags() const {
@@ -40,6 +42,15 @@ std::unique_ptr<driver::Backend> OpenBackend(const Args& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+}
+
+int CameraFlag(const Args& args) {
+  if (!args.Has("camera")) return -1;
+  const int n = args.Int("camera", -1);
+  if (n < 0 || n > io::FrameSource::kMaxCamera)
+    throw UsageError("--camera must be 0.." + std::to_string(io::FrameSource::kMaxCamera) +
+                     ", got " + args.String("camera", ""));
+  return n;
 }
 
 }  // namespace kpa::cli

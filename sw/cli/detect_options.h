@@ -36,4 +36,8 @@ struct DetectionOptions {
 // exits 1, before the command has written anything.
 std::unique_ptr<driver::Backend> OpenBackend(const Args& args);
 
+// --camera N of the commands that take frames from a camera: -1 when not given; UsageError
+// when N is not a camera number (0..io::FrameSource::kMaxCamera).
+int CameraFlag(const Args& args);
+
 }  // namespace kpa::cli

@@ -23,8 +23,9 @@ std::unique_ptr<FrameSource> FrameSource::Video(const std::string& path) {
 }
 
 std::unique_ptr<FrameSource> FrameSource::Camera(int index) {
-  if (index < 0 || index > 63)
-    throw std::invalid_argument("camera " + std::to_string(index) + ": must be 0..63");
+  if (index < 0 || index > kMaxCamera)
+    throw std::invalid_argument("camera " + std::to_string(index) + ": must be 0.." +
+                                std::to_string(kMaxCamera));
   const std::string device = "/dev/video" + std::to_string(index);
   const std::string what = "camera " + std::to_string(index) + " (" + device + ")";
   struct stat st;

@@ -17,6 +17,8 @@ namespace kpa::io {
 
 class FrameSource {
  public:
+  static constexpr int kMaxCamera = 63;  // /dev/video0 .. /dev/video63
+
   // Throws std::invalid_argument naming the source when it is not there or OpenCV cannot open
   // it (a camera: "camera N (/dev/videoN): ...").
   static std::unique_ptr<FrameSource> Video(const std::string& path);
