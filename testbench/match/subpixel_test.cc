@@ -46,24 +46,35 @@ Pairs BoxPairs() {
   return p;
 }
 
+// RefineMatches on the pairs' points with `options`: the refined second points, the kept flags
+// and the report.
+struct Refined {
+  std::vector<cv::Point2f> p2;
+  std::vector<bool> keep;
+  SubpixelReport report;
+};
+
+Refined Refine(const Pairs& p, const SubpixelOptions& options) {
+  Refined r;
+  r.p2 = p.p2;
+  RefineMatches(p.img1, p.img2, p.p1, &r.p2, &r.keep, options, &r.report);
+  return r;
+}
+
 TEST(Subpixel, FallbackKeepsEveryPairOfAWideBaselinePair) {
   const Pairs p = BoxPairs();
   ASSERT_GE(p.p1.size(), 100u);
 
   SubpixelOptions strict;
   strict.fallback = false;
-  std::vector<cv::Point2f> s2 = p.p2;
-  std::vector<bool> s_keep;
-  SubpixelReport s;
-  RefineMatches(p.img1, p.img2, p.p1, &s2, &s_keep, strict, &s);
+  const Refined st = Refine(p, strict);
+  const SubpixelReport& s = st.report;
 
-  std::vector<cv::Point2f> f2 = p.p2;
-  std::vector<bool> f_keep;
-  SubpixelReport f;
   SubpixelOptions fallback;  // the default
   ASSERT_TRUE(fallback.fallback);
   fallback.fallback_below = int(p.p1.size());  // fewer aligned pairs than all of them
-  RefineMatches(p.img1, p.img2, p.p1, &f2, &f_keep, fallback, &f);
+  const Refined fb = Refine(p, fallback);
+  const SubpixelReport& f = fb.report;
 
   const int n = int(p.p1.size());
   std::printf("%d pairs: %d aligned; strict drops %d (%d lost, %d moved far, %d forward-backward)\n",
@@ -80,36 +91,30 @@ TEST(Subpixel, FallbackKeepsEveryPairOfAWideBaselinePair) {
   EXPECT_EQ(f.kept, s.kept);
   EXPECT_EQ(f.failed + f.moved_far + f.fb_failed, f.fell_back);
   for (int i = 0; i < n; ++i) {
-    EXPECT_TRUE(f_keep[i]) << "pair " << i;
-    if (s_keep[i])
-      EXPECT_EQ(f2[i], s2[i]) << "aligned pair " << i << " moves to the same point";
+    EXPECT_TRUE(fb.keep[i]) << "pair " << i;
+    if (st.keep[i])
+      EXPECT_EQ(fb.p2[i], st.p2[i]) << "aligned pair " << i << " moves to the same point";
     else
-      EXPECT_EQ(f2[i], p.p2[i]) << "pair " << i << " keeps its matched keypoint";
+      EXPECT_EQ(fb.p2[i], p.p2[i]) << "pair " << i << " keeps its matched keypoint";
   }
 
   // As many aligned pairs as fallback_below asks for: no fallback, strict's result.
-  std::vector<cv::Point2f> e2 = p.p2;
-  std::vector<bool> e_keep;
-  SubpixelReport e;
   fallback.fallback_below = s.kept;
-  RefineMatches(p.img1, p.img2, p.p1, &e2, &e_keep, fallback, &e);
-  EXPECT_EQ(e.fell_back, 0);
-  EXPECT_EQ(e.dropped, s.dropped);
-  EXPECT_EQ(e_keep, s_keep);
-  EXPECT_EQ(e2, s2);
+  const Refined e = Refine(p, fallback);
+  EXPECT_EQ(e.report.fell_back, 0);
+  EXPECT_EQ(e.report.dropped, s.dropped);
+  EXPECT_EQ(e.keep, st.keep);
+  EXPECT_EQ(e.p2, st.p2);
 }
 
 TEST(Subpixel, OffKeepsEveryPairUnchanged) {
   const Pairs p = BoxPairs();
   SubpixelOptions off;
   off.enabled = false;
-  std::vector<cv::Point2f> q = p.p2;
-  std::vector<bool> keep;
-  SubpixelReport r;
-  RefineMatches(p.img1, p.img2, p.p1, &q, &keep, off, &r);
-  EXPECT_EQ(r.kept, r.pairs);
-  EXPECT_EQ(q, p.p2);
-  EXPECT_EQ(std::count(keep.begin(), keep.end(), true), long(keep.size()));
+  const Refined r = Refine(p, off);
+  EXPECT_EQ(r.report.kept, r.report.pairs);
+  EXPECT_EQ(r.p2, p.p2);
+  EXPECT_EQ(std::count(r.keep.begin(), r.keep.end(), true), long(r.keep.size()));
 }
 
 }  // namespace
